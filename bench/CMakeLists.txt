@@ -1,0 +1,12 @@
+# Benchmark suites: one executable splitmpc_bench_<suite> per suite, run by
+# scripts/bench SUITE, each writing build/bench/<suite>.json through report.hpp.
+add_library(splitmpc_bench report.cpp)
+target_include_directories(splitmpc_bench PUBLIC ${PROJECT_SOURCE_DIR})
+
+function(splitmpc_add_bench suite source)
+  add_executable(splitmpc_bench_${suite} ${source})
+  target_link_libraries(splitmpc_bench_${suite} PRIVATE splitmpc_bench ${ARGN})
+  set_target_properties(splitmpc_bench_${suite} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()
+
+# Suites (one line each).

@@ -1,0 +1,134 @@
+#include "bench/report.hpp"
+
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+namespace splitmpc::bench {
+
+namespace {
+
+double quantile(const std::vector<double>& sorted, double p) {
+  // Nearest-rank quantile: the smallest sample with at least p of the sample at or below it.
+  const auto n = sorted.size();
+  std::size_t rank = static_cast<std::size_t>(std::ceil(p * static_cast<double>(n)));
+  rank = std::clamp<std::size_t>(rank, 1, n);
+  return sorted[rank - 1];
+}
+
+std::string jsonEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string jsonNumber(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream os;
+  os << std::setprecision(6) << v;
+  return os.str();
+}
+
+}  // namespace
+
+Stats summarize(std::vector<double> samples) {
+  Stats s;
+  s.count = samples.size();
+  if (samples.empty()) return s;
+  std::sort(samples.begin(), samples.end());
+  s.mean = std::accumulate(samples.begin(), samples.end(), 0.0) / static_cast<double>(samples.size());
+  s.p50 = quantile(samples, 0.50);
+  s.p90 = quantile(samples, 0.90);
+  s.p99 = quantile(samples, 0.99);
+  s.max = samples.back();
+  return s;
+}
+
+std::string machineDescription() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line, model = "unknown CPU";
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) model = line.substr(colon + 2);
+      break;
+    }
+  }
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  return model + " (" + std::to_string(cores) + " cores online)";
+}
+
+bool pinToCore(int core) {
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if (core < 0 || core >= cores) return false;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(core, &set);
+  return sched_setaffinity(0, sizeof set, &set) == 0;
+}
+
+Report::Report(std::string suite, int cores) : suite_(std::move(suite)), cores_(cores) {}
+
+void Report::add(const std::string& name, double value, const std::string& unit, const std::string& note) {
+  figures_.push_back({name, value, unit, note});
+}
+
+std::string Report::write(const std::string& dir) const {
+  std::size_t width = 6;
+  for (const auto& f : figures_) width = std::max(width, f.name.size());
+  std::cout << "\n" << suite_ << " on " << machineDescription() << ", figures used " << cores_ << " core(s)\n";
+  std::cout << std::left << std::setw(static_cast<int>(width)) << "figure" << "  " << std::right << std::setw(12)
+            << "value" << "  unit\n";
+  for (const auto& f : figures_) {
+    std::cout << std::left << std::setw(static_cast<int>(width)) << f.name << "  " << std::right << std::setw(12)
+              << jsonNumber(f.value) << "  " << f.unit;
+    if (!f.note.empty()) std::cout << "  (" << f.note << ")";
+    std::cout << "\n";
+  }
+
+  const std::string path = dir + "/" + suite_ + ".json";
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write benchmark report " + path + ": " + std::strerror(errno));
+  out << "{\n  \"suite\": \"" << jsonEscape(suite_) << "\",\n  \"machine\": \"" << jsonEscape(machineDescription())
+      << "\",\n  \"cores\": " << cores_ << ",\n  \"figures\": [";
+  for (std::size_t i = 0; i < figures_.size(); ++i) {
+    const auto& f = figures_[i];
+    out << (i ? ",\n" : "\n") << "    {\"name\": \"" << jsonEscape(f.name) << "\", \"value\": " << jsonNumber(f.value)
+        << ", \"unit\": \"" << jsonEscape(f.unit) << "\"";
+    if (!f.note.empty()) out << ", \"note\": \"" << jsonEscape(f.note) << "\"";
+    out << "}";
+  }
+  out << "\n  ]\n}\n";
+  if (!out) throw std::runtime_error("failed writing benchmark report " + path);
+  std::cout << "wrote " << path << "\n";
+  return path;
+}
+
+std::string outputDir(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; ++i)
+    if (std::strcmp(argv[i], "--out") == 0) return argv[i + 1];
+  return "bench";
+}
+
+}  // namespace splitmpc::bench

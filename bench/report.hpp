@@ -1,0 +1,56 @@
+// Benchmark reporting shared by every suite: a table on stdout and
+// build/bench/<suite>.json as {"machine", "cores", "figures": [{name, value, unit}]}.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace splitmpc::bench {
+
+/// One measured figure, e.g. {"quadruped.rnea_us", 1.8, "us"}.
+struct Figure {
+  std::string name;
+  double value;
+  std::string unit;
+  std::string note;  ///< optional, e.g. "goal <= 10 us: met"
+};
+
+/// Order statistics of a sample, in the sample's unit.
+struct Stats {
+  double mean = 0, p50 = 0, p90 = 0, p99 = 0, max = 0;
+  std::size_t count = 0;
+};
+
+/// Order statistics of `samples` (copied and sorted; not for hot paths).
+Stats summarize(std::vector<double> samples);
+
+/// CPU model name and online core count of this machine, e.g. "AMD EPYC 7B13 (2 cores online)".
+std::string machineDescription();
+
+/// Pins the calling thread to `core` (0-based). Returns false (and leaves the
+/// affinity alone) if the core does not exist.
+bool pinToCore(int core);
+
+/// Collects a suite's figures; `cores` is how many cores the suite's figures used.
+class Report {
+ public:
+  Report(std::string suite, int cores);
+
+  void add(const std::string& name, double value, const std::string& unit, const std::string& note = "");
+
+  /// Prints the table to stdout and writes `<dir>/<suite>.json`; returns the file's path.
+  /// Throws std::runtime_error if the file cannot be written.
+  std::string write(const std::string& dir) const;
+
+  const std::vector<Figure>& figures() const { return figures_; }
+
+ private:
+  std::string suite_;
+  int cores_;
+  std::vector<Figure> figures_;
+};
+
+/// The output folder for suites: the value of `--out DIR` in argv, else "bench".
+std::string outputDir(int argc, char** argv);
+
+}  // namespace splitmpc::bench

@@ -1,0 +1,1 @@
+# simulator: see the folder's sources; targets are added as the module lands.

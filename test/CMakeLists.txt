@@ -1,0 +1,5 @@
+# One folder per module; each test carries its module's ctest label so that
+# `ctest -L model` runs one module.
+add_subdirectory(lcm)
+add_subdirectory(model)
+add_subdirectory(simulator)

@@ -1,0 +1,1 @@
+# Tests of the LCM types (label lcm).
