@@ -1,1 +1,6 @@
-# model: see the folder's sources; targets are added as the module lands.
+# model: robot description (YAML + URDF) and the rigid-body dynamics core.
+add_library(splitmpc_model
+  robot_description.cpp
+)
+target_include_directories(splitmpc_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(splitmpc_model PUBLIC Eigen3::Eigen yaml-cpp PkgConfig::URDFDOM)

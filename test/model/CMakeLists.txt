@@ -1,1 +1,11 @@
 # Tests of model/ (label model).
+add_executable(splitmpc_test_model
+  test_main.cpp
+  test_robot_description.cpp
+)
+target_link_libraries(splitmpc_test_model PRIVATE splitmpc_model Catch2::Catch2)
+target_include_directories(splitmpc_test_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(splitmpc_test_model PRIVATE
+  SPLITMPC_TEST_MODEL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
+catch_discover_tests(splitmpc_test_model PROPERTIES LABELS model)

@@ -1,0 +1,414 @@
+#include "model/robot_description.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/yaml.h>
+
+#include "model/config_error.hpp"
+
+namespace splitmpc::model {
+
+int RobotDescription::jointIndex(const std::string& joint) const {
+  for (std::size_t i = 0; i < joints.size(); ++i)
+    if (joints[i] == joint) return static_cast<int>(i);
+  return -1;
+}
+
+Eigen::VectorXd RobotDescription::nominalConfiguration() const {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq());
+  q[2] = nominal_base_height;
+  q[3] = 1.0;  // quaternion w: identity orientation
+  q.tail(nj()) = nominal_posture;
+  return q;
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// YAML access with messages that name the file, the key path and the line.
+// ---------------------------------------------------------------------------------------------
+class YamlFile {
+ public:
+  explicit YamlFile(std::string file) : file_(std::move(file)) {}
+
+  const std::string& file() const { return file_; }
+
+  /// "path (line N)" when the node carries a position.
+  std::string where(const YAML::Node& node, const std::string& path) const {
+    if (node.IsDefined() && node.Mark().line >= 0)
+      return path + " (line " + std::to_string(node.Mark().line + 1) + ")";
+    return path;
+  }
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path,
+                         const std::string& problem) const {
+    throw configError(file_, where(node, path), problem);
+  }
+
+  YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& parent,
+                     const std::string& expected) const {
+    const std::string path = parent.empty() ? key : parent + "." + key;
+    if (!map.IsMap()) fail(map, parent.empty() ? "<document>" : parent, "is not a mapping (expected a mapping with key '" + key + "')");
+    YAML::Node node = map[key];
+    if (!node.IsDefined() || node.IsNull())
+      fail(YAML::Node(), path, "missing key (expected " + expected + ")");
+    return node;
+  }
+
+  std::string string(const YAML::Node& node, const std::string& path) const {
+    if (!node.IsScalar()) fail(node, path, "is not a scalar (expected a name)");
+    const std::string s = node.Scalar();
+    if (s.empty()) fail(node, path, "is empty (expected a name)");
+    return s;
+  }
+
+  double number(const YAML::Node& node, const std::string& path, const std::string& unit) const {
+    if (!node.IsScalar()) fail(node, path, "is not a scalar (expected a number in " + unit + ")");
+    double value = 0.0;
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, path, "'" + node.Scalar() + "' is not a number (expected a number in " + unit + ")");
+    }
+    if (!std::isfinite(value))
+      fail(node, path, "'" + node.Scalar() + "' is not finite (expected a finite number in " + unit + ")");
+    return value;
+  }
+
+ private:
+  std::string file_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// urdfdom reports parse errors through console_bridge; collect them for the exception message.
+// ---------------------------------------------------------------------------------------------
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!text_.empty()) text_ += "; ";
+      text_ += text;
+    }
+  }
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
+
+struct ScopedHandler {
+  explicit ScopedHandler(console_bridge::OutputHandler* h) { console_bridge::useOutputHandler(h); }
+  ~ScopedHandler() { console_bridge::restorePreviousOutputHandler(); }
+  ScopedHandler(const ScopedHandler&) = delete;
+  ScopedHandler& operator=(const ScopedHandler&) = delete;
+};
+
+const char* jointTypeName(int type) {
+  switch (type) {
+    case urdf::Joint::REVOLUTE: return "revolute";
+    case urdf::Joint::CONTINUOUS: return "continuous";
+    case urdf::Joint::PRISMATIC: return "prismatic";
+    case urdf::Joint::FLOATING: return "floating";
+    case urdf::Joint::PLANAR: return "planar";
+    case urdf::Joint::FIXED: return "fixed";
+    default: return "unknown";
+  }
+}
+
+bool finitePose(const urdf::Pose& p) {
+  return std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z) &&
+         std::isfinite(p.rotation.x) && std::isfinite(p.rotation.y) && std::isfinite(p.rotation.z) &&
+         std::isfinite(p.rotation.w);
+}
+
+std::string fileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+urdf::ModelInterfaceSharedPtr parseUrdf(const YamlFile& yaml, const YAML::Node& urdf_node,
+                                        const std::string& urdf_path) {
+  std::ifstream in(urdf_path);
+  if (!in)
+    yaml.fail(urdf_node, "urdf",
+              "'" + urdf_node.Scalar() + "' cannot be read (resolved to '" + urdf_path +
+                  "'; expected a URDF file relative to the YAML's folder)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  CollectingHandler handler;
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    ScopedHandler scoped(&handler);
+    model = urdf::parseURDF(buffer.str());
+  }
+  if (!model)
+    throw configError(urdf_path, "<robot>",
+                      "urdfdom could not parse the file (" +
+                          (handler.text().empty() ? std::string("no detail") : handler.text()) +
+                          "; expected a valid URDF)");
+  return model;
+}
+
+void checkInertial(const std::string& urdf_path, const urdf::Link& link, bool is_root) {
+  const std::string element = "link '" + link.name + "' <inertial>";
+  if (!link.inertial) {
+    if (is_root)
+      throw configError(urdf_path, "link '" + link.name + "'",
+                        "the floating base has no <inertial> (expected a mass > 0 kg)");
+    const auto& pj = link.parent_joint;
+    if (pj && pj->type != urdf::Joint::FIXED)
+      throw configError(urdf_path, "link '" + link.name + "'",
+                        "has no <inertial> but is moved by " + std::string(jointTypeName(pj->type)) +
+                            " joint '" + pj->name +
+                            "' (expected a mass > 0 kg; only links attached by fixed joints may be "
+                            "massless)");
+    return;
+  }
+  const urdf::Inertial& in = *link.inertial;
+  if (!finitePose(in.origin))
+    throw configError(urdf_path, element + "<origin>", "is not finite (expected finite xyz/rpy)");
+  if (!std::isfinite(in.mass) || in.mass <= 0.0)
+    throw configError(urdf_path, element + "<mass>",
+                      "value " + formatNumber(in.mass) + " (expected a finite mass > 0 kg)");
+  const double c[6] = {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz};
+  std::ostringstream values;
+  values.precision(10);
+  values << "ixx=" << in.ixx << " ixy=" << in.ixy << " ixz=" << in.ixz << " iyy=" << in.iyy
+         << " iyz=" << in.iyz << " izz=" << in.izz;
+  for (double v : c)
+    if (!std::isfinite(v))
+      throw configError(urdf_path, element + "<inertia>",
+                        values.str() + " (expected finite values in kg m^2)");
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
+  std::ostringstream moments;
+  moments.precision(6);
+  moments << e[0] << ", " << e[1] << ", " << e[2];
+  if (!(e[0] > 0.0))
+    throw configError(urdf_path, element + "<inertia>",
+                      values.str() + " has principal moments " + moments.str() +
+                          " kg m^2 (expected a positive definite inertia)");
+  // A physical rigid body has I1 + I2 >= I3 for its principal moments (sorted ascending here);
+  // 1e-9 relative slack accepts exactly degenerate bodies (thin rods, flat plates) written with
+  // rounded numbers.
+  if (e[0] + e[1] < e[2] * (1.0 - 1e-9))
+    throw configError(urdf_path, element + "<inertia>",
+                      values.str() + " has principal moments " + moments.str() +
+                          " kg m^2 that violate the triangle inequality (expected I1 + I2 >= I3)");
+}
+
+}  // namespace
+
+RobotDescription loadRobotDescription(const std::string& yaml_path) {
+  RobotDescription d;
+  d.yaml_path = yaml_path;
+  const YamlFile yaml(yaml_path);
+
+  YAML::Node root;
+  {
+    std::ifstream probe(yaml_path);
+    if (!probe) throw configError(yaml_path, "<file>", "cannot be opened (expected a robot YAML file)");
+  }
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const YAML::ParserException& e) {
+    throw configError(yaml_path, "line " + std::to_string(e.mark.line + 1),
+                      "YAML parse error: " + e.msg + " (expected valid YAML)");
+  } catch (const YAML::Exception& e) {
+    throw configError(yaml_path, "<file>", std::string("cannot be read: ") + e.what());
+  }
+  if (!root.IsMap()) throw configError(yaml_path, "<document>", "is not a mapping (expected keys name, urdf, base_link, joints, contacts, nominal)");
+
+  d.name = yaml.string(yaml.require(root, "name", "", "the robot name"), "name");
+
+  // ---- URDF ----------------------------------------------------------------------------------
+  const YAML::Node urdf_node = yaml.require(root, "urdf", "", "a URDF path relative to this file");
+  const std::string urdf_rel = yaml.string(urdf_node, "urdf");
+  const std::filesystem::path urdf_fs(urdf_rel);
+  d.urdf_path = urdf_fs.is_absolute()
+                    ? urdf_fs.string()
+                    : (std::filesystem::path(yaml_path).parent_path() / urdf_fs).lexically_normal().string();
+  d.urdf = parseUrdf(yaml, urdf_node, d.urdf_path);
+  const urdf::ModelInterface& urdf = *d.urdf;
+  const std::string urdf_name = fileName(d.urdf_path);
+
+  std::vector<std::string> link_names, moving_joint_names;
+  for (const auto& kv : urdf.links_) link_names.push_back(kv.first);
+  for (const auto& kv : urdf.joints_)
+    if (kv.second->type != urdf::Joint::FIXED) moving_joint_names.push_back(kv.first);
+
+  // ---- base link -----------------------------------------------------------------------------
+  const YAML::Node base_node = yaml.require(root, "base_link", "", "the floating base link of the URDF");
+  d.base_link = yaml.string(base_node, "base_link");
+  if (!urdf.links_.count(d.base_link))
+    yaml.fail(base_node, "base_link",
+              "'" + d.base_link + "' is not a link of " + urdf_name + " (expected one of: " + joinNames(link_names) + ")");
+  const std::string root_name = urdf.getRoot() ? urdf.getRoot()->name : std::string();
+  if (d.base_link != root_name)
+    yaml.fail(base_node, "base_link",
+              "'" + d.base_link + "' is not the root link of " + urdf_name + " (expected the root link '" +
+                  root_name + "', which becomes the floating base)");
+
+  // ---- URDF joints and links -----------------------------------------------------------------
+  for (const auto& kv : urdf.joints_) {
+    const urdf::Joint& j = *kv.second;
+    if (!finitePose(j.parent_to_joint_origin_transform))
+      throw configError(d.urdf_path, "joint '" + j.name + "' <origin>", "is not finite (expected finite xyz/rpy)");
+    if (j.type == urdf::Joint::FIXED) continue;
+    if (j.type != urdf::Joint::REVOLUTE)
+      throw configError(d.urdf_path, "joint '" + j.name + "'",
+                        "type '" + std::string(jointTypeName(j.type)) + "' is not supported (expected revolute or fixed)");
+    const double n = std::sqrt(j.axis.x * j.axis.x + j.axis.y * j.axis.y + j.axis.z * j.axis.z);
+    if (!std::isfinite(n) || n < 1e-9)
+      throw configError(d.urdf_path, "joint '" + j.name + "' <axis>",
+                        "xyz=(" + formatNumber(j.axis.x) + ", " + formatNumber(j.axis.y) + ", " +
+                            formatNumber(j.axis.z) + ") (expected a finite non-zero axis)");
+    if (!j.limits)
+      throw configError(d.urdf_path, "joint '" + j.name + "'", "has no <limit> (expected lower, upper, effort, velocity)");
+  }
+  for (const auto& kv : urdf.links_) checkInertial(d.urdf_path, *kv.second, kv.first == root_name);
+
+  // ---- joints (YAML order) -------------------------------------------------------------------
+  const YAML::Node joints_node = yaml.require(root, "joints", "", "the list of actuated joints");
+  if (!joints_node.IsSequence()) yaml.fail(joints_node, "joints", "is not a list (expected a list of joint names)");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < joints_node.size(); ++i) {
+    const std::string path = "joints[" + std::to_string(i) + "]";
+    const std::string j = yaml.string(joints_node[i], path);
+    if (!seen.insert(j).second)
+      yaml.fail(joints_node[i], path, "'" + j + "' is listed twice (expected each joint once)");
+    const auto it = urdf.joints_.find(j);
+    if (it == urdf.joints_.end())
+      yaml.fail(joints_node[i], path,
+                "'" + j + "' is not a joint of " + urdf_name + " (expected one of: " + joinNames(moving_joint_names) + ")");
+    if (it->second->type != urdf::Joint::REVOLUTE)
+      yaml.fail(joints_node[i], path,
+                "'" + j + "' is a " + jointTypeName(it->second->type) + " joint in " + urdf_name + " (expected a revolute joint)");
+    d.joints.push_back(j);
+  }
+  for (const std::string& mj : moving_joint_names)
+    if (!seen.count(mj))
+      yaml.fail(joints_node, "joints",
+                "the revolute joint '" + mj + "' of " + urdf_name +
+                    " is not listed (expected every moving joint of the URDF in `joints`)");
+
+  // ---- limits: URDF <limit>, optionally overridden ------------------------------------------
+  std::vector<bool> overridden(d.joints.size(), false);
+  for (const std::string& j : d.joints) {
+    const urdf::JointLimits& l = *urdf.joints_.at(j)->limits;
+    d.limits.push_back({l.lower, l.upper, l.velocity, l.effort});
+  }
+  const YAML::Node limits_node = root["limits"];
+  if (limits_node.IsDefined() && !limits_node.IsNull()) {
+    if (!limits_node.IsMap()) yaml.fail(limits_node, "limits", "is not a mapping (expected {JOINT: {lower, upper, velocity, effort}})");
+    for (const auto& kv : limits_node) {
+      const std::string j = yaml.string(kv.first, "limits");
+      const std::string path = "limits." + j;
+      const int idx = d.jointIndex(j);
+      if (idx < 0) yaml.fail(kv.first, path, "'" + j + "' is not in `joints` (expected one of: " + joinNames(d.joints) + ")");
+      if (!kv.second.IsMap()) yaml.fail(kv.second, path, "is not a mapping (expected keys lower, upper, velocity, effort)");
+      JointLimits& lim = d.limits[static_cast<std::size_t>(idx)];
+      for (const auto& f : kv.second) {
+        const std::string key = yaml.string(f.first, path);
+        const std::string fpath = path + "." + key;
+        if (key == "lower") lim.lower = yaml.number(f.second, fpath, "rad");
+        else if (key == "upper") lim.upper = yaml.number(f.second, fpath, "rad");
+        else if (key == "velocity") lim.velocity = yaml.number(f.second, fpath, "rad/s");
+        else if (key == "effort") lim.effort = yaml.number(f.second, fpath, "Nm");
+        else yaml.fail(f.first, fpath, "unknown key '" + key + "' (expected one of: lower, upper, velocity, effort)");
+      }
+      overridden[static_cast<std::size_t>(idx)] = true;
+    }
+  }
+  for (std::size_t i = 0; i < d.joints.size(); ++i) {
+    const JointLimits& l = d.limits[i];
+    const std::string file = overridden[i] ? yaml_path : d.urdf_path;
+    const std::string element = overridden[i] ? "limits." + d.joints[i] + " (merged with the URDF <limit>)"
+                                              : "joint '" + d.joints[i] + "' <limit>";
+    if (!std::isfinite(l.lower) || !std::isfinite(l.upper) || !(l.lower < l.upper))
+      throw configError(file, element,
+                        "lower=" + formatNumber(l.lower) + " upper=" + formatNumber(l.upper) +
+                            " rad (expected finite lower < upper)");
+    if (!std::isfinite(l.velocity) || !(l.velocity > 0.0))
+      throw configError(file, element, "velocity=" + formatNumber(l.velocity) + " (expected a finite velocity > 0 rad/s)");
+    if (!std::isfinite(l.effort) || !(l.effort > 0.0))
+      throw configError(file, element, "effort=" + formatNumber(l.effort) + " (expected a finite effort > 0 Nm)");
+  }
+
+  // ---- contacts and end-effectors ------------------------------------------------------------
+  std::set<std::string> frame_names_used;  // contact and end-effector names share one namespace
+  const YAML::Node contacts_node = yaml.require(root, "contacts", "", "a list of {name, frame, radius} (may be [])");
+  if (!contacts_node.IsSequence()) yaml.fail(contacts_node, "contacts", "is not a list (expected a list of {name, frame, radius})");
+  for (std::size_t i = 0; i < contacts_node.size(); ++i) {
+    const std::string path = "contacts[" + std::to_string(i) + "]";
+    const YAML::Node c = contacts_node[i];
+    ContactSpec spec;
+    spec.name = yaml.string(yaml.require(c, "name", path, "the contact name"), path + ".name");
+    const YAML::Node frame = yaml.require(c, "frame", path, "a URDF link at the centre of the foot sphere");
+    spec.frame = yaml.string(frame, path + ".frame");
+    const YAML::Node radius = yaml.require(c, "radius", path, "the foot radius in m");
+    spec.radius = yaml.number(radius, path + ".radius", "m");
+    if (!frame_names_used.insert(spec.name).second)
+      yaml.fail(c["name"], path + ".name", "'" + spec.name + "' is used twice (expected unique contact/end-effector names)");
+    if (!urdf.links_.count(spec.frame))
+      yaml.fail(frame, path + ".frame",
+                "'" + spec.frame + "' is not a link of " + urdf_name + " (expected one of: " + joinNames(link_names) + ")");
+    if (!(spec.radius > 0.0))
+      yaml.fail(radius, path + ".radius", "value " + formatNumber(spec.radius) + " (expected a radius > 0 m)");
+    d.contacts.push_back(spec);
+  }
+  const YAML::Node ee_node = root["end_effectors"];
+  if (ee_node.IsDefined() && !ee_node.IsNull()) {
+    if (!ee_node.IsSequence()) yaml.fail(ee_node, "end_effectors", "is not a list (expected a list of {name, frame})");
+    for (std::size_t i = 0; i < ee_node.size(); ++i) {
+      const std::string path = "end_effectors[" + std::to_string(i) + "]";
+      const YAML::Node e = ee_node[i];
+      EndEffectorSpec spec;
+      spec.name = yaml.string(yaml.require(e, "name", path, "the end-effector name"), path + ".name");
+      const YAML::Node frame = yaml.require(e, "frame", path, "a URDF link");
+      spec.frame = yaml.string(frame, path + ".frame");
+      if (!frame_names_used.insert(spec.name).second)
+        yaml.fail(e["name"], path + ".name", "'" + spec.name + "' is used twice (expected unique contact/end-effector names)");
+      if (!urdf.links_.count(spec.frame))
+        yaml.fail(frame, path + ".frame",
+                  "'" + spec.frame + "' is not a link of " + urdf_name + " (expected one of: " + joinNames(link_names) + ")");
+      d.end_effectors.push_back(spec);
+    }
+  }
+
+  // ---- nominal -------------------------------------------------------------------------------
+  const YAML::Node nominal = yaml.require(root, "nominal", "", "{base_height, posture}");
+  const YAML::Node height = yaml.require(nominal, "base_height", "nominal", "the standing base height in m");
+  d.nominal_base_height = yaml.number(height, "nominal.base_height", "m");
+  if (!(d.nominal_base_height > 0.0))
+    yaml.fail(height, "nominal.base_height", "value " + formatNumber(d.nominal_base_height) + " (expected a height > 0 m)");
+  const YAML::Node posture = yaml.require(nominal, "posture", "nominal", "{JOINT: rad} for every joint");
+  if (!posture.IsMap()) yaml.fail(posture, "nominal.posture", "is not a mapping (expected {JOINT: rad} for every joint)");
+  d.nominal_posture = Eigen::VectorXd::Constant(d.nj(), std::numeric_limits<double>::quiet_NaN());
+  for (const auto& kv : posture) {
+    const std::string j = yaml.string(kv.first, "nominal.posture");
+    const std::string path = "nominal.posture." + j;
+    const int idx = d.jointIndex(j);
+    if (idx < 0) yaml.fail(kv.first, path, "'" + j + "' is not in `joints` (expected one of: " + joinNames(d.joints) + ")");
+    const double value = yaml.number(kv.second, path, "rad");
+    const JointLimits& l = d.limits[static_cast<std::size_t>(idx)];
+    if (value < l.lower || value > l.upper)
+      yaml.fail(kv.second, path,
+                "value " + formatNumber(value) + " rad is outside the limits (expected within [" +
+                    formatNumber(l.lower) + ", " + formatNumber(l.upper) + "])");
+    d.nominal_posture[idx] = value;
+  }
+  for (int i = 0; i < d.nj(); ++i)
+    if (std::isnan(d.nominal_posture[i]))
+      yaml.fail(posture, "nominal.posture", "joint '" + d.joints[static_cast<std::size_t>(i)] +
+                                                "' is missing (expected an angle in rad for every joint of `joints`)");
+  return d;
+}
+
+}  // namespace splitmpc::model
