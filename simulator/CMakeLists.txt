@@ -1,1 +1,19 @@
-# simulator: see the folder's sources; targets are added as the module lands.
+# simulator: MJCF generated from the robot description, and the MuJoCo simulator process.
+
+# Debian 12's libmujoco-dev exports /usr/include/libqhull_r/ in mujoco::mujoco's include path, but
+# that folder belongs to libqhull-dev, which the package does not depend on (MuJoCo's public headers
+# do not need it). Keep only the include folders that exist so the build works either way.
+get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_existing_includes "")
+foreach(_dir IN LISTS _mujoco_includes)
+  if(EXISTS "${_dir}")
+    list(APPEND _mujoco_existing_includes "${_dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
+
+add_library(splitmpc_simulator
+  mjcf.cpp
+)
+target_include_directories(splitmpc_simulator PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(splitmpc_simulator PUBLIC splitmpc_model mujoco::mujoco Eigen3::Eigen)
