@@ -1,6 +1,8 @@
-# model: robot description (YAML + URDF) and the rigid-body dynamics core.
+# model: robot description (YAML + URDF) and the rigid-body dynamics core (header templates on the
+# scalar type: spatial.hpp, model.hpp, configuration.hpp, kinematics.hpp, dynamics.hpp).
 add_library(splitmpc_model
   robot_description.cpp
+  model.cpp
 )
 target_include_directories(splitmpc_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(splitmpc_model PUBLIC Eigen3::Eigen yaml-cpp PkgConfig::URDFDOM)

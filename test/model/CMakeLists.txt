@@ -2,8 +2,9 @@
 add_executable(splitmpc_test_model
   test_main.cpp
   test_robot_description.cpp
+  test_mujoco.cpp
 )
-target_link_libraries(splitmpc_test_model PRIVATE splitmpc_model Catch2::Catch2)
+target_link_libraries(splitmpc_test_model PRIVATE splitmpc_model splitmpc_simulator Catch2::Catch2)
 target_include_directories(splitmpc_test_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(splitmpc_test_model PRIVATE
   SPLITMPC_TEST_MODEL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -1,0 +1,162 @@
+// The dynamics core against MuJoCo 2.2 (an independent implementation fed by the MJCF that
+// simulator/mjcf generates from the same robot description): for 100 seeded random states of each
+// robot, M(q), b(q, v), contact and end-effector positions and Jacobians must agree.
+//
+// Conventions mapped: MuJoCo's free-joint qvel is [R v_lin; omega] (world linear velocity) and its
+// joints are in tree order. With v_mj = P v, P = blkdiag(R, I, joint permutation):
+//   M = P^T M_mj P,  b = P^T (b_mj + M_mj dP v)  with dP v = [R (omega x v_lin); 0; 0]
+// (our base linear velocity lives in the moving base frame, whose rotation MuJoCo's world-frame
+// coordinate does not see), and J = J_mj P for Jacobians.
+//
+// MuJoCo diagonalizes every body's <inertial fullinertia> at compile time with an iterative
+// eigen-solver that keeps only ~1e-6 relative accuracy on non-diagonal inertias (seen on the
+// quadruped trunk and the arm's second link), which alone moves M and b by ~1e-8 relative. The
+// oracle therefore re-diagonalizes the generated MJCF's own fullinertia values (written by
+// simulator/mjcf, independently of model/) to double precision and writes them back into the
+// compiled mjModel before comparing.
+
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <regex>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <mujoco/mujoco.h>
+
+#include "model/dynamics.hpp"
+#include "model/kinematics.hpp"
+#include "simulator/mjcf.hpp"
+#include "test_util.hpp"
+
+using namespace splitmpc;
+using namespace splitmpc::model;
+
+namespace {
+
+struct MujocoOracle {
+  sim::MjModelPtr m;
+  sim::MjDataPtr d;
+  sim::MujocoMap map;
+  Eigen::MatrixXd P;  // nv x nv (ours -> MuJoCo velocity)
+
+  explicit MujocoOracle(const RobotDescription& robot)
+      : m(sim::loadMujocoModel(robot)), d(mj_makeData(m.get())), map(sim::mapMujocoModel(*m, robot)) {
+    rediagonalizeInertias(sim::generateMjcf(robot));
+  }
+
+  /// For every `<body name=...>` followed by `<inertial ... fullinertia="xx yy zz xy xz yz">`,
+  /// replaces MuJoCo's principal inertia and its orientation by an exact eigen-decomposition.
+  void rediagonalizeInertias(const std::string& xml) {
+    const std::regex body_re("<body name=\"([^\"]+)\"[^>]*>\\s*<inertial [^>]*fullinertia=\"([^\"]+)\"");
+    int patched = 0;
+    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), body_re); it != std::sregex_iterator(); ++it) {
+      const int id = mj_name2id(m.get(), mjOBJ_BODY, (*it)[1].str().c_str());
+      REQUIRE(id > 0);
+      std::istringstream in((*it)[2].str());
+      double xx, yy, zz, xy, xz, yz;
+      in >> xx >> yy >> zz >> xy >> xz >> yz;
+      Eigen::Matrix3d I;
+      I << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+      Eigen::Matrix3d V = eig.eigenvectors();
+      if (V.determinant() < 0) V.col(2) = -V.col(2);
+      const Eigen::Quaterniond qi(V);
+      for (int k = 0; k < 3; ++k) m->body_inertia[3 * id + k] = eig.eigenvalues()[k];
+      m->body_iquat[4 * id] = qi.w();
+      m->body_iquat[4 * id + 1] = qi.x();
+      m->body_iquat[4 * id + 2] = qi.y();
+      m->body_iquat[4 * id + 3] = qi.z();
+      ++patched;
+    }
+    REQUIRE(patched == m->nbody - 1);  // every body but the world
+  }
+
+  void set(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+    map.toMujoco(q, v, d->qpos, d->qvel);
+    for (int i = 0; i < m->nu; ++i) d->ctrl[i] = 0.0;
+    mj_forward(m.get(), d.get());
+    const int nv = m->nv;
+    P = Eigen::MatrixXd::Zero(nv, 6 + map.nj());
+    const Eigen::Matrix3d R = quaternionToRotation<double>(q[3], q[4], q[5], q[6]);
+    P.block<3, 3>(map.base_dof_adr, 0) = R;
+    P.block<3, 3>(map.base_dof_adr + 3, 3).setIdentity();
+    for (int j = 0; j < map.nj(); ++j) P(map.joint_dof_adr[static_cast<std::size_t>(j)], 6 + j) = 1.0;
+  }
+  Eigen::MatrixXd massMatrix() const {
+    Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> full(m->nv, m->nv);
+    mj_fullM(m.get(), full.data(), d->qM);
+    return full;
+  }
+  Eigen::VectorXd bias() const { return Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, m->nv); }
+  /// 6 x nv(MuJoCo) [jacp; jacr] of the origin of `site` (world axes).
+  Eigen::MatrixXd siteJacobian(int site) const {
+    Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jp(3, m->nv), jr(3, m->nv);
+    mj_jacSite(m.get(), d.get(), jp.data(), jr.data(), site);
+    Eigen::MatrixXd J(6, m->nv);
+    J << jp, jr;
+    return J;
+  }
+  Eigen::Vector3d sitePosition(int site) const { return Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * site); }
+};
+
+}  // namespace
+
+TEST_CASE("M, b, frame positions and Jacobians agree with MuJoCo on 100 random states", "[mujoco]") {
+  for (const std::string robot_name : {"quadruped", "quadruped_arm"}) {
+    DYNAMIC_SECTION(robot_name) {
+      const RobotDescription robot = loadRobotDescription(test::robotYaml(robot_name));
+      const Model model = buildModel(robot);
+      Data data(model);
+      MujocoOracle mj(robot);
+      REQUIRE(mj.m->nv == model.nv);
+      REQUIRE(mj.m->nq == model.nq);
+      std::mt19937 rng(20240503);
+      double worst_M = 0, worst_b = 0, worst_p = 0, worst_J = 0;
+      Eigen::MatrixXd Jf(6, model.nv);
+      for (int trial = 0; trial < 100; ++trial) {
+        const test::State s = test::randomState(model, rng);
+        mj.set(s.q, s.v);
+
+        const Eigen::MatrixXd Mmj = mj.massMatrix();
+        const Eigen::MatrixXd M_expected = mj.P.transpose() * Mmj * mj.P;
+        crba(model, data, s.q);
+        worst_M = std::max(worst_M, test::relativeError(data.M, M_expected));
+
+        Eigen::VectorXd dPv = Eigen::VectorXd::Zero(model.nv);
+        const Eigen::Matrix3d R = quaternionToRotation<double>(s.q[3], s.q[4], s.q[5], s.q[6]);
+        dPv.segment<3>(mj.map.base_dof_adr) = R * s.v.segment<3>(3).cross(s.v.head<3>());
+        const Eigen::VectorXd b_expected = mj.P.transpose() * (mj.bias() + Mmj * dPv);
+        nonLinearEffects(model, data, s.q, s.v);
+        worst_b = std::max(worst_b, test::relativeError(data.nle, b_expected));
+
+        forwardKinematics(model, data, s.q);
+        std::vector<std::pair<int, int>> frames;  // (our frame, MuJoCo site)
+        for (std::size_t c = 0; c < robot.contacts.size(); ++c)
+          frames.emplace_back(model.contact_frames[c], mj.map.contact_site[c]);
+        for (std::size_t e = 0; e < robot.end_effectors.size(); ++e)
+          frames.emplace_back(model.end_effector_frames[e], mj.map.end_effector_site[e]);
+        for (const auto& [frame, site] : frames) {
+          frameJacobian(model, data, frame, ReferenceFrame::LOCAL_WORLD_ALIGNED, Jf);
+          worst_J = std::max(worst_J, test::relativeError(Jf, mj.siteJacobian(site) * mj.P));
+          worst_p = std::max(worst_p, test::relativeError(data.oMf[static_cast<std::size_t>(frame)].p,
+                                                          mj.sitePosition(site)));
+        }
+      }
+      // Both sides evaluate the same rigid-body model in double precision with different
+      // algorithms; 1e-8 (relative to the Frobenius norm, floor 1) leaves room for the ~1e-13
+      // round-off of an 18-24-body tree while catching any modelling difference (a wrong inertia
+      // term or frame shows up at 1e-3 or above).
+      INFO(robot_name << ": worst relative errors M " << worst_M << ", b " << worst_b << ", positions "
+                      << worst_p << ", Jacobians " << worst_J);
+      CHECK(worst_M < 1e-8);
+      CHECK(worst_b < 1e-8);
+      CHECK(worst_p < 1e-8);
+      CHECK(worst_J < 1e-8);
+      WARN(robot_name << ": worst relative errors vs MuJoCo: M " << worst_M << ", b " << worst_b
+                      << ", positions " << worst_p << ", Jacobians " << worst_J);
+    }
+  }
+}
