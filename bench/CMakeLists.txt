@@ -10,3 +10,4 @@ function(splitmpc_add_bench suite source)
 endfunction()
 
 # Suites (one line each).
+splitmpc_add_bench(lcm lcm.cpp splitmpc_lcm)

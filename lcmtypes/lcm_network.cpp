@@ -1,35 +1,39 @@
 #include "lcmtypes/lcm_network.hpp"
 
-#include <dirent.h>
-
+#include <fstream>
 #include <stdexcept>
 
 namespace splitmpc::lcm_net {
 
-bool networkIsIsolated(std::string* interfaces) {
-  DIR* dir = opendir("/sys/class/net");
-  if (!dir) {
-    if (interfaces) *interfaces = "(cannot list /sys/class/net)";
+bool networkIsIsolated(std::string* interfaces, const std::string& proc_net_dev) {
+  std::ifstream in(proc_net_dev);
+  if (!in) {
+    if (interfaces) *interfaces = "(cannot read " + proc_net_dev + ")";
     return false;
   }
+  // Two header lines, then one "  name: counters..." line per interface.
+  std::string line, found;
   bool only_lo = true;
-  std::string found;
-  while (const dirent* entry = readdir(dir)) {
-    const std::string name = entry->d_name;
-    if (name == "." || name == "..") continue;
+  int interface_count = 0;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const auto first = line.find_first_not_of(' ');
+    const std::string name = line.substr(first, colon - first);
     if (!found.empty()) found += ", ";
     found += name;
+    ++interface_count;
     if (name != "lo") only_lo = false;
   }
-  closedir(dir);
   if (interfaces) *interfaces = found;
-  return only_lo;
+  return only_lo && interface_count > 0;
 }
 
-void requireSafeLcmUrl(const std::string& url) {
+void requireSafeLcmUrl(const std::string& url, const std::string& proc_net_dev) {
+  // An empty URL makes LCM fall back to $LCM_DEFAULT_URL or its udpm default: treat as udpm.
   if (url.rfind("udpm://", 0) != 0 && !url.empty()) return;
   std::string interfaces;
-  if (networkIsIsolated(&interfaces)) return;
+  if (networkIsIsolated(&interfaces, proc_net_dev)) return;
   throw std::runtime_error("refusing LCM URL '" + (url.empty() ? std::string("(default udpm)") : url) +
                            "': UDP multicast is allowed only inside a private network namespace, but this "
                            "process sees interfaces [" + interfaces +

@@ -1,0 +1,84 @@
+// splitmpc_lcm_probe: publishes seeded random instances of every splitmpc LCM
+// type on its channel, so that decoders and lcm-spy can be checked without a
+// running controller. The values are random test data, not robot data.
+//
+//   splitmpc_lcm_probe [--url URL] [--rate HZ] [--duration S] [--seed N]
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "lcmtypes/lcm_network.hpp"
+#include "lcmtypes/sample_messages.hpp"
+
+namespace {
+
+[[noreturn]] void usage(const std::string& error) {
+  std::cerr << "splitmpc_lcm_probe: " << error
+            << "\nusage: splitmpc_lcm_probe [--url URL] [--rate HZ (0.1..1000)] [--duration S (>0)] [--seed N]\n";
+  std::exit(2);
+}
+
+double number(const char* flag, const char* text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !(v >= lo && v <= hi))
+    usage(std::string(flag) + ": '" + text + "' is not a number in [" + std::to_string(lo) + ", " +
+          std::to_string(hi) + "]");
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace splitmpc;
+  std::string url = lcm_net::kDefaultUdpmUrl;
+  double rate = 10.0, duration = 10.0;
+  unsigned long seed = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) usage("missing value after " + a);
+    if (a == "--url") url = argv[++i];
+    else if (a == "--rate") rate = number("--rate", argv[++i], 0.1, 1000);
+    else if (a == "--duration") duration = number("--duration", argv[++i], 1e-3, 1e6);
+    else if (a == "--seed") seed = static_cast<unsigned long>(number("--seed", argv[++i], 0, 4e9));
+    else usage("unknown option " + a);
+  }
+  try {
+    lcm_net::requireSafeLcmUrl(url);
+  } catch (const std::exception& e) {
+    std::cerr << "splitmpc_lcm_probe: " << e.what() << "\n";
+    return 2;
+  }
+  lcm::LCM lcm(url);
+  if (!lcm.good()) {
+    std::cerr << "splitmpc_lcm_probe: cannot open LCM at " << url << "\n";
+    return 1;
+  }
+  std::mt19937_64 rng(seed);
+  const auto period = std::chrono::duration<double>(1.0 / rate);
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+  long published = 0;
+  for (auto next = std::chrono::steady_clock::now(); next < end; next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period)) {
+    const auto state = lcm_net::sampleRobotState(rng);
+    const auto command = lcm_net::sampleJointCommand(rng);
+    const auto user = lcm_net::sampleUserCommand(rng);
+    const auto telemetry = lcm_net::sampleTelemetry(rng);
+    bool ok = lcm.publish(lcm_net::kRobotStateChannel, &state) == 0;
+    ok = lcm.publish(lcm_net::kJointCommandChannel, &command) == 0 && ok;
+    ok = lcm.publish(lcm_net::kUserCommandChannel, &user) == 0 && ok;
+    ok = lcm.publish(lcm_net::kTelemetryChannel, &telemetry) == 0 && ok;
+    if (!ok) {
+      std::cerr << "splitmpc_lcm_probe: publish failed on " << url << "\n";
+      return 1;
+    }
+    published += 4;
+    std::this_thread::sleep_until(next);
+  }
+  std::cout << "splitmpc_lcm_probe: published " << published << " messages on 4 channels (" << url << ")\n";
+  return 0;
+}
