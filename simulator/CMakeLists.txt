@@ -14,6 +14,13 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "$
 
 add_library(splitmpc_simulator
   mjcf.cpp
+  simulator_config.cpp
+  simulator.cpp
 )
 target_include_directories(splitmpc_simulator PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(splitmpc_simulator PUBLIC splitmpc_model mujoco::mujoco Eigen3::Eigen)
+target_link_libraries(splitmpc_simulator PUBLIC splitmpc_model splitmpc_lcmtypes mujoco::mujoco Eigen3::Eigen yaml-cpp)
+
+add_executable(splitmpc_simulator_exe splitmpc_simulator_main.cpp)
+set_target_properties(splitmpc_simulator_exe PROPERTIES OUTPUT_NAME splitmpc_simulator)
+target_compile_definitions(splitmpc_simulator_exe PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
+target_link_libraries(splitmpc_simulator_exe PRIVATE splitmpc_simulator splitmpc_lcm)

@@ -306,7 +306,7 @@ class Writer {
     for (std::size_t i = 0; i < robot_.joints.size(); ++i) {
       const double e = robot_.limits[i].effort;
       out_ << "    <motor name=\"" << robot_.joints[i] << "\" joint=\"" << robot_.joints[i]
-           << "\" gear=\"1\" ctrllimited=\"true\" ctrlrange=\"" << num(-e) << " " << num(e) << "\"/>\n";
+           << "\" gear=\"1\" ctrllimited=\"" << (opt_.ctrl_limited ? "true" : "false") << "\" ctrlrange=\"" << num(-e) << " " << num(e) << "\"/>\n";
     }
     out_ << "  </actuator>\n";
   }

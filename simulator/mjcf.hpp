@@ -36,6 +36,7 @@ struct MjcfOptions {
   double joint_armature = 0.0;        // kg m^2, every hinge
   bool trunk_contact = false;         // the base link's collision primitives also touch the floor
   bool elliptic_cone = false;         // friction cone: elliptic (true) or pyramidal (false)
+  bool ctrl_limited = true;           // motors clamp ctrl to +-effort (URDF/YAML effort limit)
   std::string integrator = "Euler";   // MuJoCo integrator: Euler | RK4 | implicit
   int offscreen_width = 1280;         // px, offscreen buffer (for --record)
   int offscreen_height = 720;         // px

@@ -2,6 +2,8 @@
 add_executable(splitmpc_test_simulator
   test_main.cpp
   test_mjcf.cpp
+  test_simulator_config.cpp
+  test_simulator.cpp
 )
 target_link_libraries(splitmpc_test_simulator PRIVATE splitmpc_simulator Catch2::Catch2)
 target_compile_definitions(splitmpc_test_simulator PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")

@@ -1,0 +1,23 @@
+# splitmpc_simulator settings. Every key is optional (defaults in simulator/simulator_config.hpp);
+# unknown keys are refused.
+physics_rate: 1000          # Hz, MuJoCo steps per simulated second
+control_period: 0.02        # s, MPC period (50 Hz): lockstep simulates one period per command
+state_publish_rate: 500     # Hz, realtime clock only (lockstep publishes one state per period)
+clock: lockstep             # lockstep | realtime
+lockstep_timeout: 5.0       # s of wall time to wait for the command answering a state
+duration: 0                 # s of simulated time; 0 = until Ctrl-C
+seed: 1                     # seeds the pushes (std::mt19937_64)
+lcm_url: "udpm://239.255.76.67:7667?ttl=0"   # only inside a private network namespace
+channels: {state: ROBOT_STATE, command: JOINT_COMMAND}
+torque_clipping: true       # clip tau to the joint effort limits
+push:                       # disturbances on the base, as in the paper
+  enabled: true
+  max_force: 30.0           # N, magnitude uniform in [0, max_force]
+  duration: 0.1             # s
+  interval: 2.0             # s between push starts
+  start: 1.0                # s, time of the first push
+  direction: horizontal     # horizontal | 3d
+gravity_z: -9.81            # m/s^2
+friction: 0.9               # foot-floor sliding friction
+joint_damping: 0.0          # Nm s/rad
+joint_armature: 0.0         # kg m^2

@@ -1,0 +1,110 @@
+// splitmpc_simulator: the MuJoCo simulator process (see simulator/simulator.hpp). Thin main:
+// command line, config, LCM, signals; the logic lives in the splitmpc_simulator library.
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "lcmtypes/lcm_network.hpp"
+#include "model/config_error.hpp"
+#include "simulator/simulator.hpp"
+
+namespace {
+
+splitmpc::sim::Simulator* g_simulator = nullptr;
+
+void onSignal(int) {
+  if (g_simulator) g_simulator->requestStop();
+}
+
+void onMujocoError(const char* msg) {
+  std::fprintf(stderr, "splitmpc_simulator: MuJoCo error: %s\n", msg);
+  std::_Exit(3);
+}
+
+const char* kUsage =
+    "usage: splitmpc_simulator [options]\n"
+    "  --robot NAME        robot config/robots/NAME.yaml (default quadruped)\n"
+    "  --robot-yaml FILE   robot YAML file (instead of --robot)\n"
+    "  --config FILE       simulator settings (default config/simulator.yaml)\n"
+    "  --duration S        simulated seconds (default: the config's duration; 0 = until Ctrl-C)\n"
+    "  --seed N            push generator seed (default: the config's seed)\n"
+    "  --no-push           no disturbance pushes\n"
+    "  --clock MODE        lockstep | realtime (default: the config's clock)\n"
+    "  --lcm-url URL       LCM URL (default: the config's lcm_url, udpm://239.255.76.67:7667?ttl=0;\n"
+    "                      udpm:// only inside a private network namespace, see scripts/netns-run)\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string robot_yaml = std::string(SPLITMPC_CONFIG_DIR) + "/robots/quadruped.yaml";
+  std::string config_path = std::string(SPLITMPC_CONFIG_DIR) + "/simulator.yaml";
+  double duration = -1.0;
+  long long seed = -1;
+  bool no_push = false;
+  std::string lcm_url, clock;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "splitmpc_simulator: " << a << " needs a value\n" << kUsage;
+        std::exit(1);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--robot") robot_yaml = std::string(SPLITMPC_CONFIG_DIR) + "/robots/" + value() + ".yaml";
+      else if (a == "--robot-yaml") robot_yaml = value();
+      else if (a == "--config") config_path = value();
+      else if (a == "--duration") duration = std::stod(value());
+      else if (a == "--seed") seed = std::stoll(value());
+      else if (a == "--no-push") no_push = true;
+      else if (a == "--clock") clock = value();
+      else if (a == "--lcm-url") lcm_url = value();
+      else if (a == "--help" || a == "-h") {
+        std::cout << kUsage;
+        return 0;
+      } else {
+        std::cerr << "splitmpc_simulator: unknown option '" << a << "'\n" << kUsage;
+        return 1;
+      }
+    } catch (const std::logic_error&) {
+      std::cerr << "splitmpc_simulator: " << a << ": '" << argv[i] << "' is not a number\n";
+      return 1;
+    }
+  }
+  mju_user_error = onMujocoError;
+  try {
+    const auto robot = splitmpc::model::loadRobotDescription(robot_yaml);
+    auto config = splitmpc::sim::loadSimulatorConfig(config_path);
+    if (duration >= 0.0) config.duration = duration;
+    if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
+    if (no_push) config.push.enabled = false;
+    if (!lcm_url.empty()) config.lcm_url = lcm_url;
+    if (clock == "lockstep") config.clock = splitmpc::sim::ClockMode::Lockstep;
+    else if (clock == "realtime") config.clock = splitmpc::sim::ClockMode::Realtime;
+    else if (!clock.empty()) throw splitmpc::ConfigError("--clock: '" + clock + "' (expected lockstep or realtime)");
+    splitmpc::sim::validateSimulatorConfig(config, config_path);
+    splitmpc::lcm_net::requireSafeLcmUrl(config.lcm_url);
+
+    lcm::LCM lcm(config.lcm_url);
+    splitmpc::sim::Simulator sim(robot, config, lcm, &std::cout);
+    g_simulator = &sim;
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    std::cout << "splitmpc_simulator: robot " << robot.name << " (" << robot_yaml << "), "
+              << (config.clock == splitmpc::sim::ClockMode::Lockstep ? "lockstep" : "realtime") << " clock, "
+              << config.physics_rate << " Hz physics, control period " << config.control_period << " s, LCM "
+              << config.lcm_url << " (state " << config.state_channel << ", command " << config.command_channel
+              << ")" << std::endl;
+    const auto result = sim.run(config.duration);
+    g_simulator = nullptr;
+    if (result.exitCode() != 0) std::cerr << "splitmpc_simulator: " << result.message << "\n";
+    std::cout << sim.summary() << std::endl;
+    return result.exitCode();
+  } catch (const std::exception& e) {
+    std::cerr << "splitmpc_simulator: " << e.what() << "\n";
+    return 1;
+  }
+}
