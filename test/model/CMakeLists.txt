@@ -2,7 +2,12 @@
 add_executable(splitmpc_test_model
   test_main.cpp
   test_robot_description.cpp
+  test_model.cpp
+  test_configuration.cpp
+  test_kinematics.cpp
+  test_dynamics.cpp
   test_mujoco.cpp
+  test_no_alloc.cpp
 )
 target_link_libraries(splitmpc_test_model PRIVATE splitmpc_model splitmpc_simulator Catch2::Catch2)
 target_include_directories(splitmpc_test_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,140 @@
+// The hot functions of model/ allocate nothing after set-up (Model and Data built): every heap
+// allocation of the process goes through malloc & co. (operator new included, as libstdc++'s
+// operator new calls malloc), which this test executable replaces by counting wrappers around
+// glibc's allocator, counting only while a flag is set around the calls under test.
+
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cstddef>
+#include <random>
+#include <vector>
+
+#include "model/configuration.hpp"
+#include "model/dynamics.hpp"
+#include "model/kinematics.hpp"
+#include "test_util.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SPLITMPC_COUNT_ALLOCATIONS 0  // AddressSanitizer owns malloc: the counter cannot replace it
+#else
+#define SPLITMPC_COUNT_ALLOCATIONS 1
+#endif
+
+#if SPLITMPC_COUNT_ALLOCATIONS
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+inline void countAllocation() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) noexcept {
+  countAllocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  countAllocation();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  countAllocation();
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  countAllocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  countAllocation();
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : 12;  // ENOMEM
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  countAllocation();
+  return __libc_memalign(alignment, size);
+}
+}
+
+namespace {
+/// Number of allocations made by f().
+template <typename F>
+long allocationsDuring(F&& f) {
+  g_allocations = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return g_allocations.load();
+}
+}  // namespace
+#endif
+
+using namespace splitmpc;
+using namespace splitmpc::model;
+
+TEST_CASE("hot functions do not allocate after set-up", "[no_alloc]") {
+#if !SPLITMPC_COUNT_ALLOCATIONS
+  WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
+#else
+  // Positive control: the counter sees an allocation (so a zero below means something).
+  CHECK(allocationsDuring([] {
+          std::vector<double> v(100);
+          v[3] = 1.0;
+          asm volatile("" : : "g"(v.data()) : "memory");
+        }) > 0);
+  CHECK(allocationsDuring([] {
+          Eigen::VectorXd x(50);
+          x.setOnes();
+          asm volatile("" : : "g"(x.data()) : "memory");
+        }) > 0);
+
+  for (const std::string& yaml : test::allRobotYamls()) {
+    // Set-up (allowed to allocate).
+    const Model model = buildModel(loadRobotDescription(yaml));
+    Data data = model.createData();
+    std::mt19937 rng(31);
+    const test::State s = test::randomState(model, rng);
+    const test::State s2 = test::randomState(model, rng);
+    const int nv = model.nv;
+    Eigen::MatrixXd J(6, nv), dq(6, nv), dv(6, nv), DJ = Eigen::MatrixXd::Zero(nv, nv);
+    Eigen::MatrixXd Jq(nv, nv), Jd(nv, nv), J0(nv, nv), J1(nv, nv);
+    Eigen::VectorXd q1(model.nq), d(nv);
+    const Eigen::Vector3d lambda(10.0, -5.0, 80.0);
+    double sink = 0.0;
+
+    const long n = allocationsDuring([&] {
+      forwardKinematics(model, data, s.q);
+      forwardKinematics(model, data, s.q, s.v);
+      updateFramePlacements(model, data);
+      for (int f : model.contact_frames) {
+        for (ReferenceFrame rf : {ReferenceFrame::WORLD, ReferenceFrame::LOCAL, ReferenceFrame::LOCAL_WORLD_ALIGNED}) {
+          frameJacobian(model, data, f, rf, J);
+          sink += frameVelocity(model, data, f, rf)[0];
+        }
+        frameVelocityDerivatives(model, data, f, dq, dv);
+        addJacobianTransposeForceDerivative(model, data, f, lambda, DJ);
+      }
+      sink += rnea(model, data, s.q, s.v, s.a)[0];
+      sink += crba(model, data, s.q)(0, 0);
+      sink += nonLinearEffects(model, data, s.q, s.v)[0];
+      sink += computeGravity(model, data, s.q)[0];
+      computeRNEADerivatives(model, data, s.q, s.v, s.a);
+      sink += centerOfMass(model, data, s.q)[2];
+      integrate(model, s.q, s.v, q1);
+      difference(model, s.q, s2.q, d);
+      integrateJacobians(model, s.q, s.v, Jq, Jd);
+      differenceJacobians(model, s.q, s2.q, J0, J1);
+    });
+    INFO(yaml);
+    CHECK(n == 0);
+    CHECK(std::isfinite(sink + data.dtau_dq.sum() + DJ.sum() + q1.sum() + d.sum() + J0.sum()));
+  }
+#endif
+}
