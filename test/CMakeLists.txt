@@ -3,3 +3,4 @@
 add_subdirectory(lcm)
 add_subdirectory(model)
 add_subdirectory(simulator)
+add_subdirectory(ocp)

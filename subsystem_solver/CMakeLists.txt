@@ -1,0 +1,1 @@
+# subsystem_solver: the whole-body OCP on Ipopt (targets added as the module lands).

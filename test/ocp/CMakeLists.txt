@@ -1,0 +1,1 @@
+# Tests of subsystem_solver/ (label ocp).
