@@ -6,3 +6,5 @@ add_library(splitmpc_model
 )
 target_include_directories(splitmpc_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(splitmpc_model PUBLIC Eigen3::Eigen yaml-cpp PkgConfig::URDFDOM)
+# config/ is read from the source tree at run time (robotYamlPath).
+target_compile_definitions(splitmpc_model PRIVATE SPLITMPC_MODEL_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")

@@ -22,6 +22,10 @@ int RobotDescription::jointIndex(const std::string& joint) const {
   return -1;
 }
 
+std::string robotYamlPath(const std::string& name) {
+  return std::string(SPLITMPC_MODEL_CONFIG_DIR) + "/robots/" + name + ".yaml";
+}
+
 Eigen::VectorXd RobotDescription::nominalConfiguration() const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nq());
   q[2] = nominal_base_height;

@@ -61,4 +61,8 @@ struct RobotDescription {
 /// triangle inequality, bad limits, postures outside the limits, non-finite numbers.
 RobotDescription loadRobotDescription(const std::string& yaml_path);
 
+/// Path of the YAML of the robot `name` in the source tree's config/robots/ folder (set at build
+/// time), e.g. robotYamlPath("quadruped") -> ".../config/robots/quadruped.yaml".
+std::string robotYamlPath(const std::string& name);
+
 }  // namespace splitmpc::model
