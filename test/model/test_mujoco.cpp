@@ -160,3 +160,33 @@ TEST_CASE("M, b, frame positions and Jacobians agree with MuJoCo on 100 random s
     }
   }
 }
+
+TEST_CASE("integrate(q, v dt) is MuJoCo's qpos integration", "[mujoco][configuration]") {
+  // The OCP integrates with model::integrate and the simulator with mj_integratePos: they must
+  // describe the same motion for the same v (converted with the robots helper's MujocoMap).
+  for (const std::string robot_name : {"quadruped", "quadruped_arm"}) {
+    const RobotDescription robot = loadRobotDescription(test::robotYaml(robot_name));
+    const Model model = buildModel(robot);
+    MujocoOracle mj(robot);
+    std::mt19937 rng(41);
+    double worst = 0;
+    for (int trial = 0; trial < 100; ++trial) {
+      const test::State s = test::randomState(model, rng);
+      for (double dt : {1e-3, 0.02, 0.1}) {
+        mj.map.toMujoco(s.q, s.v, mj.d->qpos, mj.d->qvel);
+        mj_integratePos(mj.m.get(), mj.d->qpos, mj.d->qvel, dt);
+        Eigen::VectorXd q_mj(model.nq), v_unused(model.nv);
+        mj.map.fromMujoco(mj.d->qpos, mj.d->qvel, q_mj, v_unused);
+        const Eigen::VectorXd q1 = integrate(model, s.q, Eigen::VectorXd(s.v * dt));
+        // Same quaternion up to sign; MuJoCo renormalizes, which changes nothing beyond 1e-15.
+        Eigen::VectorXd diff = q1 - q_mj;
+        if ((q1.segment<4>(3) + q_mj.segment<4>(3)).norm() < diff.segment<4>(3).norm())
+          diff.segment<4>(3) = q1.segment<4>(3) + q_mj.segment<4>(3);
+        worst = std::max(worst, diff.norm());
+      }
+    }
+    WARN(robot_name << ": worst |integrate - mj_integratePos| = " << worst);
+    // Closed-form rotations on both sides: round-off only (1e-12 absolute on O(1) entries).
+    CHECK(worst < 1e-12);
+  }
+}
