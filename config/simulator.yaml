@@ -10,6 +10,7 @@ seed: 1                     # seeds the pushes (std::mt19937_64)
 lcm_url: "udpm://239.255.76.67:7667?ttl=0"   # only inside a private network namespace
 channels: {state: ROBOT_STATE, command: JOINT_COMMAND}
 torque_clipping: true       # clip tau to the joint effort limits
+trunk_contact: true         # the trunk's collision box touches the floor too (feet always do)
 push:                       # disturbances on the base, as in the paper
   enabled: true
   max_force: 30.0           # N, magnitude uniform in [0, max_force]

@@ -20,7 +20,14 @@ add_library(splitmpc_simulator
 target_include_directories(splitmpc_simulator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(splitmpc_simulator PUBLIC splitmpc_model splitmpc_lcmtypes mujoco::mujoco Eigen3::Eigen yaml-cpp)
 
+# Viewer and PNG recorder: only the executable links GLFW and libpng (Debian libglfw3-dev, libpng-dev).
+pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+find_package(PNG REQUIRED)
+add_library(splitmpc_simulator_render render.cpp)
+target_include_directories(splitmpc_simulator_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(splitmpc_simulator_render PUBLIC mujoco::mujoco PRIVATE PkgConfig::GLFW3 PNG::PNG)
+
 add_executable(splitmpc_simulator_exe splitmpc_simulator_main.cpp)
 set_target_properties(splitmpc_simulator_exe PROPERTIES OUTPUT_NAME splitmpc_simulator)
 target_compile_definitions(splitmpc_simulator_exe PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
-target_link_libraries(splitmpc_simulator_exe PRIVATE splitmpc_simulator splitmpc_lcm)
+target_link_libraries(splitmpc_simulator_exe PRIVATE splitmpc_simulator splitmpc_simulator_render splitmpc_lcm)

@@ -30,6 +30,7 @@ MjcfOptions mjcfOptionsFrom(const SimulatorConfig& c) {
   o.joint_damping = c.joint_damping;
   o.joint_armature = c.joint_armature;
   o.ctrl_limited = c.torque_clipping;
+  o.trunk_contact = c.trunk_contact;
   o.contact_timeconst = std::max(0.005, 2.0 * c.timestep());
   return o;
 }

@@ -124,7 +124,7 @@ SimulatorConfig loadSimulatorConfig(const std::string& path) {
   Reader r(path, root);
   if (!root || root.IsNull()) return c;
   r.checkKeys(root, "", {"physics_rate", "control_period", "state_publish_rate", "clock", "lockstep_timeout", "push",
-                         "seed", "lcm_url", "channels", "torque_clipping", "initial_base_height", "gravity_z",
+                         "seed", "lcm_url", "channels", "torque_clipping", "trunk_contact", "initial_base_height", "gravity_z",
                          "friction", "joint_damping", "joint_armature", "duration"});
   r.get(root, "", "physics_rate", c.physics_rate);
   r.get(root, "", "control_period", c.control_period);
@@ -164,6 +164,7 @@ SimulatorConfig loadSimulatorConfig(const std::string& path) {
     r.get(ch, "channels", "command", c.command_channel);
   }
   r.get(root, "", "torque_clipping", c.torque_clipping);
+  r.get(root, "", "trunk_contact", c.trunk_contact);
   r.get(root, "", "initial_base_height", c.initial_base_height);
   r.get(root, "", "gravity_z", c.gravity_z);
   r.get(root, "", "friction", c.friction);

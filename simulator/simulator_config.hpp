@@ -32,6 +32,7 @@ struct SimulatorConfig {
   std::string state_channel = "ROBOT_STATE";
   std::string command_channel = "JOINT_COMMAND";
   bool torque_clipping = true;         // clip tau to the joint effort limits
+  bool trunk_contact = true;           // the base link's collision box touches the floor (falls)
   double initial_base_height = -1.0;   // m; < 0: the robot YAML's nominal base height
   double gravity_z = -9.81;            // m/s^2 (tests switch it off)
   double friction = 0.9;               // foot-floor sliding friction (-)

@@ -4,10 +4,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <chrono>
+#include <memory>
 #include <string>
+#include <thread>
 
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
+#include "simulator/render.hpp"
 #include "simulator/simulator.hpp"
 
 namespace {
@@ -32,6 +36,9 @@ const char* kUsage =
     "  --seed N            push generator seed (default: the config's seed)\n"
     "  --no-push           no disturbance pushes\n"
     "  --clock MODE        lockstep | realtime (default: the config's clock)\n"
+    "  --viewer            open a MuJoCo window (GLFW; needs a display); paces the run to real time\n"
+    "  --record DIR        write rendered frames DIR/frame_NNNNNN.png (headless: xvfb-run -a ...)\n"
+    "  --fps F             frames per simulated second for --viewer/--record (default 30)\n"
     "  --lcm-url URL       LCM URL (default: the config's lcm_url, udpm://239.255.76.67:7667?ttl=0;\n"
     "                      udpm:// only inside a private network namespace, see scripts/netns-run)\n";
 
@@ -43,7 +50,9 @@ int main(int argc, char** argv) {
   double duration = -1.0;
   long long seed = -1;
   bool no_push = false;
-  std::string lcm_url, clock;
+  std::string lcm_url, clock, record_dir;
+  bool viewer = false;
+  double fps = 30.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -62,6 +71,9 @@ int main(int argc, char** argv) {
       else if (a == "--no-push") no_push = true;
       else if (a == "--clock") clock = value();
       else if (a == "--lcm-url") lcm_url = value();
+      else if (a == "--viewer") viewer = true;
+      else if (a == "--record") record_dir = value();
+      else if (a == "--fps") fps = std::stod(value());
       else if (a == "--help" || a == "-h") {
         std::cout << kUsage;
         return 0;
@@ -91,6 +103,24 @@ int main(int argc, char** argv) {
     lcm::LCM lcm(config.lcm_url);
     splitmpc::sim::Simulator sim(robot, config, lcm, &std::cout);
     g_simulator = &sim;
+    std::unique_ptr<splitmpc::sim::Renderer> renderer;
+    if (viewer || !record_dir.empty()) {
+      if (!(fps > 0.0)) throw splitmpc::ConfigError("--fps: " + std::to_string(fps) + " (expected > 0)");
+      splitmpc::sim::RenderOptions ro;
+      ro.window = viewer;
+      ro.record_dir = record_dir;
+      ro.fps = fps;
+      renderer = std::make_unique<splitmpc::sim::Renderer>(sim.mujocoModel(), ro);
+      const auto wall0 = std::chrono::steady_clock::now();
+      const double sim0 = sim.simTime();
+      sim.setFrameHook(
+          [&, viewer, wall0, sim0](const mjModel& m, mjData& d) {
+            if (viewer)  // a window shows the motion at real speed, whatever the clock
+              std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(d.time - sim0));
+            return renderer->frame(m, d);
+          },
+          1.0 / fps);
+    }
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::cout << "splitmpc_simulator: robot " << robot.name << " (" << robot_yaml << "), "
@@ -101,7 +131,11 @@ int main(int argc, char** argv) {
     const auto result = sim.run(config.duration);
     g_simulator = nullptr;
     if (result.exitCode() != 0) std::cerr << "splitmpc_simulator: " << result.message << "\n";
-    std::cout << sim.summary() << std::endl;
+    std::cout << sim.summary();
+    if (renderer && !record_dir.empty())
+      std::cout << " Recorded " << renderer->framesWritten() << " frames (" << fps << " per simulated second) in "
+                << record_dir << ".";
+    std::cout << std::endl;
     return result.exitCode();
   } catch (const std::exception& e) {
     std::cerr << "splitmpc_simulator: " << e.what() << "\n";

@@ -183,3 +183,25 @@ TEST_CASE("options out of range are refused with a message naming the option", "
   opt.integrator = "Verlet";
   CHECK_THROWS_AS(splitmpc::sim::generateMjcf(robot, opt), splitmpc::ConfigError);
 }
+
+TEST_CASE("only the feet touch the floor unless trunk contact is asked for", "[mjcf]") {
+  const RobotDescription robot = splitmpc::model::loadRobotDescription(robotYaml("quadruped"));
+  const int floor_type = 1, floor_affinity = 2;  // as generated for the floor plane
+  auto touchesFloor = [&](const mjModel& m, int g) {
+    return (m.geom_contype[g] & floor_affinity) != 0 || (m.geom_conaffinity[g] & floor_type) != 0;
+  };
+  for (const bool trunk : {false, true}) {
+    splitmpc::sim::MjcfOptions opt;
+    opt.trunk_contact = trunk;
+    auto m = loadMujocoModel(robot, opt);
+    const auto map = mapMujocoModel(*m, robot);
+    int touching = 0;
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (std::string(mj_id2name(m.get(), mjOBJ_GEOM, g) ? mj_id2name(m.get(), mjOBJ_GEOM, g) : "") == "floor") continue;
+      if (touchesFloor(*m, g)) ++touching;
+    }
+    CHECK(touching == static_cast<int>(robot.contacts.size()) + (trunk ? 1 : 0));
+    for (int g : map.contact_geom) CHECK(touchesFloor(*m, g));
+    CHECK((mj_name2id(m.get(), mjOBJ_GEOM, "trunk_collision") >= 0) == trunk);
+  }
+}

@@ -4,8 +4,11 @@
 // publishes its answer, which the simulator then receives (the same messages as across processes).
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <new>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -20,6 +23,20 @@ using splitmpc::model::RobotDescription;
 using splitmpc::sim::ClockMode;
 using splitmpc::sim::Simulator;
 using splitmpc::sim::SimulatorConfig;
+
+// Counts operator new calls while g_count_allocations is set (the no-allocation test below).
+namespace {
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -345,4 +362,29 @@ TEST_CASE("an unstable simulation ends the run with MuJoCo's warning", "[simulat
   CHECK(result.exitCode() == 3);
   CHECK_THAT(result.message, Catch::Contains("unstable"));
   CHECK(sim.simTime() < 1.0);
+}
+
+TEST_CASE("the simulation loop does not allocate after start-up", "[simulator]") {
+  const RobotDescription robot = splitmpc::model::loadRobotDescription(robotYaml("quadruped_arm"));
+  for (const ClockMode clock : {ClockMode::Lockstep, ClockMode::Realtime}) {
+    lcm::LCM lcm("memq://");
+    auto cfg = testConfig();
+    cfg.clock = clock;
+    cfg.push.enabled = true;  // the push path (draw, log record) runs too
+    cfg.push.start = 0.05;
+    cfg.push.interval = 0.15;
+    Simulator sim(robot, cfg, lcm);
+    TestController ctl(lcm, robot);
+    standingPd(ctl, robot, 80.0, 2.0);
+    sim.run(0.1);  // warm-up: first messages size the decode buffers
+    g_allocations = 0;
+    g_count_allocations = true;
+    const auto result = sim.run(0.3);
+    g_count_allocations = false;
+    REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+    CHECK(sim.pushes().size() >= 2);
+    CHECK(sim.stats().commands_accepted > 10);
+    // operator new only: LCM's C core and MuJoCo allocate with malloc, outside this count.
+    CHECK(g_allocations.load() == 0);
+  }
 }

@@ -33,6 +33,7 @@ TEST_CASE("config/simulator.yaml loads with the documented values", "[simulator_
   CHECK(c.push.max_force == 30.0);
   CHECK(c.push.horizontal);
   CHECK(c.torque_clipping);
+  CHECK(c.trunk_contact);
   CHECK(c.lcm_url == "udpm://239.255.76.67:7667?ttl=0");
 }
 
