@@ -12,3 +12,4 @@ endfunction()
 # Suites (one line each).
 splitmpc_add_bench(lcm lcm.cpp splitmpc_lcm)
 splitmpc_add_bench(model model.cpp splitmpc_model splitmpc_simulator)
+splitmpc_add_bench(simulator simulator.cpp splitmpc_simulator)
