@@ -4,6 +4,7 @@ add_executable(splitmpc_test_simulator
   test_mjcf.cpp
   test_simulator_config.cpp
   test_simulator.cpp
+  test_robots.cpp
 )
 target_link_libraries(splitmpc_test_simulator PRIVATE splitmpc_simulator Catch2::Catch2)
 target_compile_definitions(splitmpc_test_simulator PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
