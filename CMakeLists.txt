@@ -23,6 +23,9 @@ if(SPLITMPC_WERROR)
 endif()
 if(SPLITMPC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++'s <regex> (pulled in by
+  # Catch2) once the sanitizers instrument it; they are not in our code and not real.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
