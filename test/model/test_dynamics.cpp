@@ -179,3 +179,38 @@ TEST_CASE("derivative of J^T lambda agrees with central differences", "[dynamics
     CHECK(worst < kFdTolerance);
   }
 }
+
+TEST_CASE("every algorithm instantiates with AutoDiffScalar and returns the double values", "[dynamics][autodiff]") {
+  using AD = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+  const Model model = buildModel(loadRobotDescription(test::robotYaml("quadruped_arm")));
+  Data data(model);
+  DataTpl<AD> ad(model);
+  std::mt19937 rng(19);
+  const test::State s = test::randomState(model, rng);
+  const VectorX<AD> q = s.q.cast<AD>(), v = s.v.cast<AD>(), a = s.a.cast<AD>();
+  auto values = [](const MatrixX<AD>& m) {
+    Eigen::MatrixXd r(m.rows(), m.cols());
+    for (Eigen::Index i = 0; i < m.size(); ++i) r(i) = m(i).value();
+    return r;
+  };
+  // Same operations on the same values: identical up to expression-order round-off (1e-13).
+  CHECK(test::relativeError(values(crba(model, ad, q)), crba(model, data, s.q)) < 1e-13);
+  CHECK(test::relativeError(values(nonLinearEffects(model, ad, q, v)), nonLinearEffects(model, data, s.q, s.v)) < 1e-13);
+  CHECK(test::relativeError(values(computeGravity(model, ad, q)), computeGravity(model, data, s.q)) < 1e-13);
+  computeRNEADerivatives(model, ad, q, v, a);
+  computeRNEADerivatives(model, data, s.q, s.v, s.a);
+  CHECK(test::relativeError(values(ad.dtau_dq), data.dtau_dq) < 1e-13);
+  forwardKinematics(model, ad, q, v);
+  forwardKinematics(model, data, s.q, s.v);
+  Matrix6X<AD> Jad(6, model.nv), dqad(6, model.nv), dvad(6, model.nv);
+  Eigen::MatrixXd J(6, model.nv), dq(6, model.nv), dv(6, model.nv);
+  const int ee = model.end_effector_frames.at(0);
+  frameJacobian(model, ad, ee, ReferenceFrame::LOCAL, Jad);
+  frameJacobian(model, data, ee, ReferenceFrame::LOCAL, J);
+  CHECK(test::relativeError(values(Jad), J) < 1e-13);
+  frameVelocityDerivatives(model, ad, ee, dqad, dvad);
+  frameVelocityDerivatives(model, data, ee, dq, dv);
+  CHECK(test::relativeError(values(dqad), dq) < 1e-13);
+  const Vec3<AD> com = centerOfMass(model, ad, q);
+  CHECK((Eigen::Vector3d(com[0].value(), com[1].value(), com[2].value()) - centerOfMass(model, data, s.q)).norm() < 1e-13);
+}
