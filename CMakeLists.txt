@@ -54,6 +54,7 @@ set(SPLITMPC_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")
 add_subdirectory(lcmtypes)
 add_subdirectory(model)
 add_subdirectory(simulator)
+add_subdirectory(ipc)
 add_subdirectory(subsystem_solver)
 add_subdirectory(bench)
 

@@ -1,0 +1,1 @@
+# ipc: the run's shared-memory segment (targets added as the module lands).
