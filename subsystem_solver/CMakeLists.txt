@@ -1,1 +1,13 @@
-# subsystem_solver: the whole-body OCP on Ipopt (targets added as the module lands).
+# subsystem_solver: the whole-body OCP of one subsystem (or of the whole robot) on Ipopt.
+add_library(splitmpc_subsystem_solver
+  settings.cpp
+  subsystem.cpp
+  reference.cpp
+  problem.cpp
+  ocp_nlp.cpp
+  solver.cpp
+)
+target_include_directories(splitmpc_subsystem_solver PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(splitmpc_subsystem_solver PUBLIC splitmpc_model PkgConfig::IPOPT Eigen3::Eigen PRIVATE yaml-cpp)
+# config/ocp.yaml is read from the source tree at run time (defaultOcpSettingsPath).
+target_compile_definitions(splitmpc_subsystem_solver PRIVATE SPLITMPC_OCP_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")

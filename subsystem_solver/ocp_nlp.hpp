@@ -1,0 +1,150 @@
+#pragma once
+// The subsystem OCP as an Ipopt TNLP (eq. 6 of the paper, inverse-dynamics form): variables and
+// rows as in layout.hpp, exact sparse constraint Jacobian (analytical RNEA derivatives, raw
+// quaternion chain rule), Gauss-Newton Hessian of the least-squares cost. The sparsity is computed
+// once; the contact schedule acts only through bounds, so the structure never changes.
+//
+// Raw quaternion: the NLP holds quat (4), the model is evaluated at n = quat / |quat| and its
+// derivatives are along the tangent (right perturbation dtheta, base frame). For f(n):
+//   df/dquat = df/dtheta * G,  G = (2 / |quat|) [0 I3] QL(n)^T   (3 x 4),
+// and for the base position (world) df/dp = df/dp_base R(n)^T.
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <coin/IpTNLP.hpp>
+
+#include "model/model.hpp"
+#include "subsystem_solver/problem.hpp"
+#include "subsystem_solver/reference.hpp"
+
+namespace splitmpc::ocp {
+
+class OcpNlp : public Ipopt::TNLP {
+ public:
+  /// Sizes every buffer from `problem` (which must outlive this object).
+  explicit OcpNlp(const OcpProblem& problem);
+
+  // --- per-solve inputs (copied; sizes must match the problem) ---
+  /// x_0 of the subsystem (layout nx: q_base raw (normalized here), q_own, v_base, v_own).
+  void setInitialState(const Eigen::Ref<const Eigen::VectorXd>& x0);
+  void setReference(const Reference& reference);
+  void setParameters(const OcpParameters& parameters);
+  /// Starting point (n) and, when `with_duals`, bound multipliers z_L, z_U (n) and constraint
+  /// multipliers (m) for Ipopt's warm start.
+  void setStartingPoint(const Eigen::VectorXd& x, const Eigen::VectorXd& z_l, const Eigen::VectorXd& z_u,
+                        const Eigen::VectorXd& lambda, bool with_duals);
+
+  // --- results of the last finalize_solution ---
+  struct Result {
+    Eigen::VectorXd x, z_l, z_u, lambda, g;  // n, n, n, m, m
+    double objective = 0.0;
+    double max_violation = 0.0;  // max over rows and variables of the bound violation (row units)
+    bool finite = false;
+    Ipopt::SolverReturn status = Ipopt::UNASSIGNED;
+  };
+  const Result& result() const { return result_; }
+
+  /// Seconds spent inside the eval_* callbacks since the last resetEvalTime().
+  double evalSeconds() const { return eval_seconds_; }
+  void resetEvalTime() { eval_seconds_ = 0.0; }
+
+  // --- direct evaluation (tests) ---
+  /// Constraint values g(x) (m), without Ipopt.
+  void evaluateConstraints(const Eigen::VectorXd& x, Eigen::VectorXd& g);
+  /// Objective value at x.
+  double evaluateObjective(const Eigen::VectorXd& x);
+  /// Constraint Jacobian at x as a dense m x n matrix (tests only: allocates).
+  Eigen::MatrixXd denseJacobian(const Eigen::VectorXd& x);
+  /// Bounds of variables (n) and rows (m) for the current x0 and reference.
+  void bounds(Eigen::VectorXd& x_l, Eigen::VectorXd& x_u, Eigen::VectorXd& g_l, Eigen::VectorXd& g_u) const;
+  int jacobianNonZeros() const { return nnz_jac_; }
+  int hessianNonZeros() const { return nnz_h_; }
+
+  /// Full robot configuration (nq, normalized quaternion) and velocity (nv) at node k of the NLP
+  /// vector x, joints not owned taken from the parameters.
+  void nodeState(const double* x, int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const;
+
+  // --- Ipopt::TNLP ---
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override;
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
+                       Ipopt::Number* g_u) override;
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                          Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override;
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number& obj_value) override;
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad_f) override;
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Number* g) override;
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Index m, Ipopt::Index nele_jac,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override;
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
+              const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index* iRow,
+              Ipopt::Index* jCol, Ipopt::Number* values) override;
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_L,
+                         const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g,
+                         const Ipopt::Number* lambda, Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
+                         Ipopt::IpoptCalculatedQuantities* ip_cq) override;
+
+ private:
+  void tangentMap(const double* x, int k, Eigen::Matrix3d& R, Eigen::Matrix<double, 3, 4>& G) const;
+  void assemble(const double* x, int k);             // qfull_, vfull_ at node k
+  void assembleAcceleration(const double* x, int k);  // afull_ for interval k
+  double contactForce(const double* x, int k, int c, int d) const;  // lambda of contact c (YAML) at k
+  bool isTouchdown(int k, int c) const;  // stance at k after swing at k-1 (c YAML index)
+
+  void computeConstraints(const double* x, double* g);
+  double computeCost(const double* x, bool derivatives);
+  void computeNodeDynamicsDerivatives(const double* x, int k);
+  void computeNodeIntegrationDerivatives(const double* x, int k);
+  void prepareNodeContacts(const double* x, int k);  // kinematics at node k for the contact rows
+  void computeNodeContactDerivatives(int c_local);
+  /// Visits every Jacobian entry in one fixed order: emit(row, col, value). With compute = false
+  /// only the (row, col) pairs are meaningful (structure pass).
+  template <typename Emit>
+  void forEachJacobianEntry(const double* x, bool compute, Emit&& emit);
+  /// Adds 0.5 w |r|^2 of a residual r = J_raw dq_k + ... (3 rows, nonlinear in q_k) at node k.
+  void addPointResidual(int k, const Eigen::Vector3d& r, const Eigen::Vector3d& w, const Eigen::Matrix3Xd& Jt,
+                        const Eigen::Matrix3d& R, const Eigen::Matrix<double, 3, 4>& G, bool derivatives, double& f);
+
+  const OcpProblem& p_;
+  const Layout& L_;
+  model::Data data_;
+  int n_ = 0, m_ = 0, nnz_jac_ = 0, nnz_h_ = 0;
+
+  // Inputs.
+  Eigen::VectorXd x0_;
+  Reference ref_;
+  OcpParameters par_;
+  Eigen::VectorXd start_x_, start_zl_, start_zu_, start_lambda_;
+  bool start_duals_ = false;
+  Eigen::VectorXd lambda_ref_z_;  // per node (N): reference normal force per stance foot (N)
+
+  // Scratch (sized once).
+  Eigen::VectorXd qfull_, vfull_, afull_, tau_;
+  Eigen::MatrixXd Dq_, Dv_, Mn_;        // nv x nv: scaled dynamics derivatives (tangent)
+  Eigen::MatrixXd DqBase_;              // nv x 7: raw base columns of Dq_
+  std::vector<Eigen::MatrixXd> Jc_;     // per contact (YAML): 6 x nv LWA Jacobian
+  Eigen::MatrixXd J6_, dvdq_, dvdv_;    // 6 x nv
+  Eigen::Matrix<double, 3, 7> Jpos_;    // integration position rows wrt [quat_k, vlin_{k+1}]
+  Eigen::Matrix<double, 4, 7> Jquat_;   // integration quaternion rows wrt [quat_k, omega_{k+1}]
+  Eigen::MatrixXd Cq_, Cv_;             // 4 x nv: contact rows wrt tangent q and v
+  Eigen::Matrix<double, 4, 7> CqBase_;  // raw base columns of Cq_
+  Eigen::Matrix3Xd Jt3_;                // 3 x nv
+  Eigen::Matrix3Xd Jraw3_, WJ3_;        // 3 x nq_own
+  Eigen::Matrix3d Rc_;                  // R(n) of the node of the contact rows being filled
+  Eigen::Matrix<double, 3, 4> Gc_;      // G(quat) of that node
+  std::vector<int> contact_local_;      // per contact (YAML): index among owned contacts or -1
+  std::vector<int> contact_other_;      // per contact (YAML): index among other contacts or -1
+
+  // Cost derivatives (filled by computeCost(derivatives = true)).
+  Eigen::VectorXd grad_;                // n
+  Eigen::VectorXd hdiag_;               // n: diagonal of the GN Hessian outside the q blocks
+  std::vector<Eigen::MatrixXd> Hq_;     // per node: nq_own x nq_own GN block of q_k
+  long x_version_ = 0, hess_version_ = -1, grad_version_ = -1;
+
+  Eigen::VectorXd xl_, xu_, gl_, gu_;   // bounds scratch of finalize_solution
+  Result result_;
+  double eval_seconds_ = 0.0;
+};
+
+}  // namespace splitmpc::ocp

@@ -1,0 +1,90 @@
+#include "subsystem_solver/problem.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "model/config_error.hpp"
+
+namespace splitmpc::ocp {
+
+OcpProblem::OcpProblem(const model::RobotDescription& robot, Subsystem sub, OcpSettings s)
+    : robot_name(robot.name), model(model::buildModel(robot)), subsystem(std::move(sub)), settings(std::move(s)) {
+  validateOcpSettings(settings);
+  layout = Layout(settings.nodes, subsystem.nj(), subsystem.nc());
+  local_joint.assign(static_cast<std::size_t>(model.nj), -1);
+  for (int a = 0; a < subsystem.nj(); ++a) local_joint[static_cast<std::size_t>(subsystem.joints[static_cast<std::size_t>(a)])] = a;
+  for (int j = 0; j < model.nj; ++j)
+    if (local_joint[static_cast<std::size_t>(j)] < 0) other_joints.push_back(j);
+  for (int c = 0; c < static_cast<int>(model.contact_frames.size()); ++c)
+    if (std::find(subsystem.contacts.begin(), subsystem.contacts.end(), c) == subsystem.contacts.end())
+      other_contacts.push_back(c);
+
+  posture_weight = Eigen::VectorXd::Constant(subsystem.nj(), settings.weights.joint_position);
+  for (const auto& [name, w] : settings.weights.joint_position_overrides) {
+    const int j = robot.jointIndex(name);
+    if (j < 0)
+      throw configError(settings.source, "weights.joint_position_overrides." + name,
+                        "'" + name + "' is not a joint of " + robot.name + " (expected one of: " + joinNames(robot.joints) + ")");
+    const int a = local_joint[static_cast<std::size_t>(j)];
+    if (a >= 0) posture_weight[a] = w;
+  }
+
+  total_mass = model.totalMass();
+  gravity = model.gravity.norm();
+
+  const int nv = model.nv;
+  related = Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(nv, nv, false);
+  for (int i = 0; i < nv; ++i) {
+    const auto& sup = model.support[static_cast<std::size_t>(model.body_of_v[static_cast<std::size_t>(i)])];
+    for (int k : sup) {
+      related(i, k) = true;
+      related(k, i) = true;
+    }
+  }
+  for (int f : model.contact_frames) {
+    std::vector<bool> in(static_cast<std::size_t>(nv), false);
+    for (int k : model.support[static_cast<std::size_t>(model.frames[static_cast<std::size_t>(f)].body)])
+      in[static_cast<std::size_t>(k)] = true;
+    contact_support.push_back(in);
+  }
+  for (std::size_t e = 0; e < model.end_effector_frames.size(); ++e) {
+    const int body = model.frames[static_cast<std::size_t>(model.end_effector_frames[e])].body;
+    for (int k : model.support[static_cast<std::size_t>(body)])
+      if (k >= 6 && local_joint[static_cast<std::size_t>(k - 6)] >= 0) {
+        tracked_end_effectors.push_back(static_cast<int>(e));
+        break;
+      }
+  }
+}
+
+OcpParameters makeParameters(const OcpProblem& p) {
+  const int N = p.layout.N;
+  const auto no = static_cast<Eigen::Index>(p.other_joints.size());
+  OcpParameters r;
+  r.other_q = Eigen::MatrixXd::Zero(no, N + 1);
+  r.other_v = Eigen::MatrixXd::Zero(no, N + 1);
+  r.other_a = Eigen::MatrixXd::Zero(no, N);
+  r.other_forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.other_contacts.size()), N);
+  r.twist_target = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, N + 1);
+  r.proximal_x = Eigen::MatrixXd::Zero(p.layout.nx(), N + 1);
+  return r;
+}
+
+void checkParameters(const OcpProblem& p, const OcpParameters& r) {
+  const OcpParameters z = makeParameters(p);
+  auto same = [](const auto& a, const auto& b, const char* name) {
+    if (a.rows() != b.rows() || a.cols() != b.cols())
+      throw std::invalid_argument(std::string("OcpParameters.") + name + " is " + std::to_string(a.rows()) + " x " +
+                                  std::to_string(a.cols()) + " (expected " + std::to_string(b.rows()) + " x " +
+                                  std::to_string(b.cols()) + ")");
+  };
+  same(r.other_q, z.other_q, "other_q");
+  same(r.other_v, z.other_v, "other_v");
+  same(r.other_a, z.other_a, "other_a");
+  same(r.other_forces, z.other_forces, "other_forces");
+  same(r.twist_target, z.twist_target, "twist_target");
+  same(r.proximal_x, z.proximal_x, "proximal_x");
+  if (!(r.rho >= 0.0) || !(r.sigma >= 0.0)) throw std::invalid_argument("OcpParameters: rho and sigma must be >= 0");
+}
+
+}  // namespace splitmpc::ocp

@@ -1,0 +1,63 @@
+#pragma once
+// The immutable description of one subsystem OCP (model, subsystem, settings, layout and the
+// structural facts derived from them once) and the per-solve parameters through which the joints
+// and contacts the subsystem does not own enter (issue 5's decomposed dynamics and ADMM terms).
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/model.hpp"
+#include "model/robot_description.hpp"
+#include "subsystem_solver/layout.hpp"
+#include "subsystem_solver/settings.hpp"
+#include "subsystem_solver/subsystem.hpp"
+
+namespace splitmpc::ocp {
+
+struct OcpProblem {
+  /// Builds the model from `robot` and derives the structure. Throws splitmpc::ConfigError if a
+  /// joint of settings.weights.joint_position_overrides is not a joint of the robot.
+  OcpProblem(const model::RobotDescription& robot, Subsystem subsystem, OcpSettings settings);
+
+  std::string robot_name;
+  model::Model model;
+  Subsystem subsystem;
+  OcpSettings settings;
+  Layout layout;
+
+  std::vector<int> other_joints;       // joints not owned (parameters), ascending YAML indices
+  std::vector<int> other_contacts;     // contacts not owned (their forces are parameters)
+  Eigen::VectorXd posture_weight;      // per owned joint (layout order), 1/rad^2
+  std::vector<int> tracked_end_effectors;  // end-effectors moved by an owned joint
+  double total_mass = 0.0;             // kg
+  double gravity = 9.81;               // m/s^2, |model.gravity|
+  /// related(i, j) (nv x nv): velocity indices i and j are on one root-to-leaf path, i.e. the
+  /// structural non-zeros of M, dtau/dq, dtau/dv (entries of unrelated branches are zero).
+  Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> related;
+  /// in_support[c][i]: velocity index i moves contact c (all contacts, YAML order).
+  std::vector<std::vector<bool>> contact_support;
+  /// Position of each owned joint in the layout, per YAML joint (-1: not owned).
+  std::vector<int> local_joint;
+};
+
+/// Per-solve parameters (all sizes fixed by the problem; see makeParameters).
+struct OcpParameters {
+  Eigen::MatrixXd other_q;       // n_other x (N+1), rad: angles of the joints not owned
+  Eigen::MatrixXd other_v;       // n_other x (N+1), rad/s
+  Eigen::MatrixXd other_a;       // n_other x N, rad/s^2: (v_{k+1} - v_k) / dt of the others' plan
+  Eigen::MatrixXd other_forces;  // 3 n_other_contacts x N, N, world: forces of the contacts not owned
+  Eigen::Matrix<double, 6, Eigen::Dynamic> twist_target;  // 6 x (N+1), base frame: ADMM consensus target
+  double rho = 0.0;              // weight of 0.5 rho |v_base_k - twist_target_k|^2
+  Eigen::MatrixXd proximal_x;    // nx x (N+1): proximal target of x_k (layout order)
+  double sigma = 0.0;            // weight of 0.5 sigma |x_k - proximal_x_k|^2
+};
+
+/// Zero parameters of the right sizes (rho = sigma = 0: the centralized problem).
+OcpParameters makeParameters(const OcpProblem& problem);
+
+/// Throws std::invalid_argument naming the member whose size does not match the problem.
+void checkParameters(const OcpProblem& problem, const OcpParameters& parameters);
+
+}  // namespace splitmpc::ocp

@@ -1,0 +1,71 @@
+#pragma once
+// Settings of the whole-body OCP and its Ipopt solver (config/ocp.yaml): horizon, contact model,
+// cost weights and solver options, with in-class defaults and one validating loader.
+
+#include <map>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace splitmpc::ocp {
+
+/// How the Hessian of the Lagrangian is given to Ipopt.
+enum class HessianMode {
+  GaussNewton,    // J_r^T W J_r of the least-squares cost (PSD, constraint curvature ignored)
+  LimitedMemory,  // Ipopt's L-BFGS approximation (hessian_approximation limited-memory)
+};
+
+/// Weights of the least-squares cost 0.5 * sum_k r_k^T W r_k (diagonal W; units: 1/unit^2 of r).
+struct CostWeights {
+  Eigen::Vector3d base_position{100.0, 100.0, 500.0};      // world x y z, 1/m^2
+  Eigen::Vector3d base_orientation{500.0, 500.0, 200.0};    // vec(conj(quat_ref) * quat), -
+  Eigen::Vector3d base_linear_velocity{10.0, 10.0, 10.0};   // base frame, s^2/m^2
+  Eigen::Vector3d base_angular_velocity{10.0, 10.0, 10.0};  // base frame, s^2/rad^2
+  double joint_position = 10.0;                             // 1/rad^2, every owned joint
+  std::map<std::string, double> joint_position_overrides;  // per joint name, 1/rad^2
+  double joint_velocity = 0.1;                              // s^2/rad^2
+  double joint_torque = 1e-3;                               // 1/(Nm)^2
+  Eigen::Vector3d contact_force{1e-3, 1e-3, 1e-3};          // world x y z, 1/N^2 (vs weight share)
+  Eigen::Vector3d swing_foot{1000.0, 1000.0, 5000.0};       // world x y z, 1/m^2 (swing nodes)
+  Eigen::Vector3d end_effector{1000.0, 1000.0, 1000.0};     // world x y z, 1/m^2
+  double terminal_scale = 10.0;                             // state weights at node N multiplied by it
+};
+
+struct OcpSettings {
+  // Horizon.
+  int nodes = 50;     // N: shooting intervals (states 0..N, inputs 0..N-1)
+  double dt = 0.01;   // s per interval
+  // Contact model.
+  double friction_coefficient = 0.6;  // mu of the linear pyramid |f_x|, |f_y| <= mu f_z
+  double max_normal_force = 600.0;    // N, upper bound on f_z of a stance foot
+  double baumgarte_gain = 20.0;       // 1/s, stance foot z velocity = -K_b (p_z - r)
+  CostWeights weights;
+  // Solver.
+  HessianMode hessian = HessianMode::GaussNewton;
+  int max_iter = 3;                  // Ipopt iterations per warm (MPC) solve
+  int cold_max_iter = 200;           // Ipopt iterations of a cold solve
+  double tol = 1e-6;                 // Ipopt tol (scaled NLP error)
+  double constr_viol_tol = 1e-8;     // Ipopt constr_viol_tol (unscaled, constraint units)
+  double acceptable_tol = 1e-4;      // Ipopt acceptable_tol
+  double warm_mu_init = 1e-6;        // mu_init of warm-started solves
+  double warm_bound_push = 1e-6;     // bound_push / bound_frac of warm-started solves
+  double warm_mult_bound_push = 1e-6;  // warm_start_mult_bound_push
+  double accept_infeasibility = 1e-2;  // a capped solve is handed on only below this violation
+  int print_level = 0;               // Ipopt print_level (0: silent)
+
+  /// Where these settings came from (file path or "<defaults>"), for error messages.
+  std::string source = "<defaults>";
+};
+
+/// Reads and validates an OCP settings YAML; every key is optional (defaults above), unknown keys
+/// are refused. Throws splitmpc::ConfigError naming the file, the key, the value and what was
+/// expected.
+OcpSettings loadOcpSettings(const std::string& path);
+
+/// Validates settings built in code (same checks as loadOcpSettings; errors name settings.source).
+void validateOcpSettings(const OcpSettings& settings);
+
+/// Path of config/ocp.yaml in the source tree (set at build time).
+std::string defaultOcpSettingsPath();
+
+}  // namespace splitmpc::ocp

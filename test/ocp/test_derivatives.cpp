@@ -1,0 +1,232 @@
+// Exact derivatives of the OCP: constraint Jacobian and cost gradient against central differences
+// at seeded random points (raw quaternions of norm 0.8..1.2, swing and touch-down nodes, an active
+// end-effector target, a subsystem with non-zero parameters), the raw-quaternion chain rule, the
+// Gauss-Newton Hessian against the exact Hessian of a cost whose residuals are all linear, and
+// Ipopt's own first-order derivative_test.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <coin/IpIpoptApplication.hpp>
+
+#include "ocp_test_util.hpp"
+#include "subsystem_solver/ocp_nlp.hpp"
+#include "subsystem_solver/subsystem.hpp"
+
+using namespace splitmpc;
+
+namespace {
+
+constexpr int kNodes = 4;
+// t0 such that LF/RH touch down at node 2 (phase 0.98 + 0.0135 k crosses 1) and RF/LH are in
+// stance: every kind of contact row (swing, touch-down, stance) appears.
+constexpr double kT0 = 0.98 / 1.35;
+
+struct Case {
+  std::string robot;
+  bool half = false;  // front-legs subsystem with non-zero parameters
+};
+
+struct Fixture {
+  model::RobotDescription robot;
+  std::unique_ptr<ocp::OcpProblem> problem;
+  std::unique_ptr<ocp::OcpNlp> nlp;  // not owned by Ipopt here: plain object
+  Eigen::VectorXd x;
+};
+
+Fixture makeFixture(const Case& c, unsigned seed) {
+  Fixture f;
+  f.robot = model::loadRobotDescription(test::robotYaml(c.robot));
+  const model::Model model = model::buildModel(f.robot);
+  ocp::Subsystem sub = c.half ? ocp::makeSubsystem(f.robot, "front", {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE"},
+                                                   {"LF", "RF"}, "test")
+                              : ocp::centralized(model);
+  f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, test::settingsWithNodes(kNodes));
+  f.nlp = std::make_unique<ocp::OcpNlp>(*f.problem);
+  ocp::Reference ref = ocp::trotReference(f.robot, f.problem->model, kNodes, 0.01, kT0);
+  for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) {
+    ref.end_effector_active[e] = true;
+    ref.end_effector_position[e].row(0).array() += 0.1;
+  }
+  f.nlp->setReference(ref);
+  std::mt19937 rng(seed);
+  const Eigen::VectorXd qn = f.robot.nominalConfiguration();
+  f.x = test::randomPoint(*f.problem, qn, rng);
+  ocp::OcpParameters par = ocp::makeParameters(*f.problem);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (Eigen::Index i = 0; i < par.other_q.size(); ++i) par.other_q.data()[i] = 0.3 * n(rng);
+  for (Eigen::Index i = 0; i < par.other_v.size(); ++i) par.other_v.data()[i] = n(rng);
+  for (Eigen::Index i = 0; i < par.other_a.size(); ++i) par.other_a.data()[i] = n(rng);
+  for (Eigen::Index i = 0; i < par.other_forces.size(); ++i) par.other_forces.data()[i] = 20.0 * n(rng);
+  par.rho = 3.0;
+  par.sigma = 0.5;
+  for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
+  for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
+  f.nlp->setParameters(par);
+  f.nlp->setInitialState(f.x.head(f.problem->layout.nx()));
+  return f;
+}
+
+std::string caseName(const Case& c) { return c.robot + (c.half ? " (front subsystem)" : " (centralized)"); }
+
+}  // namespace
+
+TEST_CASE("constraint Jacobian matches central differences", "[derivatives]") {
+  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true}}) {
+    Fixture f = makeFixture(c, 7);
+    const Eigen::VectorXd& x = f.x;
+    const Eigen::MatrixXd J = f.nlp->denseJacobian(x);
+    const Eigen::Index n = x.size();
+    Eigen::MatrixXd Jfd(J.rows(), n);
+    Eigen::VectorXd gp, gm, xp = x;
+    // Step 1e-6: central-difference truncation ~ h^2 |g'''| ~ 1e-12 * 1e3 and round-off
+    // ~ eps |g| / h ~ 1e-16 * 1e3 / 1e-6 = 1e-7 for rows of size up to ~1e3.
+    const double h = 1e-6;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      xp[i] = x[i] + h;
+      f.nlp->evaluateConstraints(xp, gp);
+      xp[i] = x[i] - h;
+      f.nlp->evaluateConstraints(xp, gm);
+      xp[i] = x[i];
+      Jfd.col(i) = (gp - gm) / (2 * h);
+    }
+    const double err = (J - Jfd).cwiseAbs().maxCoeff();
+    const double scale = std::max(1.0, J.cwiseAbs().maxCoeff());
+    INFO(caseName(c) << ": max |J - J_fd| = " << err << ", max |J| = " << scale << ", nnz " << f.nlp->jacobianNonZeros());
+    // 1e-6 relative to the largest entry: above the 1e-7 difference noise, far below any real
+    // error (a wrong term is of the size of the entries it belongs to).
+    CHECK(err <= 1e-6 * scale);
+    // No structural entry is missing: every non-zero of J_fd lies in the declared pattern.
+    const int nnz = f.nlp->jacobianNonZeros();
+    std::vector<int> iRow(static_cast<std::size_t>(nnz)), jCol(static_cast<std::size_t>(nnz));
+    f.nlp->eval_jac_g(static_cast<int>(n), nullptr, false, static_cast<int>(J.rows()), nnz, iRow.data(), jCol.data(), nullptr);
+    Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic> declared =
+        Eigen::Matrix<bool, Eigen::Dynamic, Eigen::Dynamic>::Constant(J.rows(), n, false);
+    for (int e = 0; e < nnz; ++e) declared(iRow[static_cast<std::size_t>(e)], jCol[static_cast<std::size_t>(e)]) = true;
+    double outside = 0.0;
+    for (Eigen::Index r = 0; r < J.rows(); ++r)
+      for (Eigen::Index col = 0; col < n; ++col)
+        if (!declared(r, col)) outside = std::max(outside, std::abs(Jfd(r, col)));
+    CHECK(outside <= 1e-6 * scale);
+  }
+}
+
+TEST_CASE("cost gradient matches central differences; GN Hessian is exact for linear residuals", "[derivatives]") {
+  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true}}) {
+    Fixture f = makeFixture(c, 11);
+    const Eigen::VectorXd& x = f.x;
+    const Eigen::Index n = x.size();
+    Eigen::VectorXd grad(n);
+    f.nlp->eval_grad_f(static_cast<int>(n), x.data(), true, grad.data());
+    Eigen::VectorXd gfd(n), xp = x;
+    const double h = 1e-6;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      xp[i] = x[i] + h;
+      const double fp = f.nlp->evaluateObjective(xp);
+      xp[i] = x[i] - h;
+      const double fm = f.nlp->evaluateObjective(xp);
+      xp[i] = x[i];
+      gfd[i] = (fp - fm) / (2 * h);
+    }
+    const double err = (grad - gfd).cwiseAbs().maxCoeff();
+    const double scale = std::max(1.0, grad.cwiseAbs().maxCoeff());
+    INFO(caseName(c) << ": max |grad - grad_fd| = " << err << ", max |grad| = " << scale);
+    // Objective values reach ~1e4: round-off eps * 1e4 / h ~ 2e-6 absolute; 1e-6 relative to the
+    // largest gradient entry (~1e3..1e4) leaves a margin above that.
+    CHECK(err <= 1e-6 * scale);
+  }
+
+  // Standing reference, no end-effector target: every residual is linear in the raw variables,
+  // so the Gauss-Newton Hessian must equal the exact Hessian of the cost (central differences of
+  // the gradient).
+  Fixture f = makeFixture({"quadruped", false}, 5);
+  f.nlp->setReference(ocp::standingReference(f.robot, f.problem->model, kNodes));
+  const Eigen::VectorXd& x = f.x;
+  const int n = static_cast<int>(x.size());
+  const int nnz = f.nlp->hessianNonZeros();
+  std::vector<int> iRow(static_cast<std::size_t>(nnz)), jCol(static_cast<std::size_t>(nnz));
+  std::vector<double> val(static_cast<std::size_t>(nnz));
+  f.nlp->eval_h(n, x.data(), true, 1.0, 0, nullptr, false, nnz, iRow.data(), jCol.data(), nullptr);
+  f.nlp->eval_h(n, x.data(), true, 1.0, 0, nullptr, false, nnz, nullptr, nullptr, val.data());
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int e = 0; e < nnz; ++e) {
+    H(iRow[static_cast<std::size_t>(e)], jCol[static_cast<std::size_t>(e)]) += val[static_cast<std::size_t>(e)];
+    if (iRow[static_cast<std::size_t>(e)] != jCol[static_cast<std::size_t>(e)])
+      H(jCol[static_cast<std::size_t>(e)], iRow[static_cast<std::size_t>(e)]) += val[static_cast<std::size_t>(e)];
+  }
+  Eigen::MatrixXd Hfd(n, n);
+  Eigen::VectorXd gp(n), gm(n), xp = x;
+  const double h = 1e-5;
+  for (int i = 0; i < n; ++i) {
+    xp[i] = x[i] + h;
+    f.nlp->eval_grad_f(n, xp.data(), true, gp.data());
+    xp[i] = x[i] - h;
+    f.nlp->eval_grad_f(n, xp.data(), true, gm.data());
+    xp[i] = x[i];
+    Hfd.col(i) = (gp - gm) / (2 * h);
+  }
+  const double err = (H - Hfd).cwiseAbs().maxCoeff();
+  INFO("max |H_GN - H_fd| = " << err << ", max |H| = " << H.cwiseAbs().maxCoeff());
+  // The gradient is linear here: the differences are exact up to round-off eps * |grad| / h.
+  CHECK(err <= 1e-6 * std::max(1.0, H.cwiseAbs().maxCoeff()));
+  CHECK(H.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff() >= -1e-9 * H.norm());  // PSD
+}
+
+TEST_CASE("raw quaternion: the model rows do not depend on |quat|, the chain rule sees it", "[derivatives]") {
+  Fixture f = makeFixture({"quadruped", false}, 3);
+  const ocp::Layout& L = f.problem->layout;
+  Eigen::VectorXd x = f.x, g1, g2;
+  f.nlp->evaluateConstraints(x, g1);
+  const int k = 2;  // scale the quaternion of node 2: its dynamics and contact rows are invariant
+  x.segment<4>(L.quaternion(k)) *= 1.7;
+  f.nlp->evaluateConstraints(x, g2);
+  for (int r = 0; r < L.dynamicsRows(); ++r) CHECK(g2[L.dynamics(k) + r] == Approx(g1[L.dynamics(k) + r]).margin(1e-9));
+  for (int c = 0; c < L.nc; ++c)
+    for (int r = 0; r < 4; ++r) CHECK(g2[L.contact(k, c) + r] == Approx(g1[L.contact(k, c) + r]).margin(1e-12));
+  // Hence the Jacobian of those rows along the quaternion itself is zero: (D_tangent * G) quat = 0
+  // because vec(conj(n) * quat) = 0.
+  const Eigen::MatrixXd J = f.nlp->denseJacobian(f.x);
+  const Eigen::Vector4d quat = f.x.segment<4>(L.quaternion(k));
+  double worst = 0.0;
+  for (int r = 0; r < L.dynamicsRows(); ++r)
+    worst = std::max(worst, std::abs(J.block(L.dynamics(k) + r, L.quaternion(k), 1, 4).row(0).dot(quat)));
+  CHECK(worst <= 1e-9 * std::max(1.0, J.cwiseAbs().maxCoeff()));
+}
+
+TEST_CASE("Ipopt derivative_test (first order) detects no error", "[derivatives]") {
+  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}}) {
+    Fixture f = makeFixture(c, 19);
+    Ipopt::SmartPtr<ocp::OcpNlp> nlp = new ocp::OcpNlp(*f.problem);
+    ocp::Reference ref = ocp::trotReference(f.robot, f.problem->model, kNodes, 0.01, kT0);
+    for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) ref.end_effector_active[e] = true;
+    nlp->setReference(ref);
+    nlp->setInitialState(f.x.head(f.problem->layout.nx()));
+    nlp->setStartingPoint(f.x, f.x, f.x, Eigen::VectorXd::Zero(f.problem->layout.numConstraints()), false);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    const std::string out = "/tmp/splitmpc_test_ocp_derivative_test_" + c.robot + ".txt";
+    app->Options()->SetStringValue("sb", "yes");
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("output_file", out);
+    app->Options()->SetIntegerValue("file_print_level", 4);
+    app->Options()->SetStringValue("derivative_test", "first-order");
+    app->Options()->SetStringValue("derivative_test_print_all", "no");
+    app->Options()->SetNumericValue("point_perturbation_radius", 0.0);
+    app->Options()->SetStringValue("fixed_variable_treatment", "make_parameter");
+    app->Options()->SetIntegerValue("max_iter", 0);
+    REQUIRE(app->Initialize() == Ipopt::Solve_Succeeded);
+    app->OptimizeTNLP(nlp);
+    std::ifstream in(out);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::remove(out.c_str());
+    const std::string s = text.str();
+    INFO(c.robot << ":\n" << s.substr(0, 3000));
+    // Ipopt's checker: forward differences with relative step 1e-8, an entry is an error when
+    // its relative deviation exceeds derivative_test_tol = 1e-4.
+    CHECK(s.find("No errors detected by derivative checker") != std::string::npos);
+  }
+}
