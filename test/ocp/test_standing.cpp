@@ -1,0 +1,57 @@
+// Standing: from a perturbed standing state (base 3 cm low, rolled 0.05 rad, random base twist of
+// about 0.1 m/s and rad/s, feet on the ground), the centralized plan returns the base to its
+// reference height and every constraint holds on the returned plan, checked here with the model
+// directly (not through the NLP's own rows and not only through Ipopt's status).
+#include <catch2/catch.hpp>
+
+#include <iostream>
+
+#include "model/dynamics.hpp"
+#include "ocp_test_util.hpp"
+#include "plan_checks.hpp"
+#include "subsystem_solver/solver.hpp"
+
+using namespace splitmpc;
+
+TEST_CASE("standing: the plan returns the base to its height and satisfies every constraint", "[standing]") {
+  const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
+  ocp::OcpSettings settings = test::settingsWithNodes(50);
+  const model::Model model0 = model::buildModel(robot);
+  const ocp::OcpProblem problem(robot, ocp::centralized(model0), settings);
+  ocp::SubsystemSolver solver(problem);
+  std::mt19937 rng(42);
+  Eigen::VectorXd q0, v0;
+  test::perturbedStanding(robot, problem.model, 0.03, 0.05, 0.1, rng, q0, v0);
+  const ocp::Reference ref = ocp::standingReference(robot, problem.model, settings.nodes);
+  const ocp::OcpParameters par = ocp::makeParameters(problem);
+
+  const ocp::SolveResult r = solver.solve(q0, v0, ref, par, ocp::StartMode::Cold);
+  INFO("status " << r.status << ", iterations " << r.iterations << ", violation " << r.primal_infeasibility
+                 << ", solve " << r.solve_seconds << " s");
+  REQUIRE(r.accepted);
+  CHECK(r.status == Ipopt::Solve_Succeeded);
+
+  const test::PlanReport rep = test::checkPlan(solver, ref);
+  WARN(rep.summary());
+  // 1e-6: the brief's bound; Ipopt stops at constr_viol_tol = 1e-8 on these rows.
+  CHECK(rep.dynamics <= 1e-6);         // N s (dt * inverse-dynamics residual)
+  CHECK(rep.integration <= 1e-6);      // m, rad
+  CHECK(rep.friction <= 1e-6);         // N
+  CHECK(rep.stance_velocity <= 1e-6);  // m/s
+  CHECK(rep.touchdown_height <= 1e-6); // m (no touch-down while standing: 0)
+  CHECK(rep.swing_height <= 1e-6);     // m
+  CHECK(rep.torque_limits <= 1e-6);    // Nm
+  CHECK(rep.joint_limits <= 1e-6);     // rad, rad/s
+  // Stance heights between touch-downs follow from the Baumgarte rows (not imposed): the feet
+  // start on the ground and the second-order drift of semi-implicit Euler stays below 0.1 mm.
+  CHECK(rep.stance_height <= 1e-4);
+
+  Eigen::VectorXd q, v;
+  solver.planState(settings.nodes, q, v);
+  const double z_ref = ref.base_position(2, settings.nodes);
+  INFO("base height: start " << q0[2] << " m, end " << q[2] << " m, reference " << z_ref << " m");
+  // Started 3 cm low: within 2 mm of the reference at the end of the 0.5 s horizon (the cost
+  // trades the last millimetres against torque and posture terms).
+  CHECK(std::abs(q[2] - z_ref) <= 2e-3);
+  CHECK(std::abs(q0[2] - z_ref) >= 0.029);
+}
