@@ -17,6 +17,7 @@ namespace splitmpc::sim {
 namespace {
 
 constexpr std::size_t kPublishRing = 4096;  // states remembered for late-command accounting
+constexpr double kRepublishPeriod = 0.5;    // s of wall time between repeats of an unanswered lockstep state
 
 // MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory; route the
 // text to stderr instead (the warning counters in mjData are checked after every step).
@@ -372,10 +373,19 @@ RunResult Simulator::run(double duration) {
       const std::int64_t seq = next_seq_;
       publishState();
       const double deadline = wallNow() + config_.lockstep_timeout;
+      double republish = wallNow() + kRepublishPeriod;
       while (answered_seq_ != seq && !stop_.load()) {
-        const double left = deadline - wallNow();
+        const double now = wallNow();
+        const double left = deadline - now;
         if (left <= 0.0) break;
-        waitAndHandle(std::min(left, 0.1));
+        // LCM does not queue for late subscribers: repeat the same state (same seq) while waiting,
+        // so a controller started after the simulator still gets it.
+        if (now >= republish) {
+          lcm_.publish(config_.state_channel, state_buffer_.data(), static_cast<unsigned int>(state_buffer_.size()));
+          ++stats_.states_republished;
+          republish = now + kRepublishPeriod;
+        }
+        waitAndHandle(std::min({left, republish - now, 0.1}));
       }
       if (stop_.load()) continue;
       if (answered_seq_ != seq) {

@@ -40,6 +40,7 @@ struct PushRecord {
 struct SimulatorStats {
   std::int64_t physics_steps = 0;
   std::int64_t states_published = 0;
+  std::int64_t states_republished = 0;  // lockstep: repeats of an unanswered state (same seq)
   std::int64_t commands_received = 0;   // every message on the command channel
   std::int64_t commands_accepted = 0;
   std::int64_t commands_refused = 0;    // NaN/Inf, wrong joint count, negative gain, undecodable

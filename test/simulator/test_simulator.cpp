@@ -311,9 +311,21 @@ TEST_CASE("lockstep ends with a clear message when no command arrives", "[simula
   const RobotDescription robot = splitmpc::model::loadRobotDescription(robotYaml("quadruped"));
   lcm::LCM lcm("memq://");
   auto cfg = testConfig();
-  cfg.lockstep_timeout = 0.05;
+  cfg.lockstep_timeout = 1.2;
   Simulator sim(robot, cfg, lcm);
+  int states_seen = 0;
+  TestController ctl(lcm, robot);  // listens but never answers
+  ctl.answer = false;
+  ctl.on_state = [&](const lcmt_robot_state& s) {
+    CHECK(s.seq == 0);  // the unanswered state is repeated with its seq, never advanced
+    ++states_seen;
+  };
   const auto result = sim.run(1.0);
+  CHECK(sim.stats().states_published == 1);
+  // Repeats every 0.5 s of a 1.2 s wait: 2, or fewer only on a machine stalled for > 0.2 s.
+  CHECK(sim.stats().states_republished >= 1);
+  CHECK(sim.stats().states_republished <= 2);
+  CHECK(states_seen == 1 + sim.stats().states_republished);
   CHECK(result.reason == splitmpc::sim::StopReason::CommandTimeout);
   CHECK(result.exitCode() == 2);
   CHECK_THAT(result.message, Catch::Contains("state seq 0") && Catch::Contains("lockstep_timeout"));
