@@ -5,6 +5,7 @@ add_executable(splitmpc_test_ocp
   test_derivatives.cpp
   test_standing.cpp
   test_trot.cpp
+  test_receding.cpp
 )
 target_link_libraries(splitmpc_test_ocp PRIVATE splitmpc_subsystem_solver Catch2::Catch2)
 target_include_directories(splitmpc_test_ocp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

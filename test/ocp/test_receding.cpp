@@ -1,0 +1,86 @@
+// Receding horizon on a trot: 20 shifted, warm-started solves (primal and dual solution moved by
+// one node, ReOptimizeTNLP) stay feasible and need fewer Ipopt iterations than cold starts of the
+// same problems; with the MPC cap of settings.max_iter = 3 iterations they stay feasible too.
+#include <catch2/catch.hpp>
+
+#include <numeric>
+
+#include "ocp_test_util.hpp"
+#include "plan_checks.hpp"
+#include "subsystem_solver/solver.hpp"
+
+using namespace splitmpc;
+
+namespace {
+
+struct Loop {
+  std::vector<int> warm_iterations, cold_iterations;
+  std::vector<double> warm_violation;
+  int accepted = 0;
+};
+
+/// 20 MPC cycles from standing into a trot: the next state is the plan's node 1 (a perfect
+/// model) plus a small seeded push on the base twist, so that each cycle has something to correct.
+Loop run(int warm_cap, bool with_cold) {
+  const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
+  const ocp::OcpSettings settings = test::settingsWithNodes(50);
+  const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
+  ocp::SubsystemSolver mpc(problem), cold(problem);
+  const ocp::OcpParameters par = ocp::makeParameters(problem);
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
+  const double t0 = 0.2;
+  ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0);
+  const ocp::SolveResult first = mpc.solve(q, v, ref, par, ocp::StartMode::Cold);
+  REQUIRE(first.accepted);
+  Loop loop;
+  for (int i = 1; i <= 20; ++i) {
+    mpc.planState(1, q, v);
+    for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);  // m/s, rad/s
+    mpc.shift();
+    ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
+    const ocp::SolveResult w = mpc.solve(q, v, ref, par, ocp::StartMode::Warm, warm_cap);
+    loop.warm_iterations.push_back(w.iterations);
+    loop.warm_violation.push_back(w.primal_infeasibility);
+    loop.accepted += w.accepted ? 1 : 0;
+    if (with_cold) {
+      const ocp::SolveResult c = cold.solve(q, v, ref, par, ocp::StartMode::Cold);
+      CHECK(c.accepted);
+      loop.cold_iterations.push_back(c.iterations);
+    }
+  }
+  return loop;
+}
+
+double mean(const std::vector<int>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()); }
+
+}  // namespace
+
+TEST_CASE("receding: warm-started solves converge in fewer iterations than cold ones", "[receding]") {
+  const Loop loop = run(100, true);
+  std::ostringstream os;
+  os << "iterations warm:";
+  for (int it : loop.warm_iterations) os << ' ' << it;
+  os << " (mean " << mean(loop.warm_iterations) << "); cold:";
+  for (int it : loop.cold_iterations) os << ' ' << it;
+  os << " (mean " << mean(loop.cold_iterations) << "); worst warm violation "
+     << *std::max_element(loop.warm_violation.begin(), loop.warm_violation.end());
+  WARN(os.str());
+  CHECK(loop.accepted == 20);
+  // Converged solves: Ipopt stops at constr_viol_tol = 1e-8; 1e-6 is the brief's bound.
+  CHECK(*std::max_element(loop.warm_violation.begin(), loop.warm_violation.end()) <= 1e-6);
+  CHECK(mean(loop.warm_iterations) < mean(loop.cold_iterations));
+}
+
+TEST_CASE("receding: capped at 3 iterations per cycle the plans stay feasible", "[receding]") {
+  const Loop loop = run(-1, false);  // settings.max_iter = 3
+  std::ostringstream os;
+  os << "capped warm solves: violation per cycle:";
+  for (double v : loop.warm_violation) os << ' ' << v;
+  WARN(os.str());
+  CHECK(loop.accepted == 20);
+  for (int it : loop.warm_iterations) CHECK(it <= 3);
+  // 1e-4: the MPC goal of issue 4 for a capped warm solve (row units, see SolveResult).
+  CHECK(*std::max_element(loop.warm_violation.begin(), loop.warm_violation.end()) <= 1e-4);
+}
