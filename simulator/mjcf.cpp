@@ -8,6 +8,7 @@
 #include <functional>
 #include <sstream>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "model/config_error.hpp"
@@ -245,9 +246,16 @@ class Writer {
       throw configError(robot_.urdf_path, "link '" + b.link->name + "' <inertial>",
                         "a moving body needs a mass > 0 (its links and the fixed links folded into it "
                         "have none)");
-    o << ind << "  <inertial pos=\"" << vec(in.com) << "\" mass=\"" << num(in.mass) << "\" fullinertia=\""
-      << num(in.I(0, 0)) << " " << num(in.I(1, 1)) << " " << num(in.I(2, 2)) << " " << num(in.I(0, 1)) << " "
-      << num(in.I(0, 2)) << " " << num(in.I(1, 2)) << "\"/>\n";
+    // Principal axes computed here to double precision: MuJoCo 2.2 diagonalizes a `fullinertia`
+    // with an iterative solver that keeps only ~1e-6 relative accuracy on non-diagonal inertias,
+    // which would move M(q) and b(q, v) by ~1e-8 relative from the URDF's.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(in.I);
+    Eigen::Matrix3d axes = eig.eigenvectors();
+    if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+    const Eigen::Quaterniond iquat(axes);
+    o << ind << "  <inertial pos=\"" << vec(in.com) << "\" mass=\"" << num(in.mass) << "\" quat=\""
+      << num(iquat.w()) << " " << num(iquat.x()) << " " << num(iquat.y()) << " " << num(iquat.z())
+      << "\" diaginertia=\"" << vec(eig.eigenvalues()) << "\"/>\n";
 
     if (id == 0) {
       o << ind << "  <freejoint name=\"root\"/>\n";

@@ -8,20 +8,14 @@
 // (our base linear velocity lives in the moving base frame, whose rotation MuJoCo's world-frame
 // coordinate does not see), and J = J_mj P for Jacobians.
 //
-// MuJoCo diagonalizes every body's <inertial fullinertia> at compile time with an iterative
-// eigen-solver that keeps only ~1e-6 relative accuracy on non-diagonal inertias (seen on the
-// quadruped trunk and the arm's second link), which alone moves M and b by ~1e-8 relative. The
-// oracle therefore re-diagonalizes the generated MJCF's own fullinertia values (written by
-// simulator/mjcf, independently of model/) to double precision and writes them back into the
-// compiled mjModel before comparing.
+// The MJCF gives MuJoCo each body's principal inertia and axes (diagonalized to double precision
+// by simulator/mjcf), so the compiled model is compared as it is.
 
 #include <catch2/catch.hpp>
 
 #include <random>
-#include <regex>
 #include <sstream>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <mujoco/mujoco.h>
@@ -43,36 +37,7 @@ struct MujocoOracle {
   Eigen::MatrixXd P;  // nv x nv (ours -> MuJoCo velocity)
 
   explicit MujocoOracle(const RobotDescription& robot)
-      : m(sim::loadMujocoModel(robot)), d(mj_makeData(m.get())), map(sim::mapMujocoModel(*m, robot)) {
-    rediagonalizeInertias(sim::generateMjcf(robot));
-  }
-
-  /// For every `<body name=...>` followed by `<inertial ... fullinertia="xx yy zz xy xz yz">`,
-  /// replaces MuJoCo's principal inertia and its orientation by an exact eigen-decomposition.
-  void rediagonalizeInertias(const std::string& xml) {
-    const std::regex body_re("<body name=\"([^\"]+)\"[^>]*>\\s*<inertial [^>]*fullinertia=\"([^\"]+)\"");
-    int patched = 0;
-    for (auto it = std::sregex_iterator(xml.begin(), xml.end(), body_re); it != std::sregex_iterator(); ++it) {
-      const int id = mj_name2id(m.get(), mjOBJ_BODY, (*it)[1].str().c_str());
-      REQUIRE(id > 0);
-      std::istringstream in((*it)[2].str());
-      double xx, yy, zz, xy, xz, yz;
-      in >> xx >> yy >> zz >> xy >> xz >> yz;
-      Eigen::Matrix3d I;
-      I << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
-      Eigen::Matrix3d V = eig.eigenvectors();
-      if (V.determinant() < 0) V.col(2) = -V.col(2);
-      const Eigen::Quaterniond qi(V);
-      for (int k = 0; k < 3; ++k) m->body_inertia[3 * id + k] = eig.eigenvalues()[k];
-      m->body_iquat[4 * id] = qi.w();
-      m->body_iquat[4 * id + 1] = qi.x();
-      m->body_iquat[4 * id + 2] = qi.y();
-      m->body_iquat[4 * id + 3] = qi.z();
-      ++patched;
-    }
-    REQUIRE(patched == m->nbody - 1);  // every body but the world
-  }
+      : m(sim::loadMujocoModel(robot)), d(mj_makeData(m.get())), map(sim::mapMujocoModel(*m, robot)) {}
 
   void set(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
     map.toMujoco(q, v, d->qpos, d->qvel);
