@@ -17,7 +17,7 @@ weights:                    # cost 0.5 sum_k r^T W r, W diagonal
   joint_torque: 0.001                          # 1/(N m)^2
   contact_force: [0.001, 0.001, 0.001]         # 1/N^2, vs the stance feet's share of the weight
   swing_foot: [5000.0, 5000.0, 20000.0]        # 1/m^2, swing-foot position vs reference
-  end_effector: [1000.0, 1000.0, 1000.0]       # 1/m^2, end-effector position vs target
+  end_effector: [3000.0, 3000.0, 3000.0]       # 1/m^2, end-effector position vs target
   terminal_scale: 10.0                         # state weights at node N are multiplied by it
 solver:
   hessian: gauss_newton     # gauss_newton | limited_memory

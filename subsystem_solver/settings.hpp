@@ -27,7 +27,7 @@ struct CostWeights {
   double joint_torque = 1e-3;                               // 1/(Nm)^2
   Eigen::Vector3d contact_force{1e-3, 1e-3, 1e-3};          // world x y z, 1/N^2 (vs weight share)
   Eigen::Vector3d swing_foot{5000.0, 5000.0, 20000.0};     // world x y z, 1/m^2 (swing nodes)
-  Eigen::Vector3d end_effector{1000.0, 1000.0, 1000.0};     // world x y z, 1/m^2
+  Eigen::Vector3d end_effector{3000.0, 3000.0, 3000.0};     // world x y z, 1/m^2
   double terminal_scale = 10.0;                             // state weights at node N multiplied by it
 };
 

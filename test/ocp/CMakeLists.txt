@@ -6,6 +6,8 @@ add_executable(splitmpc_test_ocp
   test_standing.cpp
   test_trot.cpp
   test_receding.cpp
+  test_arm.cpp
+  test_no_alloc.cpp
 )
 target_link_libraries(splitmpc_test_ocp PRIVATE splitmpc_subsystem_solver Catch2::Catch2)
 target_include_directories(splitmpc_test_ocp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,127 @@
+// Suite `ocp`: the centralized whole-body MPC on Ipopt (subsystem_solver/), N = 50, dt = 0.01 s,
+// one core (pinned), one BLAS thread. Per robot (quadruped, quadruped_arm):
+//   <robot>.centralized.cold_solve_ms        cold solve to convergence (median of 3)
+//   <robot>.centralized.cold_iterations      its Ipopt iterations
+//   <robot>.centralized.warm_solve_ms        warm MPC solve capped at solver.max_iter = 3 (median)
+//   <robot>.centralized.warm_iterations      iterations per warm solve (mean)
+//   <robot>.centralized.ipopt_iteration_ms   wall time per Ipopt iteration over the warm solves
+//   <robot>.centralized.eval_share           time in the TNLP eval_* callbacks / solve time
+//   <robot>.centralized.warm_infeasibility   worst primal infeasibility of the warm solves, cap 3
+//   <robot>.centralized.warm_infeasibility_1iter / _2iter   the same with caps of 1 and 2
+// The MPC loop: 40 cycles of a trot (duty 0.65, 1.35 Hz) from standing; the next state is the
+// plan's node 1 with a seeded push on the base twist (0.02 m/s, rad/s rms), one node shift per
+// cycle. Infeasibility in row units (dynamics N s, integration m / rad, contacts m/s / m).
+#include <algorithm>
+#include <cstdlib>
+#include <iostream>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench/report.hpp"
+#include "subsystem_solver/reference.hpp"
+#include "subsystem_solver/settings.hpp"
+#include "subsystem_solver/solver.hpp"
+
+namespace {
+
+using namespace splitmpc;
+
+constexpr int kCycles = 40;
+
+struct LoopStats {
+  std::vector<double> solve_ms, violation;
+  std::vector<int> iterations;
+  double solve_s = 0.0, eval_s = 0.0;
+  int accepted = 0;
+};
+
+LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& problem, int cap) {
+  ocp::SubsystemSolver mpc(problem);
+  const ocp::OcpParameters par = ocp::makeParameters(problem);
+  const ocp::OcpSettings& s = problem.settings;
+  std::mt19937 rng(77);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
+  const double t0 = 0.2;
+  ocp::Reference ref = ocp::trotReference(robot, problem.model, s.nodes, s.dt, t0);
+  mpc.solve(q, v, ref, par, ocp::StartMode::Cold);
+  LoopStats st;
+  for (int i = 1; i <= kCycles; ++i) {
+    mpc.planState(1, q, v);
+    for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);
+    mpc.shift();
+    ref = ocp::trotReference(robot, problem.model, s.nodes, s.dt, t0 + i * s.dt);
+    const ocp::SolveResult r = mpc.solve(q, v, ref, par, ocp::StartMode::Warm, cap);
+    st.solve_ms.push_back(1e3 * r.solve_seconds);
+    st.violation.push_back(r.primal_infeasibility);
+    st.iterations.push_back(r.iterations);
+    st.solve_s += r.solve_seconds;
+    st.eval_s += r.eval_seconds;
+    st.accepted += r.accepted ? 1 : 0;
+  }
+  return st;
+}
+
+void benchRobot(const std::string& name, bench::Report& report) {
+  const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath(name));
+  const ocp::OcpSettings settings = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
+  const std::string p = name + ".centralized.";
+  std::cout << name << ": " << problem.layout.numVariables() << " variables, " << problem.layout.numConstraints()
+            << " constraints; ";
+  problem.layout.printPerNode(std::cout);
+  std::cout << std::endl;
+
+  // Cold solves (median of 3) on the first trot problem.
+  std::vector<double> cold_ms;
+  int cold_it = 0;
+  for (int rep = 0; rep < 3; ++rep) {
+    ocp::SubsystemSolver cold(problem);
+    const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, 0.2);
+    const ocp::SolveResult r = cold.solve(robot.nominalConfiguration(), Eigen::VectorXd::Zero(problem.model.nv), ref,
+                                          ocp::makeParameters(problem), ocp::StartMode::Cold);
+    cold_ms.push_back(1e3 * r.solve_seconds);
+    cold_it = r.iterations;
+  }
+  report.add(p + "cold_solve_ms", bench::summarize(cold_ms).p50, "ms", "median of 3, to tol 1e-6");
+  report.add(p + "cold_iterations", cold_it, "iterations");
+
+  const LoopStats w3 = mpcLoop(robot, problem, settings.max_iter);
+  const LoopStats w2 = mpcLoop(robot, problem, 2);
+  const LoopStats w1 = mpcLoop(robot, problem, 1);
+  const double total_it = std::accumulate(w3.iterations.begin(), w3.iterations.end(), 0.0);
+  report.add(p + "warm_solve_ms", bench::summarize(w3.solve_ms).p50, "ms",
+             "median over " + std::to_string(kCycles) + " MPC cycles, cap " + std::to_string(settings.max_iter) +
+                 " iterations, p90 " + std::to_string(bench::summarize(w3.solve_ms).p90));
+  report.add(p + "warm_iterations", total_it / kCycles, "iterations", "mean per warm solve");
+  report.add(p + "ipopt_iteration_ms", 1e3 * w3.solve_s / total_it, "ms", "warm solve time / iterations");
+  const double share = w3.eval_s / w3.solve_s;
+  report.add(p + "eval_share", share, "fraction", std::string("goal <= 0.10: ") + (share <= 0.10 ? "met" : "not met"));
+  const double worst3 = *std::max_element(w3.violation.begin(), w3.violation.end());
+  report.add(p + "warm_infeasibility", worst3, "row units",
+             std::string("worst of ") + std::to_string(kCycles) + " warm solves capped at 3 iterations; goal <= 1e-4: " +
+                 (worst3 <= 1e-4 ? "met" : "not met") + "; accepted " + std::to_string(w3.accepted) + "/" +
+                 std::to_string(kCycles));
+  report.add(p + "warm_infeasibility_2iter", *std::max_element(w2.violation.begin(), w2.violation.end()), "row units",
+             "cap 2 iterations, worst of " + std::to_string(kCycles));
+  report.add(p + "warm_infeasibility_1iter", *std::max_element(w1.violation.begin(), w1.violation.end()), "row units",
+             "cap 1 iteration, worst of " + std::to_string(kCycles));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (!std::getenv("OPENBLAS_NUM_THREADS")) {
+    std::cerr << "bench ocp: OPENBLAS_NUM_THREADS is not set (scripts/bench sets it to 1); figures may use more threads\n";
+  }
+  const bool pinned = bench::pinToCore(1) || bench::pinToCore(0);
+  if (!pinned) std::cerr << "bench ocp: could not pin to a core\n";
+  std::cout << bench::machineDescription() << std::endl;
+  bench::Report report("ocp", 1);
+  benchRobot("quadruped", report);
+  benchRobot("quadruped_arm", report);
+  report.write(bench::outputDir(argc, argv));
+  return 0;
+}
