@@ -55,3 +55,49 @@ TEST_CASE("standing: the plan returns the base to its height and satisfies every
   CHECK(std::abs(q[2] - z_ref) <= 2e-3);
   CHECK(std::abs(q0[2] - z_ref) >= 0.029);
 }
+
+TEST_CASE("standing: a failed or non-finite solve is not handed on", "[standing]") {
+  const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
+  const ocp::OcpSettings settings = test::settingsWithNodes(20);
+  const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
+  ocp::SubsystemSolver solver(problem);
+  std::mt19937 rng(8);
+  Eigen::VectorXd q0, v0;
+  test::perturbedStanding(robot, problem.model, 0.02, 0.0, 0.05, rng, q0, v0);
+  ocp::Reference ref = ocp::standingReference(robot, problem.model, settings.nodes);
+  const ocp::OcpParameters par = ocp::makeParameters(problem);
+  REQUIRE(solver.solve(q0, v0, ref, par, ocp::StartMode::Cold).accepted);
+  const Eigen::VectorXd plan = solver.solution();
+
+  // A NaN in the reference makes the cost non-finite: Ipopt fails, the plan is kept.
+  ocp::Reference bad = ref;
+  bad.base_position(2, 5) = std::nan("");
+  const ocp::SolveResult r1 = solver.solve(q0, v0, bad, par, ocp::StartMode::Warm);
+  INFO("status " << r1.status);
+  CHECK_FALSE(r1.accepted);
+  CHECK(solver.solution() == plan);
+
+  // One iteration from a cold start leaves a large violation: not handed on either.
+  const ocp::SolveResult r2 = solver.solve(q0, v0, ref, par, ocp::StartMode::Cold, 1);
+  INFO("violation after 1 cold iteration " << r2.primal_infeasibility);
+  CHECK(r2.primal_infeasibility > settings.accept_infeasibility);
+  CHECK_FALSE(r2.accepted);
+  CHECK(solver.solution() == plan);
+}
+
+TEST_CASE("standing: the limited-memory Hessian option solves the same problem", "[standing]") {
+  const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
+  ocp::OcpSettings settings = test::settingsWithNodes(20);
+  settings.hessian = ocp::HessianMode::LimitedMemory;
+  settings.cold_max_iter = 300;
+  const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
+  ocp::SubsystemSolver solver(problem);
+  std::mt19937 rng(8);
+  Eigen::VectorXd q0, v0;
+  test::perturbedStanding(robot, problem.model, 0.02, 0.0, 0.05, rng, q0, v0);
+  const ocp::Reference ref = ocp::standingReference(robot, problem.model, settings.nodes);
+  const ocp::SolveResult r = solver.solve(q0, v0, ref, ocp::makeParameters(problem), ocp::StartMode::Cold);
+  WARN("limited-memory: status " << r.status << ", iterations " << r.iterations << ", violation " << r.primal_infeasibility);
+  CHECK(r.accepted);
+  CHECK(r.primal_infeasibility <= 1e-6);
+}
