@@ -22,11 +22,14 @@ if(SPLITMPC_WERROR)
   add_compile_options(-Werror)
 endif()
 if(SPLITMPC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -fno-sanitize=vptr: GCC 12's vptr check crashes inside LCM's C++ API (the static_cast of the C
+  # callback's user_data in lcm-cpp-impl.hpp segfaults under it, also in a five-line program).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   # GCC 12 reports false maybe-uninitialized warnings inside libstdc++'s <regex> (pulled in by
   # Catch2) once the sanitizers instrument it; they are not in our code and not real.
   add_compile_options(-Wno-maybe-uninitialized)
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
 # ---------------------------------------------------------------------------
@@ -56,6 +59,7 @@ add_subdirectory(model)
 add_subdirectory(simulator)
 add_subdirectory(ipc)
 add_subdirectory(subsystem_solver)
+add_subdirectory(coordinator)
 add_subdirectory(bench)
 
 if(SPLITMPC_BUILD_TESTS)

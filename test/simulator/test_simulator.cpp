@@ -30,6 +30,12 @@ std::atomic<bool> g_count_allocations{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer owns operator new/delete (and reports a malloc'd block freed by its delete as a
+// mismatch): no counting under ASan; the no-allocation test is skipped there.
+#define SPLITMPC_COUNT_ALLOCATIONS 0
+#else
+#define SPLITMPC_COUNT_ALLOCATIONS 1
 void* operator new(std::size_t size) {
   if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -37,6 +43,7 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace {
 
@@ -397,6 +404,7 @@ TEST_CASE("the simulation loop does not allocate after start-up", "[simulator]")
     CHECK(sim.pushes().size() >= 2);
     CHECK(sim.stats().commands_accepted > 10);
     // operator new only: LCM's C core and MuJoCo allocate with malloc, outside this count.
-    CHECK(g_allocations.load() == 0);
+    if (SPLITMPC_COUNT_ALLOCATIONS) CHECK(g_allocations.load() == 0);
+    else WARN("allocation counting is off under AddressSanitizer");
   }
 }
