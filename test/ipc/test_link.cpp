@@ -264,3 +264,48 @@ TEST_CASE("a slot serves one solver and unknown subsystems are refused", "[link]
   ipc::SolverLink successor(id, spec, "hind");
   CHECK(coordinator.slot(1).solverPid() == ::getpid());
 }
+
+namespace {
+void onTerm(int) {
+  ipc::removeOwnedSegmentsFromSignal();
+  ::_exit(0);
+}
+}  // namespace
+
+TEST_CASE("a SIGTERM handler of the coordinator ends the solver's wait and leaves no segment", "[link][fork]") {
+  const std::string id = test::uniqueRunId("sigterm");
+  test::SegmentGuard guard(id);
+  const ipc::LayoutSpec spec = quadrupedSpec();
+  int ready[2];
+  REQUIRE(::pipe(ready) == 0);
+  // The coordinator: creates the segment, installs the handler, reports, sleeps until signalled.
+  const pid_t coordinator_pid = forkChild([&] {
+    ipc::CoordinatorLink coordinator(id, spec);
+    struct sigaction sa {};
+    sa.sa_handler = onTerm;
+    sigemptyset(&sa.sa_mask);
+    if (::sigaction(SIGTERM, &sa, nullptr) != 0) return 4;
+    const char ok = 'k';
+    if (::write(ready[1], &ok, 1) != 1) return 5;
+    for (;;) ::pause();
+  });
+  test::ChildGuard coordinator(coordinator_pid);
+  char c = 0;
+  REQUIRE(::read(ready[0], &c, 1) == 1);
+  const pid_t solver_pid = forkChild([&] {
+    ipc::SolverLink solver(id, spec, "hind");
+    return solver.waitRequest(kTimeout) == ipc::WaitStatus::Exit ? 0 : 1;
+  });
+  test::ChildGuard solver(solver_pid);
+  {
+    const ipc::Segment view = ipc::Segment::attach(id, spec);
+    for (int attempt = 0; attempt < 5000 && view.slotHeader(1).solver_pid.load() == 0; ++attempt) ::usleep(1000);
+    REQUIRE(view.slotHeader(1).solver_pid.load() == solver_pid);
+  }
+  ::kill(coordinator_pid, SIGTERM);
+  CHECK(coordinator.wait() == 0);
+  CHECK(solver.wait() == 0);  // its wait returned Exit: the handler set mode EXIT and posted the slot
+  CHECK_FALSE(test::segmentExists(id));
+  ::close(ready[0]);
+  ::close(ready[1]);
+}
