@@ -63,7 +63,7 @@ class Layout {
   int contact(int k, int c) const { return rowBlock(k - 1) + dynamicsRows() + integrationRows() + frictionRows() + 4 * c; }
   int numConstraints() const { return N * rowStride(); }
 
-  /// "per node: x 19 + 18 = 37, u 12 + 12 = 24, total 61" (the paper's count of decision variables).
+  /// "per node: q 19 + v 18 + tau 12 + lambda 12 = 61 variables" (the paper's per-node count).
   void printPerNode(std::ostream& os) const {
     os << "per node: q " << nq() << " + v " << nv() << " + tau " << nj << " + lambda " << 3 * nc << " = "
        << nodeStride() << " variables";

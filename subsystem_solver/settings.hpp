@@ -9,7 +9,8 @@
 
 namespace splitmpc::ocp {
 
-/// How the Hessian of the Lagrangian is given to Ipopt.
+/// How the Hessian of the Lagrangian is given to Ipopt. (The exact Lagrangian Hessian is not
+/// implemented; `hessian: exact` is refused with that message.)
 enum class HessianMode {
   GaussNewton,    // J_r^T W J_r of the least-squares cost (PSD, constraint curvature ignored)
   LimitedMemory,  // Ipopt's L-BFGS approximation (hessian_approximation limited-memory)

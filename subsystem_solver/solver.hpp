@@ -49,7 +49,7 @@ class SubsystemSolver {
                     const OcpParameters& parameters, StartMode mode = StartMode::Warm, int max_iter = -1);
 
   /// Moves the stored primal and dual solution one node earlier (the last node repeated), as the
-  /// warm start of the next solve.
+  /// warm start of the next solve. The current plan (solution(), planState) is not moved.
   void shift();
 
   /// Forgets the stored solution (the next solve is cold).

@@ -57,6 +57,8 @@ TEST_CASE("bad OCP settings are refused naming file, key, value and expectation"
   CHECK_THAT(e, Catch::Contains("solver.max_iterations") && Catch::Contains("unknown key") && Catch::Contains("max_iter"));
   e = loadError("hessian", "solver: {hessian: newton}\n");
   CHECK_THAT(e, Catch::Contains("solver.hessian") && Catch::Contains("'newton'") && Catch::Contains("gauss_newton"));
+  e = loadError("exact", "solver: {hessian: exact}\n");
+  CHECK_THAT(e, Catch::Contains("solver.hessian") && Catch::Contains("not implemented"));
   e = loadError("weights", "weights: {swing_foot: [1, 2]}\n");
   CHECK_THAT(e, Catch::Contains("weights.swing_foot") && Catch::Contains("list of 3"));
   e = loadError("negative", "weights: {joint_torque: -1}\n");
