@@ -3,7 +3,9 @@
 # scripts/netns-run): the coordinator in the background, the simulator in the foreground, optional
 # lcm-logger; ends every child when the simulator ends or on Ctrl-C, and says who failed.
 #   demo-inside.sh LOGDIR ROBOT LCMLOG -- SIMULATOR-ARGS...
+# The executables are taken from $SPLITMPC_BUILD (default build/).
 set -u
+bin=${SPLITMPC_BUILD:-build}
 logs=$1 robot=$2 lcmlog=$3
 shift 4
 
@@ -18,13 +20,16 @@ trap 'echo "demo: interrupted"; exit 130' INT TERM
 if [ -n "$lcmlog" ]; then
   lcm-logger -f "$lcmlog" > "$logs/lcm-logger.log" 2>&1 &
   children+=($!)
+  echo $! >> "$logs/pids"
 fi
-build/coordinator/splitmpc_coordinator --robot "$robot" --mode stand > "$logs/coordinator.log" 2>&1 &
+"$bin/coordinator/splitmpc_coordinator" --robot "$robot" --mode stand > "$logs/coordinator.log" 2>&1 &
 coordinator=$!
 children+=($coordinator)
+echo $coordinator >> "$logs/pids"
 
-build/simulator/splitmpc_simulator --robot "$robot" "$@" > "$logs/simulator.log" 2>&1 &
+"$bin/simulator/splitmpc_simulator" --robot "$robot" "$@" > "$logs/simulator.log" 2>&1 &
 simulator=$!
+echo $simulator >> "$logs/pids"
 wait $simulator
 sim_rc=$?
 
