@@ -2,6 +2,7 @@
 add_library(splitmpc_subsystem_solver
   settings.cpp
   subsystem.cpp
+  partition.cpp
   reference.cpp
   problem.cpp
   ocp_nlp.cpp

@@ -127,6 +127,8 @@ void validateOcpSettings(const OcpSettings& s) {
                                                       {"solver.accept_infeasibility", s.accept_infeasibility}};
   for (const auto& [key, value] : positives)
     check(std::isfinite(value) && value > 0.0 && value < 1.0, f, key, num(value) + " (expected a number in (0, 1))");
+  check(s.mumps_permuting_scaling >= 0 && s.mumps_permuting_scaling <= 7, f, "solver.mumps_permuting_scaling",
+        std::to_string(s.mumps_permuting_scaling) + " (expected an integer in [0, 7])");
   check(s.print_level >= 0 && s.print_level <= 12, f, "solver.print_level",
         std::to_string(s.print_level) + " (expected an Ipopt print level in [0, 12])");
 }
@@ -192,7 +194,8 @@ OcpSettings loadOcpSettings(const std::string& path) {
   if (const YAML::Node v = root["solver"]) {
     r.onlyKeys(v, "solver",
                {"hessian", "max_iter", "cold_max_iter", "tol", "constr_viol_tol", "acceptable_tol", "warm_mu_init",
-                "warm_bound_push", "warm_mult_bound_push", "accept_infeasibility", "print_level"});
+                "warm_bound_push", "warm_mult_bound_push", "accept_infeasibility", "print_level",
+                "mumps_permuting_scaling"});
     if (v["hessian"]) {
       const std::string h = r.string(v["hessian"], "solver.hessian");
       if (h == "gauss_newton") s.hessian = HessianMode::GaussNewton;
@@ -205,6 +208,8 @@ OcpSettings loadOcpSettings(const std::string& path) {
     if (v["max_iter"]) s.max_iter = r.integer(v["max_iter"], "solver.max_iter");
     if (v["cold_max_iter"]) s.cold_max_iter = r.integer(v["cold_max_iter"], "solver.cold_max_iter");
     if (v["print_level"]) s.print_level = r.integer(v["print_level"], "solver.print_level");
+    if (v["mumps_permuting_scaling"])
+      s.mumps_permuting_scaling = r.integer(v["mumps_permuting_scaling"], "solver.mumps_permuting_scaling");
     const std::pair<const char*, double*> nums[] = {{"tol", &s.tol},
                                                     {"constr_viol_tol", &s.constr_viol_tol},
                                                     {"acceptable_tol", &s.acceptable_tol},

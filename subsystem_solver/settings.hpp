@@ -53,6 +53,10 @@ struct OcpSettings {
   double warm_mult_bound_push = 1e-6;  // warm_start_mult_bound_push
   double accept_infeasibility = 1e-2;  // a capped solve is handed on only below this violation
   int print_level = 0;               // Ipopt print_level (0: silent)
+  // MUMPS column permutation/scaling in the analysis phase (Ipopt mumps_permuting_scaling, 0..7).
+  // The analysis runs at every solve (the TNLP adapter rebuilds its spaces); 0 (off) cut the
+  // time per iteration by about a third on the centralized quadruped.
+  int mumps_permuting_scaling = 0;
 
   /// Where these settings came from (file path or "<defaults>"), for error messages.
   std::string source = "<defaults>";

@@ -15,6 +15,7 @@ SubsystemSolver::SubsystemSolver(const OcpProblem& problem) : problem_(problem) 
   o.SetStringValue("sb", "yes");
   o.SetIntegerValue("print_level", s.print_level);
   o.SetStringValue("linear_solver", "mumps");
+  o.SetIntegerValue("mumps_permuting_scaling", s.mumps_permuting_scaling);
   o.SetStringValue("fixed_variable_treatment", "make_parameter");
   o.SetStringValue("hessian_approximation", s.hessian == HessianMode::GaussNewton ? "exact" : "limited-memory");
   o.SetNumericValue("tol", s.tol);

@@ -115,7 +115,7 @@ TEST_CASE("constraint Jacobian matches central differences", "[derivatives]") {
   }
 }
 
-TEST_CASE("cost gradient matches central differences; GN Hessian is exact for linear residuals", "[derivatives]") {
+TEST_CASE("cost gradient matches central differences, GN Hessian is exact for linear residuals", "[derivatives]") {
   for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true}}) {
     Fixture f = makeFixture(c, 11);
     const Eigen::VectorXd& x = f.x;

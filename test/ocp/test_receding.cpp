@@ -1,6 +1,6 @@
 // Receding horizon on a trot: 20 shifted, warm-started solves (primal and dual solution moved by
 // one node, ReOptimizeTNLP) stay feasible and need fewer Ipopt iterations than cold starts of the
-// same problems; with the MPC cap of settings.max_iter = 3 iterations they stay feasible too.
+// same problems (every other cycle, to keep the test short); with the MPC cap of settings.max_iter = 3 iterations they stay feasible too.
 #include <catch2/catch.hpp>
 
 #include <numeric>
@@ -14,7 +14,7 @@ using namespace splitmpc;
 namespace {
 
 struct Loop {
-  std::vector<int> warm_iterations, cold_iterations;
+  std::vector<int> warm_iterations, cold_iterations, cold_cycles;  // cold_cycles: index into warm_*
   std::vector<double> warm_violation;
   int accepted = 0;
 };
@@ -44,7 +44,8 @@ Loop run(int warm_cap, bool with_cold) {
     loop.warm_iterations.push_back(w.iterations);
     loop.warm_violation.push_back(w.primal_infeasibility);
     loop.accepted += w.accepted ? 1 : 0;
-    if (with_cold) {
+    if (with_cold && i % 2 == 0) {  // every other cycle: cold solves cost ~6x a warm one
+      loop.cold_cycles.push_back(i - 1);
       const ocp::SolveResult c = cold.solve(q, v, ref, par, ocp::StartMode::Cold);
       CHECK(c.accepted);
       loop.cold_iterations.push_back(c.iterations);
@@ -71,6 +72,9 @@ TEST_CASE("receding: warm-started solves converge in fewer iterations than cold 
   // Converged solves: Ipopt stops at constr_viol_tol = 1e-8; 1e-6 is the brief's bound.
   CHECK(*std::max_element(loop.warm_violation.begin(), loop.warm_violation.end()) <= 1e-6);
   CHECK(mean(loop.warm_iterations) < mean(loop.cold_iterations));
+  // And cycle by cycle, on the problems solved both ways.
+  for (std::size_t j = 0; j < loop.cold_cycles.size(); ++j)
+    CHECK(loop.warm_iterations[static_cast<std::size_t>(loop.cold_cycles[j])] < loop.cold_iterations[j]);
 }
 
 TEST_CASE("receding: capped at 3 iterations per cycle the plans stay feasible", "[receding]") {
