@@ -115,7 +115,7 @@ TEST_CASE("constraint Jacobian matches central differences", "[derivatives]") {
   }
 }
 
-TEST_CASE("cost gradient matches central differences, GN Hessian is exact for linear residuals", "[derivatives]") {
+TEST_CASE("cost gradient matches central differences and the GN Hessian is exact for linear residuals", "[derivatives]") {
   for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true}}) {
     Fixture f = makeFixture(c, 11);
     const Eigen::VectorXd& x = f.x;
@@ -176,7 +176,7 @@ TEST_CASE("cost gradient matches central differences, GN Hessian is exact for li
   CHECK(H.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff() >= -1e-9 * H.norm());  // PSD
 }
 
-TEST_CASE("raw quaternion: the model rows do not depend on |quat|, the chain rule sees it", "[derivatives]") {
+TEST_CASE("raw quaternion: the model rows do not depend on |quat| and the chain rule sees it", "[derivatives]") {
   Fixture f = makeFixture({"quadruped", false}, 3);
   const ocp::Layout& L = f.problem->layout;
   Eigen::VectorXd x = f.x, g1, g2;

@@ -49,7 +49,7 @@ TEST_CASE("config/ocp.yaml loads and matches the documented defaults", "[setting
   CHECK(s.source == ocp::defaultOcpSettingsPath());
 }
 
-TEST_CASE("bad OCP settings are refused naming file, key, value and expectation", "[settings]") {
+TEST_CASE("bad OCP settings are refused naming file and key and value and expectation", "[settings]") {
   std::string e = loadError("dt", "horizon: {dt: -0.01}\n");
   CHECK_THAT(e, Catch::Contains("splitmpc_test_ocp_dt.yaml") && Catch::Contains("horizon.dt") &&
                     Catch::Contains("-0.01") && Catch::Contains("expected"));

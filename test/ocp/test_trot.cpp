@@ -9,7 +9,7 @@
 
 using namespace splitmpc;
 
-TEST_CASE("trot: swing feet reach the step height, stance feet stay put", "[trot]") {
+TEST_CASE("trot: swing feet reach the step height and stance feet stay put", "[trot]") {
   const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
   const ocp::OcpSettings settings = test::settingsWithNodes(50);
   const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
