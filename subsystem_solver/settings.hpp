@@ -55,7 +55,8 @@ struct OcpSettings {
   int print_level = 0;               // Ipopt print_level (0: silent)
   // MUMPS column permutation/scaling in the analysis phase (Ipopt mumps_permuting_scaling, 0..7).
   // The analysis runs at every solve (the TNLP adapter rebuilds its spaces); 0 (off) cut the
-  // time per iteration by about a third on the centralized quadruped.
+  // time per warm MPC iteration of the centralized quadruped by a quarter to a third against
+  // Ipopt's defaults (same-run A/B on one core).
   int mumps_permuting_scaling = 0;
 
   /// Where these settings came from (file path or "<defaults>"), for error messages.
