@@ -1,0 +1,452 @@
+#include "coordinator/admm.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+#include "model/config_error.hpp"
+
+namespace splitmpc::admm {
+
+// ---------------------------------------------------------------------------------------------
+// Settings
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+std::string at(const YAML::Node& node, const std::string& key) {
+  if (node.IsDefined() && node.Mark().line >= 0) return key + " (line " + std::to_string(node.Mark().line + 1) + ")";
+  return key;
+}
+
+void onlyKeys(const std::string& file, const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& known) {
+  if (!map.IsMap())
+    throw configError(file, prefix.empty() ? "document" : at(map, prefix), "is not a mapping (expected keys " + joinNames(known) + ")");
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const auto& n : known) ok = ok || n == k;
+    if (!ok) throw configError(file, at(kv.first, prefix.empty() ? k : prefix + "." + k), "unknown key (expected one of: " + joinNames(known) + ")");
+  }
+}
+
+double number(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (!node.IsScalar()) throw configError(file, at(node, key), "is not a scalar (expected a number)");
+  double v = 0.0;
+  try {
+    v = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw configError(file, at(node, key), "'" + node.Scalar() + "' is not a number (expected a number)");
+  }
+  if (!std::isfinite(v)) throw configError(file, at(node, key), "'" + node.Scalar() + "' is not finite (expected a finite number)");
+  return v;
+}
+
+int integer(const std::string& file, const YAML::Node& node, const std::string& key) {
+  const double v = number(file, node, key);
+  if (v != std::floor(v) || std::fabs(v) > 1e9)
+    throw configError(file, at(node, key), formatNumber(v) + " is not an integer (expected an integer)");
+  return static_cast<int>(v);
+}
+
+bool boolean(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (node.IsScalar()) {
+    if (node.Scalar() == "true") return true;
+    if (node.Scalar() == "false") return false;
+  }
+  throw configError(file, at(node, key), "'" + (node.IsScalar() ? node.Scalar() : std::string("?")) + "' is not a boolean (expected true or false)");
+}
+
+void check(bool ok, const std::string& source, const std::string& key, const std::string& problem) {
+  if (!ok) throw configError(source, key, problem);
+}
+
+}  // namespace
+
+void validateAdmmSettings(const AdmmSettings& s) {
+  const std::string& f = s.source;
+  check(s.rho > 0.0, f, "rho", formatNumber(s.rho) + " is not positive (expected rho > 0)");
+  check(s.sigma >= 0.0, f, "sigma", formatNumber(s.sigma) + " is negative (expected sigma >= 0)");
+  check(s.epsilon > 0.0, f, "epsilon", formatNumber(s.epsilon) + " is not positive (expected epsilon > 0)");
+  check(s.max_iterations >= 1, f, "max_iterations", std::to_string(s.max_iterations) + " is below 1 (expected an integer >= 1)");
+  check(s.ipopt_iterations >= 1, f, "ipopt_iterations",
+        std::to_string(s.ipopt_iterations) + " is below 1 (expected an integer >= 1)");
+  check(s.over_relaxation >= 1.0 && s.over_relaxation < 2.0, f, "over_relaxation",
+        formatNumber(s.over_relaxation) + " is outside [1, 2) (expected alpha in [1, 2))");
+  check(s.accept_infeasibility > 0.0 && s.accept_infeasibility < 1.0, f, "accept_infeasibility",
+        formatNumber(s.accept_infeasibility) + " is outside (0, 1) (expected a violation bound in (0, 1))");
+  check(s.coupling_relaxation > 0.0 && s.coupling_relaxation <= 1.0, f, "coupling_relaxation",
+        formatNumber(s.coupling_relaxation) + " is outside (0, 1] (expected beta in (0, 1])");
+  check(s.adaptive_mu > 1.0, f, "adaptive_rho.mu", formatNumber(s.adaptive_mu) + " is not above 1 (expected mu > 1)");
+  check(s.adaptive_tau > 1.0, f, "adaptive_rho.tau", formatNumber(s.adaptive_tau) + " is not above 1 (expected tau > 1)");
+}
+
+AdmmSettings loadAdmmSettings(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw configError(path, "file", "cannot be read (expected an ADMM settings YAML)");
+  } catch (const YAML::Exception& e) {
+    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
+  }
+  AdmmSettings s;
+  s.source = path;
+  if (root.IsNull()) return s;
+  onlyKeys(path, root, "", {"rho", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
+                           "accept_infeasibility", "coupling_relaxation"});
+  if (root["rho"]) s.rho = number(path, root["rho"], "rho");
+  if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
+  if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
+  if (root["max_iterations"]) s.max_iterations = integer(path, root["max_iterations"], "max_iterations");
+  if (root["ipopt_iterations"]) s.ipopt_iterations = integer(path, root["ipopt_iterations"], "ipopt_iterations");
+  if (root["over_relaxation"]) s.over_relaxation = number(path, root["over_relaxation"], "over_relaxation");
+  if (root["accept_infeasibility"]) s.accept_infeasibility = number(path, root["accept_infeasibility"], "accept_infeasibility");
+  if (root["coupling_relaxation"]) s.coupling_relaxation = number(path, root["coupling_relaxation"], "coupling_relaxation");
+  if (const YAML::Node a = root["adaptive_rho"]) {
+    onlyKeys(path, a, "adaptive_rho", {"enabled", "mu", "tau"});
+    if (a["enabled"]) s.adaptive_rho = boolean(path, a["enabled"], "adaptive_rho.enabled");
+    if (a["mu"]) s.adaptive_mu = number(path, a["mu"], "adaptive_rho.mu");
+    if (a["tau"]) s.adaptive_tau = number(path, a["tau"], "adaptive_rho.tau");
+  }
+  validateAdmmSettings(s);
+  return s;
+}
+
+std::string defaultAdmmSettingsPath() { return std::string(SPLITMPC_ADMM_CONFIG_DIR) + "/admm.yaml"; }
+
+ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_subsystems, const AdmmSettings& admm) {
+  if (num_subsystems < 1) throw std::invalid_argument("subsystemSettings: num_subsystems " + std::to_string(num_subsystems) + " < 1");
+  ocp::OcpSettings s = settings;
+  const double share = 1.0 / num_subsystems;
+  s.weights.base_position *= share;
+  s.weights.base_orientation *= share;
+  s.weights.base_linear_velocity *= share;
+  s.weights.base_angular_velocity *= share;
+  s.accept_infeasibility = admm.accept_infeasibility;
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Iterates
+// ---------------------------------------------------------------------------------------------
+
+void extractIterate(const ocp::OcpProblem& p, const Eigen::VectorXd& x, SubsystemIterate& out) {
+  const ocp::Layout& L = p.layout;
+  if (x.size() != L.numVariables())
+    throw std::invalid_argument("extractIterate: solution has " + std::to_string(x.size()) + " entries (expected " +
+                                std::to_string(L.numVariables()) + ")");
+  const int N = L.N;
+  out.q.resize(L.nj, N + 1);
+  out.v.resize(L.nj, N + 1);
+  out.a.resize(L.nj, N);
+  out.forces.resize(3 * L.nc, N);
+  out.twist.resize(6, N + 1);
+  out.x.resize(L.nx(), N + 1);
+  const double inv_dt = 1.0 / p.settings.dt;
+  for (int k = 0; k <= N; ++k) {
+    out.x.col(k) = x.segment(L.x(k), L.nx());
+    out.twist.col(k) = x.segment<6>(L.v(k));
+    for (int a = 0; a < L.nj; ++a) {
+      out.q(a, k) = x[L.jointPosition(k, a)];
+      out.v(a, k) = x[L.jointVelocity(k, a)];
+    }
+    if (k == N) break;
+    for (int a = 0; a < L.nj; ++a) out.a(a, k) = (x[L.jointVelocity(k + 1, a)] - x[L.jointVelocity(k, a)]) * inv_dt;
+    for (int c = 0; c < L.nc; ++c) out.forces.block<3, 1>(3 * c, k) = x.segment<3>(L.lambda(k, c));
+  }
+}
+
+WholeBodyGuess staticGuess(const ocp::OcpProblem& p, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                           const ocp::Reference& reference) {
+  const model::Model& md = p.model;
+  const int N = p.layout.N, nc = static_cast<int>(md.contact_frames.size());
+  WholeBodyGuess g;
+  g.q = q0.tail(md.nj).replicate(1, N + 1);
+  g.v = v0.tail(md.nj).replicate(1, N + 1);
+  g.a = Eigen::MatrixXd::Zero(md.nj, N);
+  g.forces = Eigen::MatrixXd::Zero(3 * nc, N);
+  for (int k = 0; k < N; ++k) {
+    const int ns = reference.stanceCount(k);
+    for (int c = 0; c < nc; ++c)
+      if (ns > 0 && reference.stance(c, k)) g.forces(3 * c + 2, k) = p.total_mass * p.gravity / ns;
+  }
+  return g;
+}
+
+WholeBodyGuess planGuess(const ocp::OcpProblem& p, const Eigen::VectorXd& solution) {
+  if (p.subsystem.nj() != p.model.nj || p.subsystem.nc() != static_cast<int>(p.model.contact_frames.size()))
+    throw std::invalid_argument("planGuess: problem '" + p.subsystem.name + "' is not centralized");
+  SubsystemIterate it;
+  extractIterate(p, solution, it);
+  return WholeBodyGuess{it.q, it.v, it.a, it.forces};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Core
+// ---------------------------------------------------------------------------------------------
+
+AdmmCore::AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings settings)
+    : problems_(std::move(problems)), settings_(std::move(settings)) {
+  validateAdmmSettings(settings_);
+  if (problems_.empty()) throw std::invalid_argument("AdmmCore: no subsystem");
+  N_ = problems_[0]->layout.N;
+  const model::Model& md = problems_[0]->model;
+  for (const auto* p : problems_)
+    if (p->layout.N != N_ || p->model.nv != md.nv)
+      throw std::invalid_argument("AdmmCore: subsystem '" + p->subsystem.name + "' has another horizon or robot than '" +
+                                  problems_[0]->subsystem.name + "'");
+  const int S = size();
+  z_ = Eigen::MatrixXd::Zero(6, N_ + 1);
+  z_prev_ = z_;
+  w_sum_ = z_;
+  y_.assign(static_cast<std::size_t>(S), z_);
+  w_.assign(static_cast<std::size_t>(S), z_);
+  joint_q_ = Eigen::MatrixXd::Zero(md.nj, N_ + 1);
+  joint_v_ = Eigen::MatrixXd::Zero(md.nj, N_ + 1);
+  joint_a_ = Eigen::MatrixXd::Zero(md.nj, N_);
+  forces_ = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(md.contact_frames.size()), N_);
+  rho_ = settings_.rho;
+}
+
+void AdmmCore::assemble(double beta) {
+  const double keep = 1.0 - beta;
+  for (std::size_t i = 0; i < problems_.size(); ++i) {
+    const ocp::Subsystem& s = problems_[i]->subsystem;
+    const SubsystemIterate& it = iterates_[i];
+    for (int a = 0; a < s.nj(); ++a) {
+      const int j = s.joints[static_cast<std::size_t>(a)];
+      joint_q_.row(j) = beta * it.q.row(a) + keep * joint_q_.row(j);
+      joint_v_.row(j) = beta * it.v.row(a) + keep * joint_v_.row(j);
+      joint_a_.row(j) = beta * it.a.row(a) + keep * joint_a_.row(j);
+    }
+    for (int c = 0; c < s.nc(); ++c) {
+      auto f = forces_.middleRows(3 * s.contacts[static_cast<std::size_t>(c)], 3);
+      f = beta * it.forces.middleRows(3 * c, 3) + keep * f;
+    }
+  }
+}
+
+void AdmmCore::initialize(const std::vector<SubsystemIterate>& iterates) {
+  if (static_cast<int>(iterates.size()) != size()) throw std::invalid_argument("AdmmCore::initialize: wrong number of iterates");
+  iterates_ = iterates;
+  assemble(1.0);
+  z_.setZero();
+  for (const auto& it : iterates_) z_ += it.twist;
+  z_ /= static_cast<double>(size());
+  z_prev_ = z_;
+  for (auto& y : y_) y.setZero();
+  rho_ = settings_.rho;
+}
+
+void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
+  const ocp::OcpProblem& p = *problems_[static_cast<std::size_t>(i)];
+  if (out.other_q.rows() != static_cast<Eigen::Index>(p.other_joints.size()) || out.twist_target.cols() != N_ + 1)
+    out = ocp::makeParameters(p);
+  for (std::size_t b = 0; b < p.other_joints.size(); ++b) {
+    const int j = p.other_joints[b];
+    const auto r = static_cast<Eigen::Index>(b);
+    out.other_q.row(r) = joint_q_.row(j);
+    out.other_v.row(r) = joint_v_.row(j);
+    out.other_a.row(r) = joint_a_.row(j);
+  }
+  for (std::size_t b = 0; b < p.other_contacts.size(); ++b)
+    out.other_forces.middleRows(3 * static_cast<Eigen::Index>(b), 3) = forces_.middleRows(3 * p.other_contacts[b], 3);
+  out.twist_target = z_ - y_[static_cast<std::size_t>(i)];
+  out.rho = rho_;
+  out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
+  out.sigma = settings_.sigma;
+}
+
+Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
+  if (static_cast<int>(iterates.size()) != size()) throw std::invalid_argument("AdmmCore::update: wrong number of iterates");
+  iterates_ = iterates;
+  assemble(settings_.coupling_relaxation);
+  const int S = size();
+  const double alpha = settings_.over_relaxation;
+  z_prev_ = z_;
+  w_sum_.setZero();
+  for (int i = 0; i < S; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    w_[ui] = alpha * iterates_[ui].twist + (1.0 - alpha) * z_prev_;
+    w_sum_ += w_[ui] + y_[ui];
+  }
+  z_ = w_sum_ / static_cast<double>(S);
+  for (int i = 0; i < S; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    y_[ui] += w_[ui] - z_;
+  }
+  Residuals r;
+  double primal2 = 0.0, pair2 = 0.0;
+  for (int i = 0; i < S; ++i) {
+    primal2 += (iterates_[static_cast<std::size_t>(i)].twist - z_).squaredNorm();
+    for (int j = i + 1; j < S; ++j)
+      pair2 += (iterates_[static_cast<std::size_t>(i)].twist - iterates_[static_cast<std::size_t>(j)].twist).squaredNorm();
+  }
+  r.primal = std::sqrt(primal2);
+  r.pairwise = std::sqrt(pair2);
+  r.dual = rho_ * std::sqrt(static_cast<double>(S)) * (z_ - z_prev_).norm();
+  if (settings_.adaptive_rho) {
+    const double tau = settings_.adaptive_tau, mu = settings_.adaptive_mu;
+    if (r.primal > mu * r.dual) {
+      rho_ *= tau;
+      for (auto& y : y_) y /= tau;
+    } else if (r.dual > mu * r.primal) {
+      rho_ /= tau;
+      for (auto& y : y_) y *= tau;
+    }
+  }
+  r.rho = rho_;
+  return r;
+}
+
+namespace {
+/// Columns k <- k + 1 for k < cols - 1; the last column kept.
+void shiftColumns(Eigen::Ref<Eigen::MatrixXd> m) {
+  for (Eigen::Index k = 0; k + 1 < m.cols(); ++k) m.col(k) = m.col(k + 1);
+}
+}  // namespace
+
+void AdmmCore::shift() {
+  shiftColumns(z_);
+  shiftColumns(z_prev_);
+  for (auto& y : y_) shiftColumns(y);
+  for (auto& it : iterates_) {
+    shiftColumns(it.q);
+    shiftColumns(it.v);
+    shiftColumns(it.a);
+    shiftColumns(it.forces);
+    shiftColumns(it.twist);
+    shiftColumns(it.x);
+  }
+  shiftColumns(joint_q_);
+  shiftColumns(joint_v_);
+  shiftColumns(joint_a_);
+  shiftColumns(forces_);
+}
+
+void printVariables(std::ostream& os, const std::vector<const ocp::OcpProblem*>& problems) {
+  for (const auto* p : problems) {
+    const ocp::Layout& L = p->layout;
+    // The paper's figures: 61 per node for the whole quadruped (nj 12, 4 contacts), 37 for half of
+    // it (6 joints, 2 contacts), 31 for the 6-DoF arm (no contact).
+    std::string paper = "-";
+    if (L.nj == 12 && L.nc == 4) paper = "61 (centralized quadruped)";
+    if (L.nj == 6 && L.nc == 2) paper = "37 (half quadruped)";
+    if (L.nj == 6 && L.nc == 0) paper = "31 (arm)";
+    os << p->robot_name << " / " << p->subsystem.name << ": ";
+    L.printPerNode(os);
+    os << "; paper: " << paper << '\n';
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Driver
+// ---------------------------------------------------------------------------------------------
+
+AdmmDriver::AdmmDriver(const model::RobotDescription& robot, const std::vector<ocp::Subsystem>& partition,
+                       const ocp::OcpSettings& ocp_settings, AdmmSettings settings) {
+  const int S = static_cast<int>(partition.size());
+  const ocp::OcpSettings local = subsystemSettings(ocp_settings, S, settings);
+  std::vector<const ocp::OcpProblem*> ptrs;
+  for (const ocp::Subsystem& s : partition) {
+    problems_.push_back(std::make_unique<ocp::OcpProblem>(robot, s, local));
+    ptrs.push_back(problems_.back().get());
+  }
+  for (const auto& p : problems_) {
+    solvers_.push_back(std::make_unique<ocp::SubsystemSolver>(*p));
+    parameters_.push_back(ocp::makeParameters(*p));
+  }
+  iterates_.resize(static_cast<std::size_t>(S));
+  core_ = std::make_unique<AdmmCore>(ptrs, std::move(settings));
+}
+
+bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference) {
+  return initialize(q0, v0, reference, staticGuess(*problems_[0], q0, v0, reference));
+}
+
+bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
+                            const WholeBodyGuess& guess) {
+  bool ok = true;
+  for (int i = 0; i < size(); ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const ocp::OcpProblem& p = *problems_[ui];
+    ocp::OcpParameters& par = parameters_[ui];
+    par = ocp::makeParameters(p);
+    for (std::size_t b = 0; b < p.other_joints.size(); ++b) {
+      const auto r = static_cast<Eigen::Index>(b);
+      par.other_q.row(r) = guess.q.row(p.other_joints[b]);
+      par.other_v.row(r) = guess.v.row(p.other_joints[b]);
+      par.other_a.row(r) = guess.a.row(p.other_joints[b]);
+    }
+    for (std::size_t b = 0; b < p.other_contacts.size(); ++b)
+      par.other_forces.middleRows(3 * static_cast<Eigen::Index>(b), 3) = guess.forces.middleRows(3 * p.other_contacts[b], 3);
+    solvers_[ui]->reset();
+    const ocp::SolveResult r = solvers_[ui]->solve(q0, v0, reference, par, ocp::StartMode::Cold);
+    ok = ok && r.accepted;
+    extractIterate(p, solvers_[ui]->solution(), iterates_[ui]);
+  }
+  core_->initialize(iterates_);
+  return ok;
+}
+
+IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference) {
+  IterationRecord rec;
+  const int cap = core_->settings().ipopt_iterations;
+  // All parameters from the previous iterate first (Jacobi order: each solve independent).
+  for (int i = 0; i < size(); ++i) core_->parameters(i, parameters_[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < size(); ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    rec.solves.push_back(solvers_[ui]->solve(q0, v0, reference, parameters_[ui], ocp::StartMode::Warm, cap));
+    extractIterate(*problems_[ui], solvers_[ui]->solution(), iterates_[ui]);
+  }
+  rec.residuals = core_->update(iterates_);
+  return rec;
+}
+
+std::vector<IterationRecord> AdmmDriver::run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference) {
+  std::vector<IterationRecord> out;
+  for (int n = 0; n < core_->settings().max_iterations; ++n) {
+    out.push_back(iterate(q0, v0, reference));
+    if (out.back().residuals.primal < core_->settings().epsilon) break;
+  }
+  return out;
+}
+
+void AdmmDriver::shift() {
+  for (auto& s : solvers_) s->shift();
+  core_->shift();
+}
+
+void AdmmDriver::mergedState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const {
+  const model::Model& md = problems_[0]->model;
+  q = Eigen::VectorXd::Zero(md.nq);
+  v = Eigen::VectorXd::Zero(md.nv);
+  Eigen::Vector4d quat = Eigen::Vector4d::Zero();
+  for (int i = 0; i < size(); ++i) {
+    const SubsystemIterate& it = core_->iterate(i);
+    q.head<3>() += it.x.col(k).head<3>();
+    Eigen::Vector4d qi = it.x.col(k).segment<4>(3);
+    quat += qi / qi.norm();
+    v.head<6>() += it.twist.col(k);
+  }
+  q.head<3>() /= static_cast<double>(size());
+  v.head<6>() /= static_cast<double>(size());
+  q.segment<4>(3) = quat.normalized();
+  q.tail(md.nj) = core_->jointPositions().col(k);
+  v.tail(md.nj) = core_->jointVelocities().col(k);
+}
+
+Eigen::VectorXd AdmmDriver::mergedTorques(int k) const {
+  const model::Model& md = problems_[0]->model;
+  Eigen::VectorXd tau(md.nj);
+  for (int i = 0; i < size(); ++i) {
+    const ocp::OcpProblem& p = *problems_[static_cast<std::size_t>(i)];
+    const Eigen::VectorXd& x = solvers_[static_cast<std::size_t>(i)]->solution();
+    for (int a = 0; a < p.layout.nj; ++a) tau[p.subsystem.joints[static_cast<std::size_t>(a)]] = x[p.layout.tau(k, a)];
+  }
+  return tau;
+}
+
+}  // namespace splitmpc::admm

@@ -1,0 +1,205 @@
+#pragma once
+// Consensus ADMM over the subsystems of a partition (paper sec. III-B, eq. 11-14, Algorithm 1).
+//
+// Every subsystem i solves its local OCP (subsystem_solver) for its own joints and contacts with
+// the full rigid-body model; the joints and contacts it does not own enter as parameters from
+// their owners' last iterate (eq. 10). The shared variable is the base twist at every node
+// (6 x (N+1), base frame): z is the consensus, y_i the scaled dual of subsystem i.
+//
+// One ADMM iteration n (AdmmCore, transport-free; the order of operations is fixed):
+//   1. for i = 0..S-1 (independent, may run in parallel): parameters(i) built from the iterate of
+//      n-1 only (others' q, v, a, forces; twist_target = z - y_i; rho; proximal_x = own x; sigma);
+//      the subsystem solves warm-started with settings.ipopt_iterations Ipopt iterations.
+//   2. update(iterates): for i = 0..S-1 in order, w_i = alpha v_i + (1 - alpha) z^{n-1}; then
+//      z^n = (1/S) sum_i (w_i + y_i) (summed in subsystem order); y_i += w_i - z^n;
+//      primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual s = rho sqrt(S) ||z^n - z^{n-1}||_F,
+//      pairwise (eq. 11) sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2); with adaptive rho, rho and y are
+//      rescaled after the residuals (residual balancing).
+//   3. stop when ||r||_2 < epsilon or at settings.max_iterations.
+// A process that runs subsystem i (issue 6) needs, to reproduce the iterates: its robot, subsystem,
+// OCP settings (subsystemSettings) and solver history; the initial state and reference of the tick;
+// and from the coordinator, before each solve, parameters(i) (or the global joint/force trajectories,
+// z, y_i and rho from which parameters() builds it). It publishes its SubsystemIterate.
+// Receding horizon: shift() moves z, y and the stored iterates one node earlier (last node repeated),
+// in step with SubsystemSolver::shift().
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/robot_description.hpp"
+#include "subsystem_solver/problem.hpp"
+#include "subsystem_solver/reference.hpp"
+#include "subsystem_solver/settings.hpp"
+#include "subsystem_solver/solver.hpp"
+#include "subsystem_solver/subsystem.hpp"
+
+namespace splitmpc::admm {
+
+/// Settings of the ADMM (config/admm.yaml; every key optional, unknown keys refused).
+struct AdmmSettings {
+  double rho = 200.0;        // consensus weight (cost 0.5 rho |v_base - (z - y_i)|^2), > 0
+  double sigma = 1.0;        // proximal weight (cost 0.5 sigma |x_i - x_i^prev|^2), >= 0
+  double epsilon = 1e-3;     // stopping threshold on ||r||_2 (m/s and rad/s mixed), > 0
+  int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
+  int ipopt_iterations = 1;  // Ipopt iterations per subsystem per ADMM iteration, >= 1
+  double over_relaxation = 1.0;  // alpha in [1, 2)
+  bool adaptive_rho = false;     // residual balancing
+  double adaptive_mu = 10.0;     // > 1: rescale when one residual exceeds mu times the other
+  double adaptive_tau = 2.0;     // > 1: rho multiplied (divided) by tau, scaled duals divided (multiplied)
+  // A local solve capped at ipopt_iterations is handed on when its largest constraint violation
+  // (row units, see ocp::SolveResult) is below this, in (0, 1) (replaces the OCP settings' value).
+  double accept_infeasibility = 0.5;
+  // beta in (0, 1]: the others' trajectories handed to a subsystem are beta * (owner's new iterate)
+  // + (1 - beta) * (what was handed before) (1: the owner's last iterate, as in the paper). Below 1
+  // it damps the Jacobi over-correction of the coupling (two subsystems correcting the same base
+  // error with their own forces at once).
+  double coupling_relaxation = 1.0;
+  std::string source = "<defaults>";  // file or "<defaults>", for error messages
+};
+
+/// Reads and validates an ADMM settings YAML. Throws splitmpc::ConfigError naming the file, the
+/// key, the value and the expectation.
+AdmmSettings loadAdmmSettings(const std::string& path);
+/// Same checks on settings built in code (errors name settings.source).
+void validateAdmmSettings(const AdmmSettings& settings);
+/// config/admm.yaml in the source tree.
+std::string defaultAdmmSettingsPath();
+
+/// OCP settings of one of `num_subsystems` local problems: the base terms of the cost (base
+/// position, orientation, linear and angular velocity weights) divided by num_subsystems, so that
+/// the sum of the local costs is the centralized cost (each subsystem carries its share of the
+/// shared base); accept_infeasibility from the ADMM settings. Everything else unchanged.
+ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_subsystems, const AdmmSettings& admm);
+
+/// A whole-body guess of the joint and contact trajectories (Algorithm 1's x^guess, u^guess), from
+/// which every subsystem takes the others' parameters when it is initialized.
+struct WholeBodyGuess {
+  Eigen::MatrixXd q;       // nj x (N+1), rad, YAML joint order
+  Eigen::MatrixXd v;       // nj x (N+1), rad/s
+  Eigen::MatrixXd a;       // nj x N, rad/s^2
+  Eigen::MatrixXd forces;  // 3 ncontacts x N, N, world
+};
+/// Constant guess: joints held at (q0, v0), a = 0, the weight shared by the stance feet (z).
+WholeBodyGuess staticGuess(const ocp::OcpProblem& problem, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                           const ocp::Reference& reference);
+/// The guess from a plan (NLP vector) of the centralized problem `problem`.
+WholeBodyGuess planGuess(const ocp::OcpProblem& problem, const Eigen::VectorXd& solution);
+
+/// What subsystem i publishes after a solve (its current plan), sizes from its problem.
+struct SubsystemIterate {
+  Eigen::MatrixXd q;       // own joints, nj_i x (N+1), rad
+  Eigen::MatrixXd v;       // own joints, nj_i x (N+1), rad/s
+  Eigen::MatrixXd a;       // own joints, nj_i x N, rad/s^2, (v_{k+1} - v_k) / dt
+  Eigen::MatrixXd forces;  // own contacts, 3 nc_i x N, N, world
+  Eigen::Matrix<double, 6, Eigen::Dynamic> twist;  // base twist, 6 x (N+1), base frame
+  Eigen::MatrixXd x;       // states x_k, nx_i x (N+1), layout order (proximal target)
+};
+
+/// Fills `out` from an NLP vector of `problem` (layout.numVariables()).
+void extractIterate(const ocp::OcpProblem& problem, const Eigen::VectorXd& solution, SubsystemIterate& out);
+
+/// Residuals of one ADMM iteration.
+struct Residuals {
+  double primal = 0.0;    // ||r||_2 = sqrt(sum_i,k |v_i,k - z_k|^2)
+  double dual = 0.0;      // rho sqrt(S) ||z^n - z^{n-1}||_F
+  double pairwise = 0.0;  // eq. 11: sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2)
+  double rho = 0.0;       // rho used in the NEXT iteration (after adaptation)
+};
+
+/// The transport-free ADMM state and updates (see the file comment for the order of operations).
+class AdmmCore {
+ public:
+  /// `problems` (one per subsystem, same robot and horizon) must outlive the core.
+  AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings settings);
+
+  /// Sets the iterates, z = mean of the base twists (subsystem order), y = 0, rho = settings.rho.
+  void initialize(const std::vector<SubsystemIterate>& iterates);
+  /// Parameters of subsystem i for its next solve, from the current iterates, z, y_i and rho.
+  void parameters(int i, ocp::OcpParameters& out) const;
+  /// Takes the new iterates of every subsystem, updates z, y (and rho); returns the residuals.
+  Residuals update(const std::vector<SubsystemIterate>& iterates);
+  /// Moves z, y and the iterates one node earlier (last node repeated; a and forces: last kept).
+  void shift();
+
+  int size() const { return static_cast<int>(problems_.size()); }
+  const AdmmSettings& settings() const { return settings_; }
+  double rho() const { return rho_; }
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>& consensus() const { return z_; }
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>& dual(int i) const { return y_[static_cast<std::size_t>(i)]; }
+  const SubsystemIterate& iterate(int i) const { return iterates_[static_cast<std::size_t>(i)]; }
+  /// Global joint trajectories assembled from the owners (nj x (N+1), nj x N) and forces (3 nc x N).
+  const Eigen::MatrixXd& jointPositions() const { return joint_q_; }
+  const Eigen::MatrixXd& jointVelocities() const { return joint_v_; }
+  const Eigen::MatrixXd& jointAccelerations() const { return joint_a_; }
+  const Eigen::MatrixXd& contactForces() const { return forces_; }
+
+ private:
+  void assemble(double beta);
+
+  std::vector<const ocp::OcpProblem*> problems_;
+  AdmmSettings settings_;
+  int N_ = 0;
+  double rho_ = 0.0;
+  std::vector<SubsystemIterate> iterates_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> z_, z_prev_, w_sum_;
+  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> y_, w_;
+  Eigen::MatrixXd joint_q_, joint_v_, joint_a_, forces_;
+};
+
+/// Per node reduced decision variables of each subsystem beside the paper's figures (61
+/// centralized quadruped, 37 half quadruped, 31 arm), one line each.
+void printVariables(std::ostream& os, const std::vector<const ocp::OcpProblem*>& problems);
+
+/// One ADMM iteration's record.
+struct IterationRecord {
+  Residuals residuals;
+  std::vector<ocp::SolveResult> solves;  // per subsystem
+};
+
+/// In-process, sequential driver of Algorithm 1: one SubsystemSolver per subsystem, warm-started
+/// at every ADMM iteration.
+class AdmmDriver {
+ public:
+  /// One local problem per subsystem with subsystemSettings(ocp_settings, S).
+  AdmmDriver(const model::RobotDescription& robot, const std::vector<ocp::Subsystem>& partition,
+             const ocp::OcpSettings& ocp_settings, AdmmSettings settings);
+
+  /// Warm start: every subsystem solved cold (cold_max_iter) from (q0, v0) with rho = sigma = 0
+  /// and the others' parameters from `guess`; then AdmmCore::initialize. Returns false if a cold
+  /// solve was not accepted.
+  bool initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
+                  const WholeBodyGuess& guess);
+  /// Same with staticGuess(q0, v0, reference).
+  bool initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
+  /// One ADMM iteration from the robot state (q0 nq, v0 nv) (requires initialize()).
+  IterationRecord iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
+  /// Iterates until ||r||_2 < epsilon or max_iterations; returns every iteration's record.
+  std::vector<IterationRecord> run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
+  /// Receding horizon: shifts every solver's primal/dual warm start and the core (z, y, iterates).
+  void shift();
+
+  /// Merged plan at node k: base position, twist = mean over subsystems (subsystem order),
+  /// orientation = normalized mean quaternion; joints from their owners. q (nq), v (nv).
+  void mergedState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const;
+  /// First-node torques of the merged plan (nj, YAML order), Nm.
+  Eigen::VectorXd mergedTorques(int k) const;
+
+  int size() const { return static_cast<int>(problems_.size()); }
+  const ocp::OcpProblem& problem(int i) const { return *problems_[static_cast<std::size_t>(i)]; }
+  ocp::SubsystemSolver& solver(int i) { return *solvers_[static_cast<std::size_t>(i)]; }
+  const AdmmCore& core() const { return *core_; }
+  AdmmCore& core() { return *core_; }
+
+ private:
+  std::vector<std::unique_ptr<ocp::OcpProblem>> problems_;
+  std::vector<std::unique_ptr<ocp::SubsystemSolver>> solvers_;
+  std::unique_ptr<AdmmCore> core_;
+  std::vector<SubsystemIterate> iterates_;
+  std::vector<ocp::OcpParameters> parameters_;
+};
+
+}  // namespace splitmpc::admm

@@ -1,0 +1,11 @@
+# Tests of the ADMM over subsystems: partitions (subsystem_solver/partition) and coordinator/admm (label admm).
+add_executable(splitmpc_test_admm
+  test_main.cpp
+  test_partition.cpp
+)
+target_link_libraries(splitmpc_test_admm PRIVATE splitmpc_coordinator splitmpc_subsystem_solver Catch2::Catch2)
+# test/ocp for ocp_test_util.hpp (perturbed standing states).
+target_include_directories(splitmpc_test_admm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/ocp)
+target_compile_definitions(splitmpc_test_admm PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}"
+  SPLITMPC_ADMM_OUTPUT_DIR="${CMAKE_BINARY_DIR}/admm")
+catch_discover_tests(splitmpc_test_admm PROPERTIES LABELS admm)

@@ -1,0 +1,29 @@
+#pragma once
+// Shared set-up of the ADMM tests: robots, partitions, settings and the CSV output folder.
+#include <string>
+
+#include "coordinator/admm.hpp"
+#include "model/robot_description.hpp"
+#include "subsystem_solver/partition.hpp"
+#include "subsystem_solver/settings.hpp"
+
+namespace splitmpc::test {
+
+inline model::RobotDescription loadRobot(const std::string& name) {
+  return model::loadRobotDescription(std::string(SPLITMPC_CONFIG_DIR) + "/robots/" + name + ".yaml");
+}
+
+/// config/ocp.yaml with `nodes` shooting intervals.
+inline ocp::OcpSettings ocpSettings(int nodes) {
+  ocp::OcpSettings s = ocp::loadOcpSettings(std::string(SPLITMPC_CONFIG_DIR) + "/ocp.yaml");
+  s.nodes = nodes;
+  return s;
+}
+
+/// config/admm.yaml.
+inline admm::AdmmSettings admmSettings() { return admm::loadAdmmSettings(std::string(SPLITMPC_CONFIG_DIR) + "/admm.yaml"); }
+
+/// Folder of the CSV files in the build tree (created if missing).
+std::string outputDir();
+
+}  // namespace splitmpc::test

@@ -1,0 +1,150 @@
+// Partitions from config/partitions/ and the errors of loadPartition (overlap, gap, unknown name,
+// wrong robot, empty subsystem), asserted on the messages.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "model/config_error.hpp"
+#include "model/robot_description.hpp"
+#include "subsystem_solver/partition.hpp"
+
+using namespace splitmpc;
+
+namespace {
+
+model::RobotDescription robot(const std::string& name) {
+  return model::loadRobotDescription(std::string(SPLITMPC_CONFIG_DIR) + "/robots/" + name + ".yaml");
+}
+
+/// Writes `text` to a temporary file (removed by the destructor).
+struct TempFile {
+  std::string path;
+  explicit TempFile(const std::string& text) {
+    path = "/tmp/splitmpc_partition_" + std::to_string(::getpid()) + "_" + std::to_string(counter()++) + ".yaml";
+    std::ofstream(path) << text;
+  }
+  ~TempFile() { std::remove(path.c_str()); }
+  static int& counter() {
+    static int c = 0;
+    return c;
+  }
+};
+
+std::string errorOf(const std::string& text, const model::RobotDescription& r) {
+  TempFile f(text);
+  try {
+    ocp::loadPartition(f.path, r);
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    CHECK(m.rfind(f.path + ": ", 0) == 0);  // the message starts with the file
+    return m.substr(f.path.size() + 2);
+  }
+  FAIL("no ConfigError for:\n" << text);
+  return "";
+}
+
+const char* kHind = "  - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}\n";
+
+}  // namespace
+
+TEST_CASE("partition: the shipped partitions load and cover their robot", "[partition]") {
+  const model::RobotDescription q = robot("quadruped"), qa = robot("quadruped_arm");
+  struct Case {
+    std::string file;
+    const model::RobotDescription* r;
+    std::size_t subsystems;
+  };
+  for (const Case& c : {Case{"quadruped_front_hind", &q, 2}, Case{"quadruped_left_right", &q, 2},
+                        Case{"quadruped_per_leg", &q, 4}, Case{"quadruped_arm_front_hind_arm", &qa, 3},
+                        Case{"quadruped_arm_per_leg_arm", &qa, 5}}) {
+    INFO(c.file);
+    const std::vector<ocp::Subsystem> p = ocp::loadPartition(ocp::partitionPath(c.file), *c.r);
+    REQUIRE(p.size() == c.subsystems);
+    std::vector<int> joints(static_cast<std::size_t>(c.r->nj()), 0), contacts(c.r->contacts.size(), 0);
+    for (const ocp::Subsystem& s : p) {
+      for (int j : s.joints) ++joints[static_cast<std::size_t>(j)];
+      for (int k : s.contacts) ++contacts[static_cast<std::size_t>(k)];
+    }
+    for (int n : joints) CHECK(n == 1);
+    for (int n : contacts) CHECK(n == 1);
+  }
+  const std::vector<ocp::Subsystem> fh = ocp::loadPartition(ocp::partitionPath("quadruped_front_hind"), q);
+  CHECK(fh[0].name == "front");
+  CHECK(fh[0].joints == std::vector<int>{0, 1, 2, 3, 4, 5});
+  CHECK(fh[0].contacts == std::vector<int>{0, 1});
+  CHECK(fh[1].joints == std::vector<int>{6, 7, 8, 9, 10, 11});
+}
+
+TEST_CASE("partition: errors name file, key, value and expectation", "[partition]") {
+  const model::RobotDescription q = robot("quadruped");
+  SECTION("overlap") {
+    const std::string m = errorOf(
+        "robot: quadruped\nsubsystems:\n"
+        "  - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}\n"
+        "  - {name: hind, joints: [LH_HAA, LH_HFE, LF_KFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}\n",
+        q);
+    CHECK(m == "subsystems[1].joints[2] (line 4): 'LF_KFE' is already in subsystems[0] 'front' (expected each joint in "
+               "exactly one subsystem)");
+  }
+  SECTION("contact overlap") {
+    const std::string m = errorOf(
+        "robot: quadruped\nsubsystems:\n"
+        "  - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF, LH]}\n" +
+            std::string(kHind),
+        q);
+    CHECK(m == "subsystems[1].contacts[0] (line 4): 'LH' is already in subsystems[0] 'front' (expected each contact in "
+               "exactly one subsystem)");
+  }
+  SECTION("gap") {
+    const std::string m = errorOf(
+        "robot: quadruped\nsubsystems:\n"
+        "  - {name: front, joints: [LF_HAA, LF_HFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}\n" + std::string(kHind),
+        q);
+    CHECK(m == "subsystems: joints LF_KFE are in no subsystem (expected every joint of quadruped in exactly one subsystem)");
+  }
+  SECTION("contact gap") {
+    const std::string m = errorOf(
+        "robot: quadruped\nsubsystems:\n"
+        "  - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF]}\n" + std::string(kHind),
+        q);
+    CHECK(m == "subsystems: contacts RF are in no subsystem (expected every contact of quadruped in exactly one subsystem)");
+  }
+  SECTION("unknown joint") {
+    const std::string m = errorOf(
+        "robot: quadruped\nsubsystems:\n"
+        "  - {name: front, joints: [LF_HAA, LF_HFE, LF_KNEE], contacts: [LF]}\n",
+        q);
+    CHECK(m == "subsystems[0].joints[2] (line 3): 'LF_KNEE' is not a joint of quadruped (expected one of: LF_HAA, LF_HFE, "
+               "LF_KFE, RF_HAA, RF_HFE, RF_KFE, LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE)");
+  }
+  SECTION("unknown contact") {
+    const std::string m = errorOf(
+        "robot: quadruped\nsubsystems:\n"
+        "  - {name: front, joints: [LF_HAA], contacts: [LF_FOOT]}\n",
+        q);
+    CHECK(m == "subsystems[0].contacts[0] (line 3): 'LF_FOOT' is not a contact of quadruped (expected one of: LF, RF, LH, RH)");
+  }
+  SECTION("wrong robot") {
+    const std::string m = errorOf(
+        "robot: quadruped_arm\nsubsystems:\n"
+        "  - {name: front, joints: [LF_HAA], contacts: [LF]}\n",
+        q);
+    CHECK(m == "robot (line 1): 'quadruped_arm' is not the robot being partitioned (expected 'quadruped')");
+  }
+  SECTION("empty subsystem") {
+    const std::string m = errorOf("robot: quadruped\nsubsystems:\n  - {name: front, joints: [], contacts: [LF]}\n", q);
+    CHECK(m == "subsystems[0].joints (line 3): is empty (expected at least one joint of quadruped per subsystem)");
+  }
+  SECTION("repeated subsystem name") {
+    const std::string m = errorOf(
+        "robot: quadruped\nsubsystems:\n  - {name: a, joints: [LF_HAA]}\n  - {name: a, joints: [LF_HFE]}\n", q);
+    CHECK(m == "subsystems[1].name (line 4): 'a' is used twice (expected unique subsystem names)");
+  }
+  SECTION("unknown key") {
+    const std::string m = errorOf("robot: quadruped\nsubsystems:\n  - {name: a, joint: [LF_HAA]}\n", q);
+    CHECK(m == "subsystems[0].joint (line 3): unknown key (expected one of: name, joints, contacts)");
+  }
+}
