@@ -7,6 +7,7 @@ max_iterations: 20        # ADMM iteration cap of a run to convergence
 ipopt_iterations: 1       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step)
 coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1 - beta) previous (1: the paper)
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
+split_base_cost: false    # false: every local cost has the full base weights; true: divided by the subsystem count
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
   enabled: false

@@ -95,7 +95,7 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   s.source = path;
   if (root.IsNull()) return s;
   onlyKeys(path, root, "", {"rho", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
-                           "accept_infeasibility", "coupling_relaxation"});
+                           "accept_infeasibility", "coupling_relaxation", "split_base_cost"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
   if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
@@ -103,6 +103,7 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["ipopt_iterations"]) s.ipopt_iterations = integer(path, root["ipopt_iterations"], "ipopt_iterations");
   if (root["over_relaxation"]) s.over_relaxation = number(path, root["over_relaxation"], "over_relaxation");
   if (root["accept_infeasibility"]) s.accept_infeasibility = number(path, root["accept_infeasibility"], "accept_infeasibility");
+  if (root["split_base_cost"]) s.split_base_cost = boolean(path, root["split_base_cost"], "split_base_cost");
   if (root["coupling_relaxation"]) s.coupling_relaxation = number(path, root["coupling_relaxation"], "coupling_relaxation");
   if (const YAML::Node a = root["adaptive_rho"]) {
     onlyKeys(path, a, "adaptive_rho", {"enabled", "mu", "tau"});
@@ -119,7 +120,7 @@ std::string defaultAdmmSettingsPath() { return std::string(SPLITMPC_ADMM_CONFIG_
 ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_subsystems, const AdmmSettings& admm) {
   if (num_subsystems < 1) throw std::invalid_argument("subsystemSettings: num_subsystems " + std::to_string(num_subsystems) + " < 1");
   ocp::OcpSettings s = settings;
-  const double share = 1.0 / num_subsystems;
+  const double share = admm.split_base_cost ? 1.0 / num_subsystems : 1.0;
   s.weights.base_position *= share;
   s.weights.base_orientation *= share;
   s.weights.base_linear_velocity *= share;
@@ -434,8 +435,15 @@ void AdmmDriver::mergedState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) cons
   q.head<3>() /= static_cast<double>(size());
   v.head<6>() /= static_cast<double>(size());
   q.segment<4>(3) = quat.normalized();
-  q.tail(md.nj) = core_->jointPositions().col(k);
-  v.tail(md.nj) = core_->jointVelocities().col(k);
+  // Joints from their owners' latest iterate (not the relaxed trajectories handed to the others).
+  for (int i = 0; i < size(); ++i) {
+    const ocp::Subsystem& s = problems_[static_cast<std::size_t>(i)]->subsystem;
+    const SubsystemIterate& it = core_->iterate(i);
+    for (int a = 0; a < s.nj(); ++a) {
+      q[7 + s.joints[static_cast<std::size_t>(a)]] = it.q(a, k);
+      v[6 + s.joints[static_cast<std::size_t>(a)]] = it.v(a, k);
+    }
+  }
 }
 
 Eigen::VectorXd AdmmDriver::mergedTorques(int k) const {

@@ -58,6 +58,11 @@ struct AdmmSettings {
   // it damps the Jacobi over-correction of the coupling (two subsystems correcting the same base
   // error with their own forces at once).
   double coupling_relaxation = 1.0;
+  // Base terms of the cost (base position, orientation, twist weights) in every local problem:
+  // false = the full weights in each (every subsystem carries the whole base dynamics, so the
+  // centralized optimum is a fixed point with zero duals up to the rows a subsystem does not
+  // have); true = divided by the number of subsystems (the local costs sum to the centralized one).
+  bool split_base_cost = false;
   std::string source = "<defaults>";  // file or "<defaults>", for error messages
 };
 
@@ -69,10 +74,9 @@ void validateAdmmSettings(const AdmmSettings& settings);
 /// config/admm.yaml in the source tree.
 std::string defaultAdmmSettingsPath();
 
-/// OCP settings of one of `num_subsystems` local problems: the base terms of the cost (base
-/// position, orientation, linear and angular velocity weights) divided by num_subsystems, so that
-/// the sum of the local costs is the centralized cost (each subsystem carries its share of the
-/// shared base); accept_infeasibility from the ADMM settings. Everything else unchanged.
+/// OCP settings of one of `num_subsystems` local problems: with admm.split_base_cost the base
+/// terms of the cost (base position, orientation, linear and angular velocity weights) divided by
+/// num_subsystems; accept_infeasibility from the ADMM settings. Everything else unchanged.
 ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_subsystems, const AdmmSettings& admm);
 
 /// A whole-body guess of the joint and contact trajectories (Algorithm 1's x^guess, u^guess), from

@@ -2,6 +2,10 @@
 add_executable(splitmpc_test_admm
   test_main.cpp
   test_partition.cpp
+  test_core.cpp
+  test_convergence.cpp
+  test_centralized.cpp
+  test_receding.cpp
 )
 target_link_libraries(splitmpc_test_admm PRIVATE splitmpc_coordinator splitmpc_subsystem_solver Catch2::Catch2)
 # test/ocp for ocp_test_util.hpp (perturbed standing states).

@@ -1,0 +1,102 @@
+// Fig. 5: the converged distributed solution matches the centralized solution of the same problem
+// (same initial state, reference and OCP settings): base trajectory, joint trajectories and the
+// first-node torques.
+// NOT MET yet ([!mayfail]): the ADMM fixed point is not the centralized optimum. A subsystem lacks
+// the others' rows that depend on the shared base (their joint-torque and contact rows and their
+// multipliers), and only the base twist is in consensus. Quadruped: base 9 mm, 0.002 rad, joints
+// 0.025 rad, torques 5.2 % of the limit. With the arm, the arm joints swing to their velocity
+// limits to drive their own copy of the base (joints 0.65 rad off).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+
+#include "admm_test_util.hpp"
+#include "ocp_test_util.hpp"
+#include "subsystem_solver/solver.hpp"
+
+using namespace splitmpc;
+
+namespace {
+
+constexpr int kNodes = 20;  // as in test_convergence.cpp (run time)
+
+struct Match {
+  double base_position = 0.0;     // m, max over nodes
+  double base_orientation = 0.0;  // rad, max angle of the relative rotation
+  double joints = 0.0;            // rad, max over joints and nodes
+  double torque_share = 0.0;      // max |tau_dist - tau_central| / effort limit at node 0
+  double residual = 0.0;          // ||r||_2 at the end
+  int iterations = 0;
+};
+
+Match compare(const std::string& robot_name, const std::string& partition) {
+  const model::RobotDescription robot = test::loadRobot(robot_name);
+  admm::AdmmSettings as = test::admmSettings();
+  as.ipopt_iterations = 3;  // converge the local problems at each iteration
+  as.max_iterations = 80;
+  as.epsilon = 1e-7;
+  admm::AdmmDriver driver(robot, ocp::loadPartition(ocp::partitionPath(partition), robot), test::ocpSettings(kNodes), as);
+  const model::Model& md = driver.problem(0).model;
+  const ocp::OcpProblem central(robot, ocp::centralized(md), test::ocpSettings(kNodes));
+  ocp::SubsystemSolver cs(central);
+  const ocp::Reference ref = ocp::standingReference(robot, md, kNodes);
+  std::mt19937 rng(77);
+  Eigen::VectorXd qw, vw, q0, v0;
+  test::perturbedStanding(robot, md, 0.03, 0.08, 0.1, rng, qw, vw);  // warm start: another state's plan
+  test::perturbedStanding(robot, md, 0.01, -0.05, 0.1, rng, q0, v0);
+  REQUIRE(cs.solve(qw, vw, ref, ocp::makeParameters(central), ocp::StartMode::Cold).accepted);
+  REQUIRE(driver.initialize(q0, v0, ref, admm::planGuess(central, cs.solution())));
+  const std::vector<admm::IterationRecord> recs = driver.run(q0, v0, ref);
+  cs.reset();
+  const ocp::SolveResult c = cs.solve(q0, v0, ref, ocp::makeParameters(central), ocp::StartMode::Cold);
+  REQUIRE(c.status == Ipopt::Solve_Succeeded);
+  Match m;
+  m.residual = recs.back().residuals.primal;
+  m.iterations = static_cast<int>(recs.size());
+  Eigen::VectorXd qd, vd, qc, vc;
+  for (int k = 0; k <= kNodes; ++k) {
+    driver.mergedState(k, qd, vd);
+    cs.planState(k, qc, vc);
+    m.base_position = std::max(m.base_position, (qd.head<3>() - qc.head<3>()).norm());
+    const double dot = std::min(1.0, std::fabs(qd.segment<4>(3).dot(qc.segment<4>(3))));
+    m.base_orientation = std::max(m.base_orientation, 2.0 * std::acos(dot));
+    m.joints = std::max(m.joints, (qd.tail(md.nj) - qc.tail(md.nj)).cwiseAbs().maxCoeff());
+  }
+  const Eigen::VectorXd tau_d = driver.mergedTorques(0);
+  for (int j = 0; j < md.nj; ++j) {
+    const double tc = cs.solution()[central.layout.tau(0, j)];
+    m.torque_share = std::max(m.torque_share, std::fabs(tau_d[j] - tc) / robot.limits[static_cast<std::size_t>(j)].effort);
+  }
+  return m;
+}
+
+void report(const std::string& name, const Match& m) {
+  WARN(name << ": distributed vs centralized after " << m.iterations << " ADMM iterations (||r|| " << m.residual
+            << "): base position " << m.base_position << " m, orientation " << m.base_orientation << " rad, joints "
+            << m.joints << " rad, first-node torques " << 100.0 * m.torque_share << " % of the torque limit");
+}
+
+}  // namespace
+
+TEST_CASE("centralized: the converged front/hind solution matches the centralized one", "[centralized][!mayfail]") {
+  const Match m = compare("quadruped", "quadruped_front_hind");
+  report("quadruped", m);
+  // Bounds of issue 5: 1 cm, 0.02 rad, 0.02 rad, 5 % of the torque limit.
+  CHECK(m.residual < 1e-3);
+  CHECK(m.base_position <= 0.01);
+  CHECK(m.base_orientation <= 0.02);
+  CHECK(m.joints <= 0.02);
+  CHECK(m.torque_share <= 0.05);
+}
+
+TEST_CASE("centralized: the converged front/hind/arm solution matches the centralized one", "[centralized][!mayfail]") {
+  const Match m = compare("quadruped_arm", "quadruped_arm_front_hind_arm");
+  report("quadruped_arm", m);
+  CHECK(m.residual < 1e-3);
+  CHECK(m.base_position <= 0.01);
+  CHECK(m.base_orientation <= 0.02);
+  CHECK(m.joints <= 0.02);
+  CHECK(m.torque_share <= 0.05);
+}

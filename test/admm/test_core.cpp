@@ -1,0 +1,177 @@
+// ADMM core without solvers: settings errors, the reduced decision variables per node (paper:
+// 61 / 37 / 31), consensus and dual arithmetic, residuals, over-relaxation, adaptive rho, shift;
+// and determinism of the in-process driver (two runs give bitwise equal iterates).
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+#include "admm_test_util.hpp"
+#include "model/config_error.hpp"
+
+using namespace splitmpc;
+
+namespace {
+
+std::string settingsError(const std::string& text) {
+  const std::string path = "/tmp/splitmpc_admm_settings_" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(path) << text;
+  std::string m;
+  try {
+    admm::loadAdmmSettings(path);
+  } catch (const ConfigError& e) {
+    m = e.what();
+  }
+  std::remove(path.c_str());
+  REQUIRE(m.rfind(path + ": ", 0) == 0);
+  return m.substr(path.size() + 2);
+}
+
+struct Problems {
+  model::RobotDescription robot;
+  std::vector<std::unique_ptr<ocp::OcpProblem>> owned;
+  std::vector<const ocp::OcpProblem*> ptrs;
+  Problems(const std::string& name, const std::string& partition, int nodes) : robot(test::loadRobot(name)) {
+    for (const auto& s : ocp::loadPartition(ocp::partitionPath(partition), robot)) {
+      owned.push_back(std::make_unique<ocp::OcpProblem>(robot, s, test::ocpSettings(nodes)));
+      ptrs.push_back(owned.back().get());
+    }
+  }
+};
+
+/// Random iterates of the right sizes (seeded).
+std::vector<admm::SubsystemIterate> randomIterates(const Problems& p, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<admm::SubsystemIterate> out;
+  for (const auto* pr : p.ptrs) {
+    Eigen::VectorXd x(pr->layout.numVariables());
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = n(rng);
+    admm::SubsystemIterate it;
+    admm::extractIterate(*pr, x, it);
+    out.push_back(it);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("core: settings are validated with file, key, value and expectation", "[core]") {
+  const admm::AdmmSettings s = test::admmSettings();
+  CHECK(s.rho > 0.0);
+  CHECK(s.ipopt_iterations == 1);
+  CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");
+  CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
+  CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
+  CHECK(settingsError("rhoo: 1\n") ==
+        "rhoo (line 1): unknown key (expected one of: rho, sigma, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
+        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost)");
+  CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
+        "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
+  CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
+}
+
+TEST_CASE("core: reduced decision variables per node beside the paper's", "[core]") {
+  const Problems q("quadruped", "quadruped_front_hind", 10), qa("quadruped_arm", "quadruped_arm_front_hind_arm", 10);
+  const ocp::OcpProblem central(q.robot, ocp::centralized(q.owned[0]->model), test::ocpSettings(10));
+  std::vector<const ocp::OcpProblem*> all = {&central};
+  all.insert(all.end(), q.ptrs.begin(), q.ptrs.end());
+  all.insert(all.end(), qa.ptrs.begin(), qa.ptrs.end());
+  std::ostringstream os;
+  admm::printVariables(os, all);
+  WARN(os.str());
+  CHECK(central.layout.nodeStride() == 61);  // the paper: 61 centralized
+  CHECK(q.ptrs[0]->layout.nodeStride() == 37);  // 37 per half quadruped
+  CHECK(q.ptrs[1]->layout.nodeStride() == 37);
+  CHECK(qa.ptrs[0]->layout.nodeStride() == 37);
+  CHECK(qa.ptrs[2]->layout.nodeStride() == 31);  // 31 for the arm
+  CHECK(os.str().find("quadruped_arm / arm: per node: q 13 + v 12 + tau 6 + lambda 0 = 31 variables; paper: 31 (arm)") !=
+        std::string::npos);
+}
+
+TEST_CASE("core: consensus, scaled duals, residuals, over-relaxation, adaptive rho and shift", "[core]") {
+  const Problems p("quadruped_arm", "quadruped_arm_front_hind_arm", 6);
+  std::mt19937 rng(3);
+  const std::vector<admm::SubsystemIterate> it0 = randomIterates(p, rng), it1 = randomIterates(p, rng);
+  admm::AdmmSettings s;
+  s.rho = 10.0;
+  s.over_relaxation = 1.5;
+  s.coupling_relaxation = 1.0;
+  admm::AdmmCore core(p.ptrs, s);
+  core.initialize(it0);
+  const Eigen::MatrixXd z0 = (it0[0].twist + it0[1].twist + it0[2].twist) / 3.0;
+  // Exact arithmetic on the same operations in the same order: 1e-12 covers reassociation only.
+  CHECK((core.consensus() - z0).norm() <= 1e-12);
+  const admm::Residuals r = core.update(it1);
+  const double a = 1.5;
+  Eigen::MatrixXd w[3], z = Eigen::MatrixXd::Zero(6, 7);
+  for (int i = 0; i < 3; ++i) {
+    w[i] = a * it1[static_cast<std::size_t>(i)].twist + (1 - a) * z0;
+    z += w[i] / 3.0;
+  }
+  CHECK((core.consensus() - z).norm() <= 1e-12);
+  double primal2 = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    CHECK((core.dual(i) - (w[i] - z)).norm() <= 1e-12);
+    primal2 += (it1[static_cast<std::size_t>(i)].twist - z).squaredNorm();
+  }
+  CHECK(r.primal == Approx(std::sqrt(primal2)).epsilon(1e-12));
+  CHECK(r.dual == Approx(10.0 * std::sqrt(3.0) * (z - z0).norm()).epsilon(1e-12));
+  const double pair = std::sqrt((it1[0].twist - it1[1].twist).squaredNorm() + (it1[0].twist - it1[2].twist).squaredNorm() +
+                                (it1[1].twist - it1[2].twist).squaredNorm());
+  CHECK(r.pairwise == Approx(pair).epsilon(1e-12));
+  // Parameters: the others' joints from their owners, twist target z - y_i, rho, own x.
+  ocp::OcpParameters par;
+  core.parameters(2, par);  // the arm: every leg joint and all four contacts are "others"
+  CHECK(par.other_q.rows() == 12);
+  CHECK((par.other_q.topRows(6) - it1[0].q).norm() == 0.0);
+  CHECK((par.other_forces.bottomRows(6) - it1[1].forces).norm() == 0.0);
+  CHECK((par.twist_target - (core.consensus() - core.dual(2))).norm() == 0.0);
+  CHECK(par.rho == 10.0);
+  CHECK((par.proximal_x - it1[2].x).norm() == 0.0);
+  // Shift: node k <- k + 1, the last node kept.
+  const Eigen::MatrixXd z_before = core.consensus(), y_before = core.dual(1);
+  core.shift();
+  CHECK((core.consensus().leftCols(6) - z_before.rightCols(6)).norm() == 0.0);
+  CHECK((core.consensus().col(6) - z_before.col(6)).norm() == 0.0);
+  CHECK((core.dual(1).leftCols(6) - y_before.rightCols(6)).norm() == 0.0);
+
+  // Adaptive rho: a primal residual far above the dual one multiplies rho by tau and divides y.
+  admm::AdmmSettings ad;
+  ad.rho = 1e-3;  // dual residual rho sqrt(S) |dz| tiny against the primal one
+  ad.adaptive_rho = true;
+  admm::AdmmCore c2(p.ptrs, ad);
+  c2.initialize(it0);
+  const admm::Residuals r2 = c2.update(it1);
+  REQUIRE(r2.primal > ad.adaptive_mu * r2.dual);
+  CHECK(r2.rho == Approx(1e-3 * ad.adaptive_tau));
+  admm::AdmmSettings plain = ad;
+  plain.adaptive_rho = false;
+  admm::AdmmCore c3(p.ptrs, plain);
+  c3.initialize(it0);
+  c3.update(it1);
+  CHECK((c2.dual(0) - c3.dual(0) / ad.adaptive_tau).norm() <= 1e-12);
+}
+
+TEST_CASE("core: the in-process driver is deterministic (bitwise equal iterates)", "[core]") {
+  const model::RobotDescription robot = test::loadRobot("quadruped");
+  const auto parts = ocp::loadPartition(ocp::partitionPath("quadruped_front_hind"), robot);
+  const ocp::OcpSettings os = test::ocpSettings(10);
+  std::vector<Eigen::MatrixXd> twists[2];
+  std::vector<double> residuals[2];
+  for (int run = 0; run < 2; ++run) {
+    admm::AdmmDriver d(robot, parts, os, test::admmSettings());
+    const model::Model& md = d.problem(0).model;
+    const ocp::Reference ref = ocp::standingReference(robot, md, 10);
+    Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
+    v[0] = 0.1;
+    v[4] = -0.1;
+    REQUIRE(d.initialize(q, v, ref));
+    for (int n = 0; n < 4; ++n) residuals[run].push_back(d.iterate(q, v, ref).residuals.primal);
+    for (int i = 0; i < d.size(); ++i) twists[run].push_back(d.core().iterate(i).twist);
+  }
+  for (int n = 0; n < 4; ++n) CHECK(residuals[0][static_cast<std::size_t>(n)] == residuals[1][static_cast<std::size_t>(n)]);
+  for (std::size_t i = 0; i < twists[0].size(); ++i) CHECK((twists[0][i] - twists[1][i]).norm() == 0.0);
+}
