@@ -1,5 +1,13 @@
 # One folder per module; each test carries its module's ctest label so that
 # `ctest -L model` runs one module.
+
+# Registers every Catch2 test case of `target` as a ctest test with label `label`. `--warn NoTests`
+# makes a test whose name does not select its case fail instead of passing with nothing run (ctest
+# splits names on ';', so such a case would otherwise pass silently).
+function(splitmpc_catch_tests target label)
+  catch_discover_tests(${target} EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label})
+endfunction()
+
 add_subdirectory(lcm)
 add_subdirectory(model)
 add_subdirectory(simulator)

@@ -8,4 +8,4 @@ add_executable(splitmpc_test_ipc
 )
 target_link_libraries(splitmpc_test_ipc PRIVATE splitmpc_ipc splitmpc_model Catch2::Catch2)
 target_include_directories(splitmpc_test_ipc PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-catch_discover_tests(splitmpc_test_ipc PROPERTIES LABELS ipc)
+splitmpc_catch_tests(splitmpc_test_ipc ipc)

@@ -4,7 +4,7 @@ target_link_libraries(test_lcm PRIVATE splitmpc_lcm Catch2::Catch2WithMain)
 # The udpm:// round trip must never reach a real network: every test command of
 # this executable (and Catch2's discovery) runs inside a fresh private namespace.
 set_target_properties(test_lcm PROPERTIES CROSSCOMPILING_EMULATOR ${PROJECT_SOURCE_DIR}/scripts/netns-run)
-catch_discover_tests(test_lcm PROPERTIES LABELS lcm)
+splitmpc_catch_tests(test_lcm lcm)
 
 # Every generated Java class loads by name next to lcm.jar.
 set(java_test_dir ${CMAKE_CURRENT_BINARY_DIR}/java)

@@ -14,4 +14,4 @@ target_include_directories(splitmpc_test_model PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 target_compile_definitions(splitmpc_test_model PRIVATE
   SPLITMPC_TEST_MODEL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
-catch_discover_tests(splitmpc_test_model PROPERTIES LABELS model)
+splitmpc_catch_tests(splitmpc_test_model model)

@@ -8,4 +8,4 @@ add_executable(splitmpc_test_simulator
 )
 target_link_libraries(splitmpc_test_simulator PRIVATE splitmpc_simulator Catch2::Catch2)
 target_compile_definitions(splitmpc_test_simulator PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
-catch_discover_tests(splitmpc_test_simulator PROPERTIES LABELS simulator)
+splitmpc_catch_tests(splitmpc_test_simulator simulator)

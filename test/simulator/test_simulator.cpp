@@ -260,7 +260,7 @@ TEST_CASE("a push delivers the configured impulse", "[simulator]") {
   CHECK(p_before.norm() < 1e-9);
 }
 
-TEST_CASE("NaN and wrong-size commands are refused, counted, reported; the previous one is kept",
+TEST_CASE("NaN and wrong-size commands are refused, counted and reported, and the previous one is kept",
           "[simulator]") {
   const RobotDescription robot = splitmpc::model::loadRobotDescription(robotYaml("quadruped"));
   lcm::LCM lcm("memq://");
