@@ -327,6 +327,18 @@ void AdmmCore::shift() {
   shiftColumns(forces_);
 }
 
+void AdmmCore::shift(const ocp::Reference& next) {
+  shift();
+  const ocp::OcpProblem& p = *problems_[0];
+  const int k = N_ - 1;
+  const int ns = next.stanceCount(k);
+  for (Eigen::Index c = 0; c < forces_.rows() / 3; ++c) {
+    auto f = forces_.block<3, 1>(3 * c, k);
+    if (!next.stance(c, k)) f.setZero();
+    else if (f[2] <= 0.0 && ns > 0) f = Eigen::Vector3d(0.0, 0.0, p.total_mass * p.gravity / ns);
+  }
+}
+
 void printVariables(std::ostream& os, const std::vector<const ocp::OcpProblem*>& problems) {
   for (const auto* p : problems) {
     const ocp::Layout& L = p->layout;
@@ -418,6 +430,11 @@ std::vector<IterationRecord> AdmmDriver::run(const Eigen::VectorXd& q0, const Ei
 void AdmmDriver::shift() {
   for (auto& s : solvers_) s->shift();
   core_->shift();
+}
+
+void AdmmDriver::shift(const ocp::Reference& next) {
+  for (auto& s : solvers_) s->shift();
+  core_->shift(next);
 }
 
 void AdmmDriver::mergedState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const {

@@ -128,6 +128,10 @@ class AdmmCore {
   Residuals update(const std::vector<SubsystemIterate>& iterates);
   /// Moves z, y and the iterates one node earlier (last node repeated; a and forces: last kept).
   void shift();
+  /// shift(), then the forces of the last interval handed to the others follow the contact
+  /// schedule of `next` (the reference of the coming solve): zero for a swing foot, and for a foot
+  /// entering stance the weight shared by the stance feet (z) instead of the stale zero.
+  void shift(const ocp::Reference& next);
 
   int size() const { return static_cast<int>(problems_.size()); }
   const AdmmSettings& settings() const { return settings_; }
@@ -185,6 +189,8 @@ class AdmmDriver {
   std::vector<IterationRecord> run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
   /// Receding horizon: shifts every solver's primal/dual warm start and the core (z, y, iterates).
   void shift();
+  /// Same, with AdmmCore::shift(next) (tail forces following the next contact schedule).
+  void shift(const ocp::Reference& next);
 
   /// Merged plan at node k: base position, twist = mean over subsystems (subsystem order),
   /// orientation = normalized mean quaternion; joints from their owners. q (nq), v (nv).

@@ -1,10 +1,13 @@
-// Fig. 4 (right): receding horizon with ONE ADMM iteration per MPC cycle (one Ipopt iteration per
-// subsystem) over 100 cycles of a trot reference; the consensus residual stays at most 1e-2.
+// Fig. 4 (right): receding horizon with ONE ADMM iteration per MPC cycle (3 Ipopt iterations per
+// subsystem, see below) over 100 cycles of a trot reference; the consensus residual stays at most 1e-2.
 // The next initial state is the merged plan's node 1 (a perfect model of the robot, no simulator).
 // Residual per cycle goes to <build>/admm/receding_<robot>.csv.
-// NOT MET yet ([!mayfail]): after the first shifts the residual rises to ~4e-2 and within ~80
-// cycles local solves stop being accepted (see the report of issue 5); standing instead of
-// trotting it stays below ~1.2e-2 (coupling_relaxation 0.5) or ~7e-3 (1.0).
+// After each shift the forces of the new last interval handed to the others follow the next
+// contact schedule (AdmmDriver::shift(next)); without that, stale tail forces made local solves
+// infeasible within ~10 cycles.
+// NOT MET yet ([!mayfail]): the residual sits at ~2e-2..4e-2 (quadruped mean 4.3e-2, arm 5.7e-2)
+// with spikes of 0.2..0.5 when a foot changes contact at the start of the horizon; no local
+// solve is rejected. The mismatch concentrates at the last nodes of the horizon.
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -42,8 +45,8 @@ void receding(const std::string& robot_name, const std::string& partition) {
   int rejected = 0;
   for (int i = 1; i <= kCycles; ++i) {
     driver.mergedState(1, q, v);
-    driver.shift();
     ref = ocp::trotReference(robot, md, kNodes, os.dt, t0 + i * os.dt);
+    driver.shift(ref);
     const admm::IterationRecord r = driver.iterate(q, v, ref);
     for (const auto& s : r.solves) rejected += s.accepted ? 0 : 1;
     res.push_back(r.residuals.primal);
