@@ -12,4 +12,4 @@ target_link_libraries(splitmpc_test_admm PRIVATE splitmpc_coordinator splitmpc_s
 target_include_directories(splitmpc_test_admm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test/ocp)
 target_compile_definitions(splitmpc_test_admm PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}"
   SPLITMPC_ADMM_OUTPUT_DIR="${CMAKE_BINARY_DIR}/admm")
-catch_discover_tests(splitmpc_test_admm PROPERTIES LABELS admm)
+splitmpc_catch_tests(splitmpc_test_admm admm)
