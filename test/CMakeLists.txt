@@ -8,6 +8,11 @@ function(splitmpc_catch_tests target label)
   catch_discover_tests(${target} EXTRA_ARGS --warn NoTests PROPERTIES LABELS ${label})
 endfunction()
 
+# The allocation counter shared by the no-allocation tests (replaces malloc in the executables
+# that link it; see common/alloc_counter.hpp).
+add_library(splitmpc_test_alloc_counter OBJECT common/alloc_counter.cpp)
+target_include_directories(splitmpc_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_subdirectory(lcm)
 add_subdirectory(model)
 add_subdirectory(simulator)

@@ -1,10 +1,9 @@
 // The per-iteration calls of the links allocate nothing after set-up. Every heap allocation of the
 // process goes through malloc & co. (libstdc++'s operator new calls malloc), which this test
 // executable replaces by counting wrappers around glibc's allocator, counting only while a flag is
-// set around the calls under test (as test/model/test_no_alloc.cpp does).
+// set around the calls under test (test/common/alloc_counter.hpp).
 #include <catch2/catch.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <vector>
@@ -12,66 +11,9 @@
 #include "ipc/link.hpp"
 #include "ipc_test_util.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SPLITMPC_COUNT_ALLOCATIONS 0  // AddressSanitizer owns malloc: the counter cannot replace it
-#else
-#define SPLITMPC_COUNT_ALLOCATIONS 1
-#endif
+#include "common/alloc_counter.hpp"
 
-#if SPLITMPC_COUNT_ALLOCATIONS
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void countAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-
-void* malloc(std::size_t size) noexcept {
-  countAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  countAllocation();
-  *out = __libc_memalign(alignment, size);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_memalign(alignment, size);
-}
-}
-
-namespace {
-/// Number of allocations made by f().
-template <typename F>
-long allocationsDuring(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-}
-}  // namespace
-#endif
+using splitmpc::testing::allocationsDuring;
 
 using namespace splitmpc;
 using std::chrono::microseconds;

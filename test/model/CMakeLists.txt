@@ -9,7 +9,7 @@ add_executable(splitmpc_test_model
   test_mujoco.cpp
   test_no_alloc.cpp
 )
-target_link_libraries(splitmpc_test_model PRIVATE splitmpc_model splitmpc_simulator Catch2::Catch2)
+target_link_libraries(splitmpc_test_model PRIVATE splitmpc_test_alloc_counter splitmpc_model splitmpc_simulator Catch2::Catch2)
 target_include_directories(splitmpc_test_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(splitmpc_test_model PRIVATE
   SPLITMPC_TEST_MODEL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

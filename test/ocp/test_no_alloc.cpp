@@ -3,7 +3,6 @@
 // while a flag is set around the calls under test.
 #include <catch2/catch.hpp>
 
-#include <atomic>
 #include <cstddef>
 #include <random>
 #include <vector>
@@ -11,65 +10,9 @@
 #include "ocp_test_util.hpp"
 #include "subsystem_solver/ocp_nlp.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SPLITMPC_COUNT_ALLOCATIONS 0  // AddressSanitizer owns malloc: the counter cannot replace it
-#else
-#define SPLITMPC_COUNT_ALLOCATIONS 1
-#endif
+#include "common/alloc_counter.hpp"
 
-#if SPLITMPC_COUNT_ALLOCATIONS
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void countAllocation() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-
-void* malloc(std::size_t size) noexcept {
-  countAllocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  countAllocation();
-  *out = __libc_memalign(alignment, size);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  countAllocation();
-  return __libc_memalign(alignment, size);
-}
-}
-
-namespace {
-template <typename F>
-long allocationsDuring(F&& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-}
-}  // namespace
-#endif
+using splitmpc::testing::allocationsDuring;
 
 using namespace splitmpc;
 

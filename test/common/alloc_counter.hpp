@@ -1,0 +1,28 @@
+// Counting heap allocations in tests: every allocation of the process goes through malloc & co.
+// (libstdc++'s operator new calls malloc), which alloc_counter.cpp replaces in each test executable
+// that links the object library splitmpc_test_alloc_counter by counting wrappers around glibc's
+// allocator, counting only between start and stop. Under AddressSanitizer (which owns malloc) there
+// is no counting: SPLITMPC_COUNT_ALLOCATIONS is 0 and tests skip their checks.
+#pragma once
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SPLITMPC_COUNT_ALLOCATIONS 0
+#else
+#define SPLITMPC_COUNT_ALLOCATIONS 1
+#endif
+
+namespace splitmpc::testing {
+
+void startAllocationCount();
+/// Allocations since startAllocationCount(); stops counting.
+long stopAllocationCount();
+
+/// Number of heap allocations made by f().
+template <typename F>
+long allocationsDuring(F&& f) {
+  startAllocationCount();
+  f();
+  return stopAllocationCount();
+}
+
+}  // namespace splitmpc::testing
