@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <vector>
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -18,6 +19,14 @@ void startAllocationCount() {
 long stopAllocationCount() {
   g_counting = false;
   return g_allocations.load();
+}
+
+bool counterSeesAllocations() {
+  return allocationsDuring([] {
+           std::vector<double> v(100);
+           v[3] = 1.0;
+           asm volatile("" : : "g"(v.data()) : "memory");
+         }) > 0;
 }
 
 }  // namespace splitmpc::testing

@@ -17,6 +17,10 @@ void startAllocationCount();
 /// Allocations since startAllocationCount(); stops counting.
 long stopAllocationCount();
 
+/// Positive control: true when the counter sees a vector's allocation (so that a count of zero
+/// in a test means something). Call it in every executable that relies on the counter.
+bool counterSeesAllocations();
+
 /// Number of heap allocations made by f().
 template <typename F>
 long allocationsDuring(F&& f) {

@@ -23,11 +23,7 @@ TEST_CASE("the per-iteration calls allocate nothing", "[link][no_alloc]") {
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
   // Positive control: the counter sees an allocation (so a zero below means something).
-  CHECK(allocationsDuring([] {
-          std::vector<double> v(100);
-          v[3] = 1.0;
-          asm volatile("" : : "g"(v.data()) : "memory");
-        }) > 0);
+  CHECK(splitmpc::testing::counterSeesAllocations());
 
   // Set-up (allowed to allocate): both ends in this process, one thread, so that every call below
   // is counted; a wait finds its post already made and does not block.

@@ -26,11 +26,7 @@ TEST_CASE("hot functions do not allocate after set-up", "[no_alloc]") {
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
   // Positive control: the counter sees an allocation (so a zero below means something).
-  CHECK(allocationsDuring([] {
-          std::vector<double> v(100);
-          v[3] = 1.0;
-          asm volatile("" : : "g"(v.data()) : "memory");
-        }) > 0);
+  CHECK(splitmpc::testing::counterSeesAllocations());
   CHECK(allocationsDuring([] {
           Eigen::VectorXd x(50);
           x.setOnes();
