@@ -358,8 +358,50 @@ void printVariables(std::ostream& os, const std::vector<const ocp::OcpProblem*>&
 // Driver
 // ---------------------------------------------------------------------------------------------
 
+InProcessTransport::InProcessTransport(const std::vector<const ocp::OcpProblem*>& problems) {
+  for (const ocp::OcpProblem* p : problems) solvers_.push_back(std::make_unique<ocp::SubsystemSolver>(*p));
+  results_.resize(problems.size());
+  pending_.assign(problems.size(), false);
+}
+
+void InProcessTransport::setTick(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
+                                 std::uint64_t) {
+  q0_ = q0;
+  v0_ = v0;
+  reference_ = reference;
+}
+
+void InProcessTransport::start(int i, Job job, const ocp::OcpParameters& parameters, int max_iter, std::uint64_t) {
+  const auto ui = static_cast<std::size_t>(i);
+  if (pending_[ui]) throw std::logic_error("InProcessTransport: a job of subsystem " + std::to_string(i) + " is pending");
+  pending_[ui] = true;
+  ocp::SubsystemSolver& s = *solvers_[ui];
+  switch (job) {
+    case Job::Shift:
+      s.shift();
+      results_[ui] = ocp::SolveResult{};
+      results_[ui].accepted = true;
+      results_[ui].status = Ipopt::Solve_Succeeded;
+      break;
+    case Job::Cold:
+      s.reset();
+      results_[ui] = s.solve(q0_, v0_, reference_, parameters, ocp::StartMode::Cold, max_iter);
+      break;
+    case Job::Warm:
+      results_[ui] = s.solve(q0_, v0_, reference_, parameters, ocp::StartMode::Warm, max_iter);
+      break;
+  }
+}
+
+const ocp::SolveResult& InProcessTransport::finish(int i) {
+  const auto ui = static_cast<std::size_t>(i);
+  if (!pending_[ui]) throw std::logic_error("InProcessTransport: no job of subsystem " + std::to_string(i) + " started");
+  pending_[ui] = false;
+  return results_[ui];
+}
+
 AdmmDriver::AdmmDriver(const model::RobotDescription& robot, const std::vector<ocp::Subsystem>& partition,
-                       const ocp::OcpSettings& ocp_settings, AdmmSettings settings) {
+                       const ocp::OcpSettings& ocp_settings, AdmmSettings settings, const TransportFactory& transport) {
   const int S = static_cast<int>(partition.size());
   const ocp::OcpSettings local = subsystemSettings(ocp_settings, S, settings);
   std::vector<const ocp::OcpProblem*> ptrs;
@@ -367,10 +409,10 @@ AdmmDriver::AdmmDriver(const model::RobotDescription& robot, const std::vector<o
     problems_.push_back(std::make_unique<ocp::OcpProblem>(robot, s, local));
     ptrs.push_back(problems_.back().get());
   }
-  for (const auto& p : problems_) {
-    solvers_.push_back(std::make_unique<ocp::SubsystemSolver>(*p));
-    parameters_.push_back(ocp::makeParameters(*p));
-  }
+  for (const auto& p : problems_) parameters_.push_back(ocp::makeParameters(*p));
+  transport_ = transport ? transport(ptrs) : std::make_unique<InProcessTransport>(ptrs);
+  if (!transport_ || transport_->size() != S)
+    throw std::invalid_argument("AdmmDriver: the transport does not serve the " + std::to_string(S) + " subsystems");
   iterates_.resize(static_cast<std::size_t>(S));
   core_ = std::make_unique<AdmmCore>(ptrs, std::move(settings));
 }
@@ -381,7 +423,8 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
 
 bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
                             const WholeBodyGuess& guess) {
-  bool ok = true;
+  transport_->setTick(q0, v0, reference, tick_);
+  iteration_ = 0;
   for (int i = 0; i < size(); ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const ocp::OcpProblem& p = *problems_[ui];
@@ -395,10 +438,13 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
     }
     for (std::size_t b = 0; b < p.other_contacts.size(); ++b)
       par.other_forces.middleRows(3 * static_cast<Eigen::Index>(b), 3) = guess.forces.middleRows(3 * p.other_contacts[b], 3);
-    solvers_[ui]->reset();
-    const ocp::SolveResult r = solvers_[ui]->solve(q0, v0, reference, par, ocp::StartMode::Cold);
-    ok = ok && r.accepted;
-    extractIterate(p, solvers_[ui]->solution(), iterates_[ui]);
+    transport_->start(i, Job::Cold, par, -1, iteration_);
+  }
+  bool ok = true;
+  for (int i = 0; i < size(); ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    ok = transport_->finish(i).accepted && ok;
+    extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
   }
   core_->initialize(iterates_);
   return ok;
@@ -407,14 +453,18 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
 IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference) {
   IterationRecord rec;
   const int cap = core_->settings().ipopt_iterations;
+  transport_->setTick(q0, v0, reference, tick_);
+  ++iteration_;
   // All parameters from the previous iterate first (Jacobi order: each solve independent).
   for (int i = 0; i < size(); ++i) core_->parameters(i, parameters_[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < size(); ++i) transport_->start(i, Job::Warm, parameters_[static_cast<std::size_t>(i)], cap, iteration_);
   for (int i = 0; i < size(); ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    rec.solves.push_back(solvers_[ui]->solve(q0, v0, reference, parameters_[ui], ocp::StartMode::Warm, cap));
-    extractIterate(*problems_[ui], solvers_[ui]->solution(), iterates_[ui]);
+    rec.solves.push_back(transport_->finish(i));
+    extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
   }
   rec.residuals = core_->update(iterates_);
+  transport_->publishConsensus(core_->consensus(), core_->duals());
   return rec;
 }
 
@@ -427,13 +477,20 @@ std::vector<IterationRecord> AdmmDriver::run(const Eigen::VectorXd& q0, const Ei
   return out;
 }
 
+void AdmmDriver::shiftSolvers() {
+  for (int i = 0; i < size(); ++i) transport_->start(i, Job::Shift, parameters_[static_cast<std::size_t>(i)], -1, 0);
+  for (int i = 0; i < size(); ++i) transport_->finish(i);
+  ++tick_;
+  iteration_ = 0;
+}
+
 void AdmmDriver::shift() {
-  for (auto& s : solvers_) s->shift();
+  shiftSolvers();
   core_->shift();
 }
 
 void AdmmDriver::shift(const ocp::Reference& next) {
-  for (auto& s : solvers_) s->shift();
+  shiftSolvers();
   core_->shift(next);
 }
 
@@ -468,7 +525,7 @@ Eigen::VectorXd AdmmDriver::mergedTorques(int k) const {
   Eigen::VectorXd tau(md.nj);
   for (int i = 0; i < size(); ++i) {
     const ocp::OcpProblem& p = *problems_[static_cast<std::size_t>(i)];
-    const Eigen::VectorXd& x = solvers_[static_cast<std::size_t>(i)]->solution();
+    const Eigen::VectorXd& x = transport_->plan(i);
     for (int a = 0; a < p.layout.nj; ++a) tau[p.subsystem.joints[static_cast<std::size_t>(a)]] = x[p.layout.tau(k, a)];
   }
   return tau;

@@ -36,6 +36,7 @@
 #include "subsystem_solver/settings.hpp"
 #include "subsystem_solver/solver.hpp"
 #include "subsystem_solver/subsystem.hpp"
+#include "coordinator/transport.hpp"
 
 namespace splitmpc::admm {
 
@@ -138,6 +139,7 @@ class AdmmCore {
   double rho() const { return rho_; }
   const Eigen::Matrix<double, 6, Eigen::Dynamic>& consensus() const { return z_; }
   const Eigen::Matrix<double, 6, Eigen::Dynamic>& dual(int i) const { return y_[static_cast<std::size_t>(i)]; }
+  const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>>& duals() const { return y_; }
   const SubsystemIterate& iterate(int i) const { return iterates_[static_cast<std::size_t>(i)]; }
   /// Global joint trajectories assembled from the owners (nj x (N+1), nj x N) and forces (3 nc x N).
   const Eigen::MatrixXd& jointPositions() const { return joint_q_; }
@@ -168,13 +170,15 @@ struct IterationRecord {
   std::vector<ocp::SolveResult> solves;  // per subsystem
 };
 
-/// In-process, sequential driver of Algorithm 1: one SubsystemSolver per subsystem, warm-started
-/// at every ADMM iteration.
+/// The driver of Algorithm 1: the ADMM core plus one local solver per subsystem reached through a
+/// SubsystemTransport (in this process, sequential, by default; solver processes over shared
+/// memory with runtime::ShmTransport), every local solver warm-started at every ADMM iteration.
 class AdmmDriver {
  public:
-  /// One local problem per subsystem with subsystemSettings(ocp_settings, S).
+  /// One local problem per subsystem with subsystemSettings(ocp_settings, S); the transport from
+  /// `transport` (empty: InProcessTransport).
   AdmmDriver(const model::RobotDescription& robot, const std::vector<ocp::Subsystem>& partition,
-             const ocp::OcpSettings& ocp_settings, AdmmSettings settings);
+             const ocp::OcpSettings& ocp_settings, AdmmSettings settings, const TransportFactory& transport = {});
 
   /// Warm start: every subsystem solved cold (cold_max_iter) from (q0, v0) with rho = sigma = 0
   /// and the others' parameters from `guess`; then AdmmCore::initialize. Returns false if a cold
@@ -187,7 +191,8 @@ class AdmmDriver {
   IterationRecord iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
   /// Iterates until ||r||_2 < epsilon or max_iterations; returns every iteration's record.
   std::vector<IterationRecord> run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
-  /// Receding horizon: shifts every solver's primal/dual warm start and the core (z, y, iterates).
+  /// Receding horizon: shifts every solver's primal/dual warm start and the core (z, y, iterates);
+  /// the next iterate() belongs to the next tick.
   void shift();
   /// Same, with AdmmCore::shift(next) (tail forces following the next contact schedule).
   void shift(const ocp::Reference& next);
@@ -200,14 +205,21 @@ class AdmmDriver {
 
   int size() const { return static_cast<int>(problems_.size()); }
   const ocp::OcpProblem& problem(int i) const { return *problems_[static_cast<std::size_t>(i)]; }
-  ocp::SubsystemSolver& solver(int i) { return *solvers_[static_cast<std::size_t>(i)]; }
+  /// The current plan of subsystem i (NLP vector of its problem).
+  const Eigen::VectorXd& plan(int i) const { return transport_->plan(i); }
+  SubsystemTransport& transport() { return *transport_; }
   const AdmmCore& core() const { return *core_; }
   AdmmCore& core() { return *core_; }
+  /// MPC tick of the next iterate (0 after construction, +1 per shift()).
+  std::uint64_t tick() const { return tick_; }
 
  private:
+  void shiftSolvers();
+
   std::vector<std::unique_ptr<ocp::OcpProblem>> problems_;
-  std::vector<std::unique_ptr<ocp::SubsystemSolver>> solvers_;
+  std::unique_ptr<SubsystemTransport> transport_;
   std::unique_ptr<AdmmCore> core_;
+  std::uint64_t tick_ = 0, iteration_ = 0;
   std::vector<SubsystemIterate> iterates_;
   std::vector<ocp::OcpParameters> parameters_;
 };

@@ -15,7 +15,7 @@
 namespace splitmpc::ipc {
 
 /// Layout version of the segment; bump it whenever a shared struct or the offset rules change.
-inline constexpr std::uint32_t kLayoutVersion = 1;
+inline constexpr std::uint32_t kLayoutVersion = 2;
 
 /// Longest names the segment stores (fixed char arrays, NUL included).
 inline constexpr std::size_t kMaxRunIdLength = 63;
@@ -56,8 +56,8 @@ struct LayoutSpec {
   std::int64_t baseTwistSize() const { return (static_cast<std::int64_t>(horizon) + 1) * 6; }
   /// Doubles of the MPC tick's initial state: nq + nv.
   std::int64_t initialStateSize() const { return static_cast<std::int64_t>(nq) + nv; }
-  /// Bytes of the contact schedule: horizon x contacts (row k = node k, 1 = in contact).
-  std::int64_t contactScheduleSize() const { return static_cast<std::int64_t>(horizon) * contacts; }
+  /// Bytes of the contact schedule: (horizon + 1) x contacts (row k = node k = 0..N, 1 = in contact).
+  std::int64_t contactScheduleSize() const { return (static_cast<std::int64_t>(horizon) + 1) * contacts; }
   /// Subsystem names joined by '/', e.g. "front/hind".
   std::string partitionName() const;
   /// One line for messages, e.g. "robot quadruped, partition front/hind (2 subsystems)".
@@ -85,7 +85,7 @@ struct SegmentLayout {
   std::vector<std::size_t> scaled_duals;  ///< per subsystem, (N+1)*6 doubles each
   std::size_t initial_state = 0;      ///< nq + nv doubles
   std::size_t references = 0;         ///< reference_size doubles
-  std::size_t contact_schedule = 0;   ///< N * contacts bytes
+  std::size_t contact_schedule = 0;   ///< (N+1) * contacts bytes
   std::vector<Slot> slots;
   std::size_t total_size = 0;         ///< bytes of the whole segment
 };

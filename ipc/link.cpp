@@ -58,7 +58,7 @@ ConsensusViews<W> makeConsensusViews(const Segment& s) {
                       {},
                       Vec(s.at<D>(L.initial_state), spec.initialStateSize()),
                       Vec(s.at<D>(L.references), spec.reference_size),
-                      {s.at<U>(L.contact_schedule), spec.horizon, spec.contacts},
+                      {s.at<U>(L.contact_schedule), spec.horizon + 1, spec.contacts},
                       &header->tick,
                       &header->iteration};
   v.scaled_duals.reserve(L.scaled_duals.size());
@@ -97,8 +97,9 @@ CoordinatorSlot::CoordinatorSlot(const Segment& s, int index)
       slot_(&s.slotHeader(index)),
       header_(&s.header()) {}
 
-void CoordinatorSlot::postRequest(Command command, std::uint64_t iteration, std::uint64_t tick) {
+void CoordinatorSlot::postRequest(Command command, std::uint64_t iteration, std::uint64_t tick, int max_iterations) {
   slot_->request.command = command;
+  slot_->request.max_iterations = max_iterations;
   slot_->request.iteration = iteration;
   slot_->request.tick = tick;
   slot_->request_seq.store(slot_->request_seq.load(std::memory_order_relaxed) + 1, std::memory_order_release);

@@ -35,7 +35,7 @@ using ConstVectorView = Eigen::Map<const Eigen::VectorXd, Eigen::Aligned64>;
 /// A base-twist trajectory: 6 x (N+1), column k = node k [linear m/s (3), angular rad/s (3)], base frame.
 using TwistView = Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>, Eigen::Aligned64>;
 using ConstTwistView = Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>, Eigen::Aligned64>;
-/// Contact schedule: N x contacts, row k = node k, entry 1 if the contact (YAML order) is active.
+/// Contact schedule: (N+1) x contacts, row k = node k, entry 1 if the contact (YAML order) is active.
 using ScheduleMatrix = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using ScheduleView = Eigen::Map<ScheduleMatrix>;
 using ConstScheduleView = Eigen::Map<const ScheduleMatrix>;
@@ -62,7 +62,7 @@ struct ConsensusViews {
   /// The MPC tick's initial state (nq + nv): [q (nq), v (nv)] in the shared conventions.
   std::conditional_t<Writable, VectorView, ConstVectorView> initial_state;
   std::conditional_t<Writable, VectorView, ConstVectorView> references;  ///< reference_size doubles
-  std::conditional_t<Writable, ScheduleView, ConstScheduleView> contact_schedule;  ///< N x contacts
+  std::conditional_t<Writable, ScheduleView, ConstScheduleView> contact_schedule;  ///< (N+1) x contacts
   /// Tick and ADMM iteration the data above belongs to (set by the coordinator with the data).
   std::conditional_t<Writable, std::uint64_t, const std::uint64_t>* tick;
   std::conditional_t<Writable, std::uint64_t, const std::uint64_t>* iteration;
@@ -79,8 +79,9 @@ class CoordinatorSlot {
   ConstVectorView dual;    ///< dual_size doubles (constraint multipliers)
   ConstTwistView twist;    ///< the subsystem's base-twist trajectory, 6 x (N+1)
 
-  /// Publishes a request (command, ADMM iteration, MPC tick) and wakes the solver.
-  void postRequest(Command command, std::uint64_t iteration, std::uint64_t tick);
+  /// Publishes a request (command, ADMM iteration, MPC tick, Ipopt cap: < 0 the solver's
+  /// settings) and wakes the solver.
+  void postRequest(Command command, std::uint64_t iteration, std::uint64_t tick, int max_iterations = -1);
   /// Waits up to `timeout` for the response to the last request; stale responses are dropped.
   /// Returns Exit instead of Timeout if the run's mode is EXIT (e.g. set by a signal handler).
   WaitStatus waitResponse(std::chrono::microseconds timeout);

@@ -28,8 +28,9 @@ enum class Mode : std::uint32_t { Init = 0, Run = 1, Exit = 2 };
 enum class Command : std::uint32_t {
   None = 0,
   Solve = 1,  ///< one ADMM local update: solve the subsystem NLP warm-started from its last iterate
-  Shift = 2,  ///< new MPC tick: shift the last solution by one node, then solve
+  Shift = 2,  ///< new MPC tick: shift the stored primal-dual solution by one node (no solve)
   Exit = 3,   ///< leave the loop and detach
+  Cold = 4,   ///< forget the stored solution and solve cold (start-up of the ADMM)
 };
 
 /// Text fields (error messages), NUL-terminated, truncated to fit.
@@ -40,6 +41,7 @@ struct Request {
   std::uint64_t iteration;  ///< ADMM iteration within the tick
   std::uint64_t tick;       ///< MPC tick
   Command command;
+  std::int32_t max_iterations;  ///< Ipopt iteration cap of a Solve/Cold (< 0: the OCP settings' cap)
 };
 
 /// The status half of a slot (solver writes).
@@ -49,6 +51,9 @@ struct Status {
   double solve_time_s;                ///< wall time of the solve, s
   double primal_infeasibility;        ///< constraint violation at the returned point
   double objective;                   ///< NLP objective at the returned point
+  double eval_time_s;                 ///< of solve_time_s, inside the NLP's function evaluations
+  std::int32_t accepted;              ///< 1 if the solve became the plan (see ocp::SolveResult)
+  std::int32_t warm;                  ///< 1 if it was warm-started
   std::uint64_t iteration;            ///< echo of the request answered
   std::uint64_t tick;                 ///< echo of the request answered
   char error[kErrorTextSize];         ///< empty unless the solver failed

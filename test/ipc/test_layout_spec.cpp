@@ -22,7 +22,7 @@ TEST_CASE("specs derived from the robots have the paper's per-node sizes", "[lay
   CHECK(q.subsystems[1].primal_size == 50 * 37 + 25);
   CHECK(q.baseTwistSize() == 51 * 6);
   CHECK(q.initialStateSize() == 19 + 18);
-  CHECK(q.contactScheduleSize() == 50 * 4);
+  CHECK(q.contactScheduleSize() == 51 * 4);
   CHECK(q.describe() == "robot quadruped, partition front/hind (2 subsystems)");
   const ipc::LayoutSpec a = test::specFor("quadruped_arm", test::frontHindArm(), 50);
   // 31 variables per node for the arm: 13 base + 6 q + 6 v + 6 tau.
