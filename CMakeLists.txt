@@ -60,6 +60,7 @@ add_subdirectory(simulator)
 add_subdirectory(ipc)
 add_subdirectory(subsystem_solver)
 add_subdirectory(coordinator)
+add_subdirectory(runtime)
 add_subdirectory(bench)
 
 if(SPLITMPC_BUILD_TESTS)

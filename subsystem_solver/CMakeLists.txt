@@ -7,8 +7,14 @@ add_library(splitmpc_subsystem_solver
   problem.cpp
   ocp_nlp.cpp
   solver.cpp
+  packing.cpp
 )
 target_include_directories(splitmpc_subsystem_solver PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(splitmpc_subsystem_solver PUBLIC splitmpc_model PkgConfig::IPOPT Eigen3::Eigen PRIVATE yaml-cpp)
 # config/ocp.yaml is read from the source tree at run time (defaultOcpSettingsPath).
 target_compile_definitions(splitmpc_subsystem_solver PRIVATE SPLITMPC_OCP_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
+
+# The solver process of the multi-process runtime (its loop lives in runtime/).
+add_executable(splitmpc_subsystem_solver_exe splitmpc_subsystem_solver_main.cpp)
+set_target_properties(splitmpc_subsystem_solver_exe PROPERTIES OUTPUT_NAME splitmpc_subsystem_solver)
+target_link_libraries(splitmpc_subsystem_solver_exe PRIVATE splitmpc_runtime)

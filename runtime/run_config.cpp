@@ -1,0 +1,71 @@
+#include "runtime/run_config.hpp"
+
+#include "model/config_error.hpp"
+#include "subsystem_solver/packing.hpp"
+#include "subsystem_solver/partition.hpp"
+
+namespace splitmpc::runtime {
+
+Run loadRun(const RunConfig& config) {
+  Run run;
+  run.config = config;
+  run.robot = model::loadRobotDescription(config.robot_yaml);
+  run.ocp = ocp::loadOcpSettings(config.ocp_yaml);
+  if (config.nodes < 0)
+    throw ConfigError("nodes: " + std::to_string(config.nodes) + " (expected a horizon >= 1, or 0 for the file's)");
+  if (config.nodes > 0) {
+    run.ocp.nodes = config.nodes;
+    run.ocp.source = config.ocp_yaml + " (nodes " + std::to_string(config.nodes) + " from the command line)";
+    ocp::validateOcpSettings(run.ocp);
+  }
+  run.admm = admm::loadAdmmSettings(config.admm_yaml);
+  if (config.partition_yaml.empty()) {
+    const model::Model md = model::buildModel(run.robot);
+    run.partition = {ocp::centralized(md)};
+  } else {
+    run.partition = ocp::loadPartition(config.partition_yaml, run.robot);
+  }
+  return run;
+}
+
+std::vector<ocp::OcpProblem> buildProblems(const Run& run) {
+  const ocp::OcpSettings local = admm::subsystemSettings(run.ocp, static_cast<int>(run.partition.size()), run.admm);
+  std::vector<ocp::OcpProblem> out;
+  out.reserve(run.partition.size());
+  for (const ocp::Subsystem& s : run.partition) out.emplace_back(run.robot, s, local);
+  return out;
+}
+
+ipc::LayoutSpec layoutSpec(const std::vector<const ocp::OcpProblem*>& problems) {
+  if (problems.empty()) throw std::invalid_argument("layoutSpec: no subsystem");
+  const ocp::OcpProblem& p0 = *problems.front();
+  ipc::LayoutSpec spec;
+  spec.robot = p0.robot_name;
+  spec.nq = p0.model.nq;
+  spec.nv = p0.model.nv;
+  spec.horizon = p0.layout.N;
+  spec.contacts = static_cast<int>(p0.model.contact_frames.size());
+  spec.reference_size = ocp::packedReferenceSize(p0.model, p0.layout.N);
+  for (const ocp::OcpProblem* p : problems) {
+    ipc::SubsystemSpec s;
+    s.name = p->subsystem.name;
+    s.primal_size = p->layout.numVariables();
+    s.dual_size = p->layout.numConstraints();
+    s.parameter_size = ocp::packedParameterSize(*p);
+    spec.subsystems.push_back(s);
+  }
+  spec.validate();
+  return spec;
+}
+
+std::vector<std::string> solverArguments(const RunConfig& config, const std::string& run_id, const std::string& subsystem,
+                                         int core) {
+  std::vector<std::string> a = {"--run-id", run_id, "--robot", config.robot_yaml, "--ocp", config.ocp_yaml,
+                                "--admm", config.admm_yaml, "--subsystem", subsystem};
+  if (!config.partition_yaml.empty()) a.insert(a.end(), {"--partition", config.partition_yaml});
+  if (config.nodes > 0) a.insert(a.end(), {"--nodes", std::to_string(config.nodes)});
+  if (core >= 0) a.insert(a.end(), {"--core", std::to_string(core)});
+  return a;
+}
+
+}  // namespace splitmpc::runtime

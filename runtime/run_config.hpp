@@ -1,0 +1,53 @@
+#pragma once
+// What a distributed (or centralized) run is built from, loaded the same way by the coordinator and
+// by every solver process: the robot, the partition, the OCP and ADMM settings (files given on the
+// command line), and the shared-memory layout they imply.
+
+#include <string>
+#include <vector>
+
+#include "coordinator/admm.hpp"
+#include "ipc/layout_spec.hpp"
+#include "model/robot_description.hpp"
+#include "subsystem_solver/problem.hpp"
+#include "subsystem_solver/settings.hpp"
+#include "subsystem_solver/subsystem.hpp"
+
+namespace splitmpc::runtime {
+
+/// Files of a run. The solver processes get these paths (and `nodes`) on their command line.
+struct RunConfig {
+  std::string robot_yaml;      ///< config/robots/<name>.yaml
+  std::string partition_yaml;  ///< config/partitions/*.yaml; empty: centralized (one subsystem owns all)
+  std::string ocp_yaml;        ///< config/ocp.yaml
+  std::string admm_yaml;       ///< config/admm.yaml
+  int nodes = 0;               ///< > 0: overrides the OCP horizon N of ocp_yaml
+};
+
+/// The loaded run.
+struct Run {
+  RunConfig config;
+  model::RobotDescription robot;
+  std::vector<ocp::Subsystem> partition;  ///< partition order (centralized: one subsystem)
+  ocp::OcpSettings ocp;                   ///< as loaded (with the nodes override)
+  admm::AdmmSettings admm;
+};
+
+/// Loads and validates every file (throws splitmpc::ConfigError naming file, key, value).
+Run loadRun(const RunConfig& config);
+
+/// The local problems of the run exactly as the ADMM driver builds them (subsystemSettings).
+std::vector<ocp::OcpProblem> buildProblems(const Run& run);
+
+/// The segment layout for the run's problems (partition order): sizes from the robot, the horizon
+/// and each subsystem's NLP (variables, constraints, packed parameters), references packed by
+/// ocp::packReference.
+ipc::LayoutSpec layoutSpec(const std::vector<const ocp::OcpProblem*>& problems);
+
+/// Command-line arguments of `splitmpc_subsystem_solver` for `subsystem` of the run (without the
+/// program name): --run-id, --robot, --partition (if any), --ocp, --admm, --nodes (if set),
+/// --subsystem, --core (if >= 0).
+std::vector<std::string> solverArguments(const RunConfig& config, const std::string& run_id, const std::string& subsystem,
+                                         int core);
+
+}  // namespace splitmpc::runtime

@@ -1,0 +1,193 @@
+// The multi-process runtime: solver processes (the real splitmpc_subsystem_solver executable) driven
+// through the segment give the in-process driver's iterates; a layout mismatch is refused with a
+// clear error; solvers end with their coordinator, even when it is killed.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "coordinator/admm.hpp"
+#include "runtime/process_runtime.hpp"
+#include "runtime_test_util.hpp"
+
+using namespace splitmpc;
+using Catch::Matchers::Contains;
+
+namespace {
+
+constexpr int kNodes = 10;  // short horizon: the equality does not depend on N, the run time does
+
+/// Everything the driver hands on, per step: plans of every subsystem, consensus, residuals.
+struct Trace {
+  std::vector<std::vector<Eigen::VectorXd>> plans;  // [step][subsystem]
+  std::vector<Eigen::MatrixXd> consensus;
+  std::vector<double> primal, dual;
+  std::vector<int> iterations;
+};
+
+void record(admm::AdmmDriver& d, Trace& t) {
+  std::vector<Eigen::VectorXd> p;
+  for (int i = 0; i < d.size(); ++i) p.push_back(d.plan(i));
+  t.plans.push_back(p);
+  t.consensus.push_back(d.core().consensus());
+}
+
+/// Algorithm 1 on a trot reference: initialize (cold), 3 ADMM iterations, one MPC shift, 2 more.
+Trace drive(admm::AdmmDriver& d, const runtime::Run& run) {
+  const model::Model& md = d.problem(0).model;
+  Trace t;
+  Eigen::VectorXd q = run.robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
+  q[2] -= 0.01;  // not the reference: the first solves have work to do
+  const double dt = run.ocp.dt;
+  ocp::Reference ref = ocp::trotReference(run.robot, md, kNodes, dt, 0.2);
+  REQUIRE(d.initialize(q, v, ref));
+  record(d, t);
+  for (int step = 0; step < 5; ++step) {
+    if (step == 3) {
+      d.mergedState(1, q, v);
+      ref = ocp::trotReference(run.robot, md, kNodes, dt, 0.2 + dt);
+      d.shift(ref);
+    }
+    const admm::IterationRecord r = d.iterate(q, v, ref);
+    t.primal.push_back(r.residuals.primal);
+    t.dual.push_back(r.residuals.dual);
+    for (const auto& s : r.solves) t.iterations.push_back(s.iterations);
+    record(d, t);
+  }
+  return t;
+}
+
+double maxDifference(const Trace& a, const Trace& b) {
+  double worst = 0.0;
+  REQUIRE(a.plans.size() == b.plans.size());
+  for (std::size_t s = 0; s < a.plans.size(); ++s) {
+    for (std::size_t i = 0; i < a.plans[s].size(); ++i)
+      worst = std::max(worst, (a.plans[s][i] - b.plans[s][i]).cwiseAbs().maxCoeff());
+    worst = std::max(worst, (a.consensus[s] - b.consensus[s]).cwiseAbs().maxCoeff());
+  }
+  for (std::size_t s = 0; s < a.primal.size(); ++s)
+    worst = std::max({worst, std::abs(a.primal[s] - b.primal[s]), std::abs(a.dual[s] - b.dual[s])});
+  return worst;
+}
+
+void compareWithInProcess(const std::string& robot, const std::string& partition) {
+  const runtime::Run run = runtime::loadRun(test::runConfig(robot, partition, kNodes));
+  admm::AdmmDriver local(run.robot, run.partition, run.ocp, run.admm);
+  const Trace expected = drive(local, run);
+
+  runtime::RuntimeOptions opt;
+  opt.run_id = test::uniqueRunId("equal");
+  opt.log_dir = test::outputDir();
+  runtime::ProcessRuntime rt(run, opt);
+  Trace got;
+  {
+    admm::AdmmDriver remote(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
+    REQUIRE(test::segmentExists(opt.run_id));
+    for (pid_t pid : rt.processes().pids()) CHECK(test::alive(pid));
+    got = drive(remote, run);
+  }
+  const std::vector<pid_t> pids = rt.processes().pids();
+  CHECK(rt.shutdown() == 0);  // every solver left on the exit request, none had to be signalled
+  for (pid_t pid : pids) CHECK_FALSE(test::alive(pid));
+  CHECK_FALSE(test::segmentExists(opt.run_id));
+
+  // The bound is 1e-9; the processes run the same code on bitwise the same inputs (the
+  // segment copies doubles), so the difference is expected to be exactly 0.
+  const double diff = maxDifference(expected, got);
+  INFO(robot << " / " << (partition.empty() ? "centralized" : partition) << ": max |in-process - processes| = " << diff);
+  CHECK(diff <= 1e-9);
+  CHECK(got.iterations == expected.iterations);
+  // The comparison is not vacuous: the iterates moved.
+  CHECK((expected.plans.front()[0] - expected.plans.back()[0]).cwiseAbs().maxCoeff() > 1e-6);
+}
+
+}  // namespace
+
+TEST_CASE("solver processes reproduce the in-process iterates: quadruped front/hind", "[processes]") {
+  compareWithInProcess("quadruped", "quadruped_front_hind");
+}
+
+TEST_CASE("solver processes reproduce the in-process iterates: quadruped_arm front/hind/arm", "[processes]") {
+  compareWithInProcess("quadruped_arm", "quadruped_arm_front_hind_arm");
+}
+
+TEST_CASE("the centralized mode runs through the same path: one solver process owns the whole body", "[processes]") {
+  compareWithInProcess("quadruped", "");
+}
+
+TEST_CASE("a solver started for another partition is refused with a clear error", "[processes]") {
+  // The coordinator's segment is made for front/hind; the solver loads left/right and attaches.
+  const runtime::Run run = runtime::loadRun(test::runConfig("quadruped", "quadruped_front_hind", kNodes));
+  const std::vector<ocp::OcpProblem> problems = runtime::buildProblems(run);
+  std::vector<const ocp::OcpProblem*> ptrs;
+  for (const auto& p : problems) ptrs.push_back(&p);
+  const std::string id = test::uniqueRunId("mismatch");
+  ipc::CoordinatorLink link(id, runtime::layoutSpec(ptrs));
+  runtime::SolverLaunch launch;
+  launch.executable = runtime::defaultSolverExecutable();
+  launch.config = test::runConfig("quadruped", "quadruped_left_right", kNodes);
+  launch.run_id = id;
+  launch.log_dir = test::outputDir() + "/mismatch";
+  ::mkdir(launch.log_dir.c_str(), 0755);
+  runtime::SolverProcesses procs(launch, {"left"});
+  std::string what;
+  try {
+    procs.waitAttached(link, std::chrono::milliseconds(20000));
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  CHECK_THAT(what, Contains("the solver of left") && Contains("ended before attaching: exit code 1"));
+  std::ifstream log(procs.logPath(0));
+  std::stringstream text;
+  text << log.rdbuf();
+  INFO("solver log: " << text.str());
+  // Segment::attach names the field and both values.
+  CHECK_THAT(text.str(), Contains("partition") && Contains("front/hind") && Contains("left/right"));
+}
+
+TEST_CASE("solver processes end when their coordinator is killed", "[processes]") {
+  // A coordinator child starts the solvers and reports their pids, then is SIGKILLed: no handler
+  // runs, so only PR_SET_PDEATHSIG (and the liveness check) can end the solvers.
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  const std::string id = test::uniqueRunId("killed");
+  const pid_t coordinator = ::fork();
+  REQUIRE(coordinator >= 0);
+  if (coordinator == 0) {
+    int code = 1;
+    try {
+      const runtime::Run run = runtime::loadRun(test::runConfig("quadruped", "quadruped_front_hind", kNodes));
+      runtime::RuntimeOptions opt;
+      opt.run_id = id;
+      runtime::ProcessRuntime rt(run, opt);
+      admm::AdmmDriver d(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
+      pid_t pids[2] = {rt.processes().pids()[0], rt.processes().pids()[1]};
+      if (::write(fds[1], pids, sizeof(pids)) == sizeof(pids)) code = 0;
+      for (;;) ::pause();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "coordinator child: %s\n", e.what());
+    }
+    ::_exit(code);
+  }
+  pid_t pids[2] = {0, 0};
+  const bool got = ::read(fds[0], pids, sizeof(pids)) == sizeof(pids);
+  ::kill(coordinator, SIGKILL);
+  int st = 0;
+  ::waitpid(coordinator, &st, 0);
+  REQUIRE(got);
+  // Both solvers end within 5 s (they are not our children: poll their liveness).
+  bool ended = false;
+  for (int attempt = 0; attempt < 500 && !ended; ++attempt) {
+    ended = !test::alive(pids[0]) && !test::alive(pids[1]);
+    if (!ended) ::usleep(10000);
+  }
+  CHECK(ended);
+  // The killed coordinator could not remove its segment: the next run replaces it (ipc tests);
+  // here it is removed so that nothing is left behind.
+  ::shm_unlink(("/" + ipc::segmentName(id)).c_str());
+  ::close(fds[0]);
+  ::close(fds[1]);
+}
