@@ -1,36 +1,64 @@
 // splitmpc_coordinator: receives lcmt_robot_state, answers every state with an lcmt_joint_command.
-// Thin main: command line, LCM, signals. Modes: `stand` (joint PD on the nominal posture,
-// coordinator/stand_controller.hpp). The MPC modes (distributed, centralized) come with the
-// closed-loop issue and are refused until then.
+// Thin main: command line, LCM, signals, the solver processes. Modes:
+//   distributed  the MPC over a partition: one splitmpc_subsystem_solver process per subsystem,
+//                consensus ADMM through the run's shared-memory segment (coordinator/mpc_controller);
+//   centralized  the same path with one solver process owning the whole body;
+//   stand        joint PD on the nominal posture (coordinator/stand_controller).
+// SIGINT/SIGTERM: the handler sets the segment's mode EXIT, wakes the solvers and removes the
+// segment's name; the main loop then reaps every solver and prints its summary.
 #include <lcm/lcm-cpp.hpp>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <iomanip>
 #include <iostream>
+#include <memory>
 #include <string>
 
+#include "coordinator/mpc_controller.hpp"
 #include "coordinator/stand_controller.hpp"
+#include "ipc/segment.hpp"
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
+#include "runtime/process_runtime.hpp"
+#include "subsystem_solver/partition.hpp"
+#include "subsystem_solver/settings.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
+void onSignal(int) {
+  g_stop = 1;
+  splitmpc::ipc::removeOwnedSegmentsFromSignal();
+}
 
 const char* kUsage =
     "usage: splitmpc_coordinator [options]\n"
-    "  --robot NAME       robot config/robots/NAME.yaml (default quadruped)\n"
-    "  --mode MODE        stand (joint PD on the nominal posture); distributed and centralized are\n"
-    "                     not there yet\n"
-    "  --kp X --kd X      stand gains, Nm/rad and Nm s/rad (default 80, 2)\n"
-    "  --duration S       wall-clock seconds to run (default 0 = until SIGINT/SIGTERM)\n"
-    "  --lcm-url URL      default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n";
+    "  --robot NAME          robot config/robots/NAME.yaml (default quadruped)\n"
+    "  --mode MODE           distributed (default), centralized or stand\n"
+    "  --partition NAME      config/partitions/NAME.yaml or a YAML path (distributed; default\n"
+    "                        <robot>_front_hind, or <robot>_front_hind_arm if that exists)\n"
+    "  --gait GAIT           stand (default) or trot (in place: duty 0.65, 1.35 Hz, 0.1 m steps)\n"
+    "  --ocp FILE            OCP settings (default config/ocp.yaml)\n"
+    "  --admm FILE           ADMM settings (default config/admm.yaml)\n"
+    "  --nodes N             override the OCP horizon\n"
+    "  --admm-iterations K   ADMM iterations per MPC cycle (default 1, as in the paper)\n"
+    "  --cores LIST          cores of the solver processes, e.g. 0,1 (default: subsystem i on core\n"
+    "                        i mod cores online)\n"
+    "  --run-id ID           shared-memory segment /dev/shm/splitmpc_ID (default coord_<pid>)\n"
+    "  --log-dir DIR         solver logs DIR/solver_<subsystem>.log (default: this process's stderr)\n"
+    "  --kp X --kd X         joint gains, Nm/rad and Nm s/rad (MPC default 30, 1; stand 80, 2)\n"
+    "  --duration S          wall-clock seconds to run (default 0 = until SIGINT/SIGTERM)\n"
+    "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n"
+    "Prints 'splitmpc_coordinator: ready' once it listens. Exit codes: 0 ended by signal or\n"
+    "duration, 1 failure (a solver failed or did not answer), 2 bad command line or config.\n";
 
 int64_t nowUs() {
-  return std::chrono::duration_cast<std::chrono::microseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
@@ -43,19 +71,48 @@ double number(const std::string& flag, const std::string& text, double lo, doubl
   return v;
 }
 
+bool fileExists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), p * static_cast<double>(v.size())))];
+}
+
+/// Answers states with the stand controller or the MPC (exactly one of them set).
 struct Loop {
-  splitmpc::coordinator::StandController& controller;
+  splitmpc::coordinator::StandController* stand = nullptr;
+  splitmpc::coordinator::MpcController* mpc = nullptr;
   lcm::LCM& lcm;
-  long received = 0, answered = 0, refused = 0;
+  long received = 0, answered = 0, refused = 0, repeated = 0;
+  int64_t last_seq = -1;
+  std::string failure;
   void onState(const lcm::ReceiveBuffer*, const std::string&, const splitmpc::lcmt_robot_state* state) {
     ++received;
+    if (!failure.empty() || g_stop) return;
+    if (state->seq <= last_seq) {  // the lockstep simulator repeats an unanswered state
+      ++repeated;
+      return;
+    }
     std::string why;
-    if (controller.answer(*state, nowUs(), &why) != splitmpc::coordinator::StateCheck::kOk) {
+    splitmpc::coordinator::StateCheck check;
+    try {
+      check = mpc ? mpc->answer(*state, nowUs(), &why) : stand->answer(*state, nowUs(), &why);
+    } catch (const std::exception& e) {
+      failure = e.what();
+      return;
+    }
+    if (check != splitmpc::coordinator::StateCheck::kOk) {
       ++refused;
       if (refused <= 10) std::cerr << "splitmpc_coordinator: state seq " << state->seq << " refused: " << why << "\n";
       return;
     }
-    lcm.publish(splitmpc::lcm_net::kJointCommandChannel, &controller.command());
+    last_seq = state->seq;
+    lcm.publish(splitmpc::lcm_net::kJointCommandChannel, mpc ? &mpc->command() : &stand->command());
+    if (mpc) lcm.publish(splitmpc::lcm_net::kTelemetryChannel, &mpc->telemetry());
     ++answered;
   }
 };
@@ -63,9 +120,15 @@ struct Loop {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string robot_name = "quadruped", mode = "stand", url = splitmpc::lcm_net::kDefaultUdpmUrl;
+  std::string robot_name = "quadruped", mode = "distributed", url = splitmpc::lcm_net::kDefaultUdpmUrl;
+  std::string partition, gait = "stand", cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
+  splitmpc::runtime::RunConfig config;
+  config.ocp_yaml = splitmpc::ocp::defaultOcpSettingsPath();
+  config.admm_yaml = splitmpc::admm::defaultAdmmSettingsPath();
   splitmpc::coordinator::StandSettings stand;
-  double duration = 0.0;
+  splitmpc::coordinator::MpcSettings mpc_settings;
+  bool kp_set = false, kd_set = false;
+  double kp = 0, kd = 0, duration = 0.0;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -77,50 +140,121 @@ int main(int argc, char** argv) {
       const std::string v = argv[++i];
       if (a == "--robot") robot_name = v;
       else if (a == "--mode") mode = v;
-      else if (a == "--kp") stand.kp = number(a, v, 0, 1e4);
-      else if (a == "--kd") stand.kd = number(a, v, 0, 1e3);
+      else if (a == "--partition") partition = v;
+      else if (a == "--gait") gait = v;
+      else if (a == "--ocp") config.ocp_yaml = v;
+      else if (a == "--admm") config.admm_yaml = v;
+      else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
+      else if (a == "--admm-iterations") mpc_settings.admm_iterations = static_cast<int>(number(a, v, 1, 100));
+      else if (a == "--cores") cores_text = v;
+      else if (a == "--run-id") run_id = v;
+      else if (a == "--log-dir") log_dir = v;
+      else if (a == "--kp") kp = number(a, v, 0, 1e4), kp_set = true;
+      else if (a == "--kd") kd = number(a, v, 0, 1e3), kd_set = true;
       else if (a == "--duration") duration = number(a, v, 0, 1e7);
       else if (a == "--lcm-url") url = v;
       else throw splitmpc::ConfigError(a + ": unknown option");
     }
-    if (mode == "distributed" || mode == "centralized")
-      throw splitmpc::ConfigError("--mode: '" + mode +
-                                  "': the MPC modes are not there yet (closed-loop issue); available: stand");
-    if (mode != "stand") throw splitmpc::ConfigError("--mode: '" + mode + "' (expected stand)");
+    if (mode != "stand" && mode != "distributed" && mode != "centralized")
+      throw splitmpc::ConfigError("--mode: '" + mode + "' (expected distributed, centralized or stand)");
+    if (gait != "stand" && gait != "trot") throw splitmpc::ConfigError("--gait: '" + gait + "' (expected stand or trot)");
+    mpc_settings.gait = gait == "trot" ? splitmpc::coordinator::Gait::Trot : splitmpc::coordinator::Gait::Stand;
+    mpc_settings.mode = mode;
+    if (kp_set) stand.kp = mpc_settings.kp = kp;
+    if (kd_set) stand.kd = mpc_settings.kd = kd;
     splitmpc::lcm_net::requireSafeLcmUrl(url);
+    splitmpc::ipc::segmentName(run_id);  // validates the run id
   } catch (const std::exception& e) {
     std::cerr << "splitmpc_coordinator: " << e.what() << "\n" << kUsage;
     return 2;
   }
 
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+
+  std::unique_ptr<splitmpc::runtime::ProcessRuntime> rt;
+  int code = 0;
   try {
-    const auto robot = splitmpc::model::loadRobotDescription(splitmpc::model::robotYamlPath(robot_name));
-    splitmpc::coordinator::StandController controller(robot, stand);
-    lcm::LCM lcm(url);
-    if (!lcm.good()) {
-      std::cerr << "splitmpc_coordinator: cannot open LCM at " << url << "\n";
-      return 1;
+    config.robot_yaml = splitmpc::model::robotYamlPath(robot_name);
+    const auto robot = splitmpc::model::loadRobotDescription(config.robot_yaml);
+    std::unique_ptr<splitmpc::coordinator::StandController> stand_controller;
+    std::unique_ptr<splitmpc::admm::AdmmDriver> driver;
+    std::unique_ptr<splitmpc::coordinator::MpcController> mpc;
+    if (mode == "stand") {
+      stand_controller = std::make_unique<splitmpc::coordinator::StandController>(robot, stand);
+    } else {
+      if (mode == "distributed") {
+        if (partition.empty()) {
+          partition = splitmpc::ocp::partitionPath(robot_name + "_front_hind_arm");
+          if (!fileExists(partition)) partition = splitmpc::ocp::partitionPath(robot_name + "_front_hind");
+        } else if (partition.find('/') == std::string::npos && partition.find(".yaml") == std::string::npos) {
+          partition = splitmpc::ocp::partitionPath(partition);
+        }
+        config.partition_yaml = partition;
+      }
+      const splitmpc::runtime::Run run = splitmpc::runtime::loadRun(config);
+      splitmpc::runtime::RuntimeOptions opt;
+      opt.run_id = run_id;
+      opt.log_dir = log_dir;
+      if (!cores_text.empty()) opt.cores = splitmpc::runtime::parseCores(cores_text, "--cores");
+      rt = std::make_unique<splitmpc::runtime::ProcessRuntime>(run, opt);
+      driver = std::make_unique<splitmpc::admm::AdmmDriver>(run.robot, run.partition, run.ocp, run.admm,
+                                                            rt->transportFactory());
+      std::cout << "splitmpc_coordinator: robot " << robot.name << ", mode " << mode << ", "
+                << (mode == "centralized" ? std::string("one solver process") : "partition " + partition) << ", N "
+                << run.ocp.nodes << ", segment /dev/shm/" << rt->link().segment().name() << "\n";
+      for (int i = 0; i < driver->size(); ++i)
+        std::cout << "  solver " << driver->problem(i).subsystem.name << ": pid " << rt->processes().pids()[static_cast<std::size_t>(i)]
+                  << ", core " << rt->processes().cores()[static_cast<std::size_t>(i)] << "\n";
+      mpc = std::make_unique<splitmpc::coordinator::MpcController>(*driver, robot, mpc_settings);
+      const auto t0 = std::chrono::steady_clock::now();
+      mpc->start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+      std::cout << "splitmpc_coordinator: start-up (cold solves + " << mpc->startupIterations()
+                << " ADMM iterations, ||r|| " << mpc->startupResidual() << ") took "
+                << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
     }
-    Loop loop{controller, lcm};
+    lcm::LCM lcm(url);
+    if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + url);
+    Loop loop{stand_controller.get(), mpc.get(), lcm, 0, 0, 0, 0, -1, {}};
     lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Loop::onState, &loop);
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
-    std::cout << "splitmpc_coordinator: robot " << robot.name << ", mode " << mode << " (kp " << stand.kp
-              << ", kd " << stand.kd << "), listening on " << splitmpc::lcm_net::kRobotStateChannel << "\n"
-              << std::flush;
+    std::cout << "splitmpc_coordinator: ready, robot " << robot.name << ", mode " << mode << ", listening on "
+              << splitmpc::lcm_net::kRobotStateChannel << std::endl;
     const auto start = std::chrono::steady_clock::now();
-    while (!g_stop) {
+    while (!g_stop && loop.failure.empty()) {
       lcm.handleTimeout(100);
       if (duration > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration)) break;
     }
+    if (!loop.failure.empty() && !g_stop) {
+      std::cerr << "splitmpc_coordinator: " << loop.failure << "\n";
+      code = 1;
+    }
     std::cout << "splitmpc_coordinator: " << loop.received << " states received, " << loop.answered
-              << " commands sent, " << loop.refused << " states refused\n";
-    return 0;
+              << " commands sent, " << loop.refused << " states refused, " << loop.repeated << " repeats ignored\n";
+    if (mpc && !mpc->cycleSeconds().empty()) {
+      double mean = 0.0;
+      for (double r : mpc->residuals()) mean += r / static_cast<double>(mpc->residuals().size());
+      std::cout << std::setprecision(3) << "splitmpc_coordinator: " << mpc->cycleSeconds().size()
+                << " MPC cycles, cycle p50 " << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << " ms, p99 "
+                << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << " ms, mean ||r|| " << mean << ", worst "
+                << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ", rejected local solves "
+                << mpc->rejectedSolves() << "\n";
+    }
   } catch (const splitmpc::ConfigError& e) {
     std::cerr << "splitmpc_coordinator: " << e.what() << "\n";
-    return 2;
+    code = 2;
   } catch (const std::exception& e) {
-    std::cerr << "splitmpc_coordinator: " << e.what() << "\n";
-    return 1;
+    if (!g_stop) {
+      std::cerr << "splitmpc_coordinator: " << e.what() << "\n";
+      code = 1;
+    }
   }
+  if (rt) {
+    const int signalled = rt->shutdown();
+    std::cout << "splitmpc_coordinator: solver processes ended" << (signalled ? " (" + std::to_string(signalled) + " had to be signalled)" : "")
+              << ", segment removed\n";
+  }
+  return code;
 }

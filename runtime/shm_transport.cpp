@@ -1,6 +1,9 @@
 #include "runtime/shm_transport.hpp"
 
+#include <algorithm>
 #include <string>
+
+#include "ipc/segment.hpp"
 
 #include "subsystem_solver/packing.hpp"
 
@@ -16,6 +19,8 @@ const char* toString(admm::Job job) {
 }
 
 namespace {
+constexpr std::chrono::microseconds kSlice{20000};  // liveness and EXIT checks while waiting
+
 ipc::Command commandOf(admm::Job job) {
   switch (job) {
     case admm::Job::Cold: return ipc::Command::Cold;
@@ -92,17 +97,28 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
   ipc::CoordinatorSlot& slot = link_.slot(i);
   if (!pending_[ui]) throw std::logic_error("ShmTransport: no job of subsystem " + slot.name() + " started");
   pending_[ui] = false;
-  const ipc::WaitStatus w = slot.waitResponse(timeout_);
-  round_trip_[ui] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_[ui]).count();
-  if (w == ipc::WaitStatus::Exit)
-    throw admm::TransportError("subsystem " + slot.name() + ": the run is ending (mode EXIT) during its " +
-                               toString(jobs_[ui]) + " job");
-  if (w != ipc::WaitStatus::Ok) {
+  // Waits in slices so that an ending run (mode EXIT, set by a signal handler) or a solver that
+  // died is noticed at once rather than after the whole timeout.
+  const auto deadline = started_[ui] + timeout_;
+  for (;;) {
+    const auto now = std::chrono::steady_clock::now();
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
+    const ipc::WaitStatus w = slot.waitResponse(std::max(std::chrono::microseconds(0), std::min(left, kSlice)));
+    if (w == ipc::WaitStatus::Ok) break;
+    if (w == ipc::WaitStatus::Exit || link_.mode() == ipc::Mode::Exit)
+      throw admm::TransportError("subsystem " + slot.name() + ": the run is ending (mode EXIT) during its " +
+                                 toString(jobs_[ui]) + " job");
     const pid_t pid = slot.solverPid();
-    throw admm::TransportError("subsystem " + slot.name() + ": no answer to its " + toString(jobs_[ui]) + " job within " +
-                               std::to_string(timeout_.count() / 1000) + " ms (" +
-                               (pid == 0 ? std::string("no solver attached") : "solver pid " + std::to_string(pid)) + ")");
+    if (pid == 0 || !ipc::processAlive(pid, 0))
+      throw admm::TransportError("subsystem " + slot.name() + ": its solver " +
+                                 (pid == 0 ? std::string("detached") : "(pid " + std::to_string(pid) + ") died") +
+                                 " during its " + toString(jobs_[ui]) + " job");
+    if (std::chrono::steady_clock::now() >= deadline)
+      throw admm::TransportError("subsystem " + slot.name() + ": no answer to its " + toString(jobs_[ui]) +
+                                 " job within " + std::to_string(timeout_.count() / 1000) + " ms (solver pid " +
+                                 std::to_string(pid) + ")");
   }
+  round_trip_[ui] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_[ui]).count();
   const ipc::Status& st = slot.status();
   if (st.error[0] != '\0')
     throw admm::TransportError("subsystem " + slot.name() + ": the solver failed its " + toString(jobs_[ui]) +

@@ -3,6 +3,8 @@
 // clear error; solvers end with their coordinator, even when it is killed.
 #include <catch2/catch.hpp>
 
+#include <dirent.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 
@@ -190,4 +192,85 @@ TEST_CASE("solver processes end when their coordinator is killed", "[processes]"
   ::shm_unlink(("/" + ipc::segmentName(id)).c_str());
   ::close(fds[0]);
   ::close(fds[1]);
+}
+
+namespace {
+
+/// Children of `parent` (from /proc/*/stat).
+std::vector<pid_t> childrenOf(pid_t parent) {
+  std::vector<pid_t> out;
+  DIR* d = ::opendir("/proc");
+  if (!d) return out;
+  while (dirent* e = ::readdir(d)) {
+    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+    if (pid <= 0) continue;
+    std::ifstream f("/proc/" + std::string(e->d_name) + "/stat");
+    std::string line;
+    std::getline(f, line);
+    const auto close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) out.push_back(pid);
+  }
+  ::closedir(d);
+  return out;
+}
+
+/// Starts the coordinator executable (distributed, quadruped front/hind, N = 10, memq:// so that no
+/// network is needed: no state arrives, it waits in its loop), waits for "ready", signals it and
+/// checks that it exits 0, every solver process ended and the segment is gone.
+void signalCoordinator(int sig) {
+  const std::string id = test::uniqueRunId(sig == SIGINT ? "sigint" : "sigterm");
+  const std::string out = test::outputDir() + "/coordinator_" + id + ".log";
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execl(SPLITMPC_COORDINATOR_EXE, SPLITMPC_COORDINATOR_EXE, "--mode", "distributed", "--partition",
+            "quadruped_front_hind", "--nodes", "10", "--run-id", id.c_str(), "--lcm-url", "memq://", nullptr);
+    ::_exit(127);
+  }
+  bool ready = false;
+  std::string text;
+  for (int attempt = 0; attempt < 3000 && !ready; ++attempt) {  // up to 60 s (start-up solves)
+    std::ifstream f(out);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    text = ss.str();
+    ready = text.find("splitmpc_coordinator: ready") != std::string::npos;
+    if (!ready) ::usleep(20000);
+  }
+  INFO("coordinator output:\n" << text);
+  const std::vector<pid_t> solvers = childrenOf(pid);
+  const bool had_segment = test::segmentExists(id);
+  ::kill(pid, sig);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  std::ifstream f(out);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  INFO("coordinator output after the signal:\n" << ss.str());
+  REQUIRE(ready);
+  CHECK(solvers.size() == 2);
+  CHECK(had_segment);
+  CHECK(WIFEXITED(st));
+  CHECK(WEXITSTATUS(st) == 0);
+  for (pid_t s : solvers) CHECK_FALSE(test::alive(s));  // reaped by the coordinator before it exits
+  CHECK_FALSE(test::segmentExists(id));
+  CHECK_THAT(ss.str(), Contains("solver processes ended, segment removed"));
+}
+
+}  // namespace
+
+TEST_CASE("SIGTERM to the coordinator ends every solver process and removes the segment", "[processes][signals]") {
+  signalCoordinator(SIGTERM);
+}
+
+TEST_CASE("SIGINT to the coordinator ends every solver process and removes the segment", "[processes][signals]") {
+  signalCoordinator(SIGINT);
 }

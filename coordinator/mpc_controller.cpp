@@ -1,0 +1,114 @@
+#include "coordinator/mpc_controller.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace splitmpc::coordinator {
+
+MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescription& robot, MpcSettings settings)
+    : driver_(driver), robot_(robot), settings_(std::move(settings)) {
+  const model::Model& md = driver_.problem(0).model;
+  const auto nj = static_cast<std::size_t>(md.nj);
+  q_ = Eigen::VectorXd::Zero(md.nq);
+  v_ = Eigen::VectorXd::Zero(md.nv);
+  command_.utime = 0;
+  command_.mpc_tick = -1;
+  command_.state_seq = -1;
+  command_.num_joints = md.nj;
+  command_.tau_ff.assign(nj, 0.0);
+  command_.q_des.assign(nj, 0.0);
+  command_.v_des.assign(nj, 0.0);
+  command_.kp.assign(nj, settings_.kp);
+  command_.kd.assign(nj, settings_.kd);
+  const auto S = static_cast<std::size_t>(driver_.size());
+  telemetry_.mode = settings_.mode;
+  telemetry_.num_subsystems = driver_.size();
+  telemetry_.subsystem_name.resize(S);
+  for (int i = 0; i < driver_.size(); ++i) telemetry_.subsystem_name[static_cast<std::size_t>(i)] = driver_.problem(i).subsystem.name;
+  telemetry_.solve_time_ms.assign(S, 0.0);
+  telemetry_.ipopt_status.assign(S, 0);
+  telemetry_.ipopt_iterations.assign(S, 0);
+  telemetry_.admm_iterations = 0;
+  telemetry_.deadline_misses = 0;
+  telemetry_.cycle_wall_ms = 0.0;
+  cycle_s_.reserve(1 << 17);  // 43 min at 50 Hz before the records reallocate
+  residual_.reserve(1 << 17);
+}
+
+ocp::Reference MpcController::referenceAt(double t) const {
+  const model::Model& md = driver_.problem(0).model;
+  const int N = driver_.problem(0).layout.N;
+  if (settings_.gait == Gait::Trot) return ocp::trotReference(robot_, md, N, driver_.problem(0).settings.dt, t, settings_.trot);
+  return ocp::standingReference(robot_, md, N);
+}
+
+void MpcController::start(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t) {
+  const ocp::Reference ref = referenceAt(t);
+  driver_.initialize(q, v, ref);
+  const std::vector<admm::IterationRecord> run = driver_.run(q, v, ref);
+  for (const auto& r : run)
+    for (const auto& s : r.solves) rejected_ += s.accepted ? 0 : 1;
+  startup_iterations_ = static_cast<int>(run.size());
+  startup_residual_ = run.empty() ? 0.0 : run.back().residuals.primal;
+  started_ = true;
+  t_last_ = t;
+}
+
+StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, std::string* why) {
+  const StateCheck check = checkState(robot_, state, why);
+  if (check != StateCheck::kOk) return check;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < q_.size(); ++i) q_[i] = state.q[static_cast<std::size_t>(i)];
+  for (int i = 0; i < v_.size(); ++i) v_[i] = state.v[static_cast<std::size_t>(i)];
+  const double dt = driver_.problem(0).settings.dt;
+  const int S = driver_.size();
+  for (int i = 0; i < S; ++i) {
+    telemetry_.solve_time_ms[static_cast<std::size_t>(i)] = 0.0;
+    telemetry_.ipopt_iterations[static_cast<std::size_t>(i)] = 0;
+  }
+  telemetry_.residual_norm.clear();
+  auto account = [this, S](const admm::IterationRecord& r) {
+    for (int i = 0; i < S; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      telemetry_.solve_time_ms[ui] += 1e3 * r.solves[ui].solve_seconds;
+      telemetry_.ipopt_iterations[ui] += r.solves[ui].iterations;
+      telemetry_.ipopt_status[ui] = static_cast<int32_t>(r.solves[ui].status);
+      rejected_ += r.solves[ui].accepted ? 0 : 1;
+    }
+    telemetry_.residual_norm.push_back(r.residuals.primal);
+  };
+  if (!started_) start(q_, v_, state.sim_time);
+  {
+    const int shifts = std::max(0, static_cast<int>(std::lround((state.sim_time - t_last_) / dt)));
+    const int N = driver_.problem(0).layout.N;
+    for (int s = 1; s <= std::min(shifts, N); ++s) driver_.shift(referenceAt(t_last_ + s * dt));
+    t_last_ += shifts * dt;
+    const ocp::Reference ref = referenceAt(state.sim_time);
+    for (int n = 0; n < settings_.admm_iterations; ++n) account(driver_.iterate(q_, v_, ref));
+  }
+  // Command: node-0 torques, PD around node 1.
+  const Eigen::VectorXd tau = driver_.mergedTorques(0);
+  driver_.mergedState(1, qn_, vn_);
+  const model::Model& md = driver_.problem(0).model;
+  for (int j = 0; j < md.nj; ++j) {
+    const auto uj = static_cast<std::size_t>(j);
+    command_.tau_ff[uj] = tau[j];
+    command_.q_des[uj] = qn_[7 + j];
+    command_.v_des[uj] = vn_[6 + j];
+  }
+  ++tick_;
+  command_.utime = now_us;
+  command_.state_seq = state.seq;
+  command_.mpc_tick = tick_;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  telemetry_.utime = now_us + static_cast<int64_t>(wall * 1e6);
+  telemetry_.mpc_tick = tick_;
+  telemetry_.state_seq = state.seq;
+  telemetry_.admm_iterations = static_cast<int32_t>(telemetry_.residual_norm.size());
+  telemetry_.cycle_wall_ms = 1e3 * wall;
+  cycle_s_.push_back(wall);
+  residual_.push_back(telemetry_.residual_norm.empty() ? 0.0 : telemetry_.residual_norm.back());
+  return StateCheck::kOk;
+}
+
+}  // namespace splitmpc::coordinator

@@ -1,0 +1,81 @@
+#pragma once
+// The MPC controller of the coordinator: one MPC cycle per robot state. The ADMM driver (any
+// transport: solver processes in the coordinator, in-process in tests) plans over the horizon;
+// the command is the plan's node-0 torques with a joint PD around the plan's node-1 position and
+// velocity (lcmt_joint_command), and every cycle is reported in an lcmt_mpc_telemetry.
+//
+// Cycle for a state at time t (lcmt_robot_state.sim_time):
+//   first state: references at t, every subsystem solved cold, then ADMM to convergence
+//                (admm.max_iterations, epsilon) — the start-up, not counted as a cycle;
+//   later:       for every node period dt elapsed since the last cycle, shift (the references of
+//                the new last node from the gait at that time), then `admm_iterations` ADMM
+//                iterations from the measured state.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "coordinator/admm.hpp"
+#include "coordinator/stand_controller.hpp"
+#include "model/robot_description.hpp"
+#include "splitmpc/lcmt_joint_command.hpp"
+#include "splitmpc/lcmt_mpc_telemetry.hpp"
+#include "splitmpc/lcmt_robot_state.hpp"
+#include "subsystem_solver/reference.hpp"
+
+namespace splitmpc::coordinator {
+
+enum class Gait { Stand, Trot };
+
+struct MpcSettings {
+  Gait gait = Gait::Stand;
+  ocp::TrotParams trot;        ///< duty factor 0.65, 1.35 Hz, step height 0.1 m
+  int admm_iterations = 1;     ///< ADMM iterations per MPC cycle (the paper: 1), >= 1
+  double kp = 30.0;            ///< Nm/rad, joint PD around the plan's node 1
+  double kd = 1.0;             ///< Nm s/rad
+  std::string mode = "distributed";  ///< telemetry's mode ("distributed" or "centralized")
+};
+
+class MpcController {
+ public:
+  /// `driver` and `robot` must outlive the controller.
+  MpcController(admm::AdmmDriver& driver, const model::RobotDescription& robot, MpcSettings settings);
+
+  /// Start-up from (q: nq, v: nv) at time t (s): references at t, every subsystem solved cold, then
+  /// ADMM to convergence (admm.max_iterations, epsilon). Called by the first answer() if not before
+  /// (the coordinator calls it at the nominal standing state before it listens for states).
+  void start(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t);
+
+  /// One MPC cycle for `state` (checked first: a bad state is not answered and returns its check).
+  /// Throws admm::TransportError if a solver fails to answer. now_us: controller clock.
+  StateCheck answer(const lcmt_robot_state& state, int64_t now_us, std::string* why = nullptr);
+
+  const lcmt_joint_command& command() const { return command_; }
+  const lcmt_mpc_telemetry& telemetry() const { return telemetry_; }
+  /// References of the gait at time t (s), N from the driver's problems.
+  ocp::Reference referenceAt(double t) const;
+
+  /// Per-cycle records since start (start-up excluded).
+  const std::vector<double>& cycleSeconds() const { return cycle_s_; }
+  const std::vector<double>& residuals() const { return residual_; }  ///< ||r||_2 after each cycle
+  int startupIterations() const { return startup_iterations_; }
+  double startupResidual() const { return startup_residual_; }
+  long rejectedSolves() const { return rejected_; }
+
+ private:
+  admm::AdmmDriver& driver_;
+  const model::RobotDescription& robot_;
+  MpcSettings settings_;
+  bool started_ = false;
+  double t_last_ = 0.0;
+  int64_t tick_ = -1;
+  Eigen::VectorXd q_, v_, qn_, vn_;
+  lcmt_joint_command command_;
+  lcmt_mpc_telemetry telemetry_;
+  std::vector<double> cycle_s_, residual_;
+  int startup_iterations_ = 0;
+  double startup_residual_ = 0.0;
+  long rejected_ = 0;
+};
+
+}  // namespace splitmpc::coordinator

@@ -1,0 +1,108 @@
+// The MPC controller: one cycle per state (shifts by the elapsed node periods, ADMM iterations from
+// the measured state), the command from the merged plan (node-0 torques, node-1 position and
+// velocity), telemetry per cycle, bad states refused before they reach the solvers. In-process
+// transport, short horizon (the transport does not change the cycle; test/runtime shows the
+// processes give the same iterates).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "coordinator/mpc_controller.hpp"
+#include "subsystem_solver/partition.hpp"
+#include "subsystem_solver/settings.hpp"
+
+using namespace splitmpc;
+
+namespace {
+
+lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, double t) {
+  lcmt_robot_state s{};
+  s.seq = seq;
+  s.sim_time = t;
+  s.num_joints = robot.nj();
+  s.nq = robot.nq();
+  s.nv = robot.nv();
+  Eigen::VectorXd q = robot.nominalConfiguration();
+  q[2] -= 0.005;
+  s.q.assign(q.data(), q.data() + q.size());
+  s.v.assign(static_cast<std::size_t>(s.nv), 0.0);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("the MPC controller commands the merged plan and shifts by the elapsed node periods", "[mpc]") {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  os.nodes = 10;
+  const admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  admm::AdmmDriver driver(robot, ocp::loadPartition(ocp::partitionPath("quadruped_front_hind"), robot), os, as);
+  coordinator::MpcSettings ms;
+  ms.gait = coordinator::Gait::Trot;
+  ms.admm_iterations = 2;
+  coordinator::MpcController mpc(driver, robot, ms);
+  mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+  CHECK(mpc.startupIterations() >= 1);
+  CHECK(driver.tick() == 0);
+
+  REQUIRE(mpc.answer(stateAt(robot, 7, 0.02), 5000) == coordinator::StateCheck::kOk);
+  CHECK(driver.tick() == 2);  // 0.02 s elapsed at dt = 0.01 s: two shifts
+  const lcmt_joint_command& c = mpc.command();
+  CHECK(c.state_seq == 7);
+  CHECK(c.mpc_tick == 0);
+  CHECK(c.utime == 5000);
+  const Eigen::VectorXd tau = driver.mergedTorques(0);
+  Eigen::VectorXd q1, v1;
+  driver.mergedState(1, q1, v1);
+  REQUIRE(c.tau_ff.size() == static_cast<std::size_t>(robot.nj()));
+  for (int j = 0; j < robot.nj(); ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    CHECK(c.tau_ff[u] == tau[j]);
+    CHECK(c.q_des[u] == q1[7 + j]);
+    CHECK(c.v_des[u] == v1[6 + j]);
+    CHECK(c.kp[u] == ms.kp);
+    CHECK(std::isfinite(c.tau_ff[u]));
+  }
+  // The plan starts at the measured state (6h): node 0 of the merged plan is the state sent.
+  Eigen::VectorXd q0, v0;
+  driver.mergedState(0, q0, v0);
+  CHECK(q0[2] == Approx(robot.nominalConfiguration()[2] - 0.005).margin(1e-12));
+  const lcmt_mpc_telemetry& t = mpc.telemetry();
+  CHECK(t.admm_iterations == 2);
+  CHECK(t.residual_norm.size() == 2u);
+  CHECK(t.num_subsystems == 2);
+  CHECK(t.subsystem_name[0] == "front");
+  CHECK(t.ipopt_iterations[0] >= 2);
+  CHECK(mpc.cycleSeconds().size() == 1u);
+
+  // A second state one control period later: two more shifts; the command answers it.
+  REQUIRE(mpc.answer(stateAt(robot, 8, 0.04), 6000) == coordinator::StateCheck::kOk);
+  CHECK(driver.tick() == 4);
+  CHECK(mpc.command().mpc_tick == 1);
+  CHECK(mpc.command().state_seq == 8);
+}
+
+TEST_CASE("the MPC controller refuses bad states before they reach the solvers", "[mpc]") {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  os.nodes = 5;
+  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os,
+                          admm::loadAdmmSettings(admm::defaultAdmmSettingsPath()));
+  coordinator::MpcSettings ms;
+  ms.mode = "centralized";
+  coordinator::MpcController mpc(driver, robot, ms);
+  mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+  lcmt_robot_state nan = stateAt(robot, 1, 0.02);
+  nan.v[3] = std::numeric_limits<double>::quiet_NaN();
+  std::string why;
+  CHECK(mpc.answer(nan, 1, &why) == coordinator::StateCheck::kNonFinite);
+  CHECK(why == "non-finite value in v");
+  lcmt_robot_state short_state = stateAt(robot, 2, 0.02);
+  short_state.q.pop_back();
+  CHECK(mpc.answer(short_state, 1, &why) == coordinator::StateCheck::kWrongSize);
+  CHECK(driver.tick() == 0);  // nothing was shifted or solved
+  CHECK(mpc.command().mpc_tick == -1);
+  CHECK(mpc.cycleSeconds().empty());
+  CHECK(mpc.telemetry().mode == "centralized");
+}
