@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
 # Runs inside the demo's private network namespace (started by scripts/demo through
-# scripts/netns-run): the coordinator in the background, the simulator in the foreground, optional
-# lcm-logger; ends every child when the simulator ends or on Ctrl-C, and says who failed.
-#   demo-inside.sh LOGDIR ROBOT LCMLOG -- SIMULATOR-ARGS...
+# scripts/netns-run): the coordinator in the background (it starts its solver processes), the
+# simulator in the foreground once the coordinator is ready, optional lcm-logger; ends every child
+# when the simulator ends or on Ctrl-C, and says who failed.
+#   demo-inside.sh LOGDIR ROBOT LCMLOG COORDINATOR-ARGS... -- SIMULATOR-ARGS...
 # The executables are taken from $SPLITMPC_BUILD (default build/).
 set -u
 bin=${SPLITMPC_BUILD:-build}
 logs=$1 robot=$2 lcmlog=$3
-shift 4
+shift 3
+coordinator_args=()
+while [ $# -gt 0 ] && [ "$1" != "--" ]; do coordinator_args+=("$1"); shift; done
+shift
 
 children=()
 cleanup() {
@@ -22,10 +26,23 @@ if [ -n "$lcmlog" ]; then
   children+=($!)
   echo $! >> "$logs/pids"
 fi
-"$bin/coordinator/splitmpc_coordinator" --robot "$robot" --mode stand > "$logs/coordinator.log" 2>&1 &
+"$bin/coordinator/splitmpc_coordinator" --robot "$robot" --log-dir "$logs" "${coordinator_args[@]}" \
+  > "$logs/coordinator.log" 2>&1 &
 coordinator=$!
 children+=($coordinator)
 echo $coordinator >> "$logs/pids"
+# The MPC's start-up (cold solves, ADMM to convergence) comes before the first state.
+for _ in $(seq 1200); do
+  grep -q "splitmpc_coordinator: ready" "$logs/coordinator.log" 2>/dev/null && break
+  kill -0 $coordinator 2>/dev/null || break
+  sleep 0.1
+done
+if ! grep -q "splitmpc_coordinator: ready" "$logs/coordinator.log" 2>/dev/null; then
+  tail -n 5 "$logs/coordinator.log"
+  echo "demo: the coordinator did not get ready (see $logs/coordinator.log)"
+  exit 1
+fi
+grep -E "^  solver |start-up" "$logs/coordinator.log" || true
 
 "$bin/simulator/splitmpc_simulator" --robot "$robot" "$@" > "$logs/simulator.log" 2>&1 &
 simulator=$!
@@ -40,7 +57,7 @@ children=()
 
 # The simulator's closing summary, then the coordinator's.
 grep -v '^$' "$logs/simulator.log" | tail -n 12
-tail -n 1 "$logs/coordinator.log"
+grep -E "states received|MPC cycles|solver processes ended" "$logs/coordinator.log"
 if [ $coordinator_alive = 0 ]; then
   echo "demo: the coordinator ended before the simulator; see $logs/coordinator.log"
   exit 1
