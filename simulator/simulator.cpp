@@ -301,6 +301,7 @@ bool Simulator::stepPhysics(RunResult& result) {
   }
   mj_step(m, d);
   ++stats_.physics_steps;
+  updateFallStats();
 
   bool bad = false;
   for (int i = 0; i < mjNWARNING; ++i) {
@@ -429,6 +430,32 @@ RunResult Simulator::run(double duration) {
   return result;
 }
 
+void Simulator::updateFallStats() {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  const double* q = d->qpos + map_.base_qpos_adr;
+  const double h = q[2];
+  const Eigen::Vector3d rpy = quaternionToRpy(q[3], q[4], q[5], q[6]);
+  const double tilt = std::max(std::abs(rpy[0]), std::abs(rpy[1]));
+  if (stats_.physics_steps == 1) stats_.min_base_height = stats_.max_base_height = h;
+  stats_.min_base_height = std::min(stats_.min_base_height, h);
+  stats_.max_base_height = std::max(stats_.max_base_height, h);
+  stats_.max_tilt = std::max(stats_.max_tilt, tilt);
+  if (stats_.fall_time >= 0.0) return;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& con = d->contact[i];
+    if (m->geom_bodyid[con.geom1] == map_.base_body || m->geom_bodyid[con.geom2] == map_.base_body) {
+      stats_.fall_time = d->time;
+      stats_.fall_cause = "trunk touched the floor";
+      return;
+    }
+  }
+  if (tilt > kFallTilt) {
+    stats_.fall_time = d->time;
+    stats_.fall_cause = std::abs(rpy[0]) > kFallTilt ? "roll beyond 0.5 rad" : "pitch beyond 0.5 rad";
+  }
+}
+
 std::string Simulator::summary() const {
   char buf[1024];
   const char* ended = "completed";
@@ -457,6 +484,12 @@ std::string Simulator::summary() const {
   if (!last_result_.message.empty() && last_result_.reason != StopReason::Completed)
     out += " " + last_result_.message + ".";
   if (stats_.commands_refused > 0) out += " Last refusal: " + stats_.last_refusal + ".";
+  char falls[256];
+  std::snprintf(falls, sizeof falls, " Base height %.3f..%.3f m, max |roll|,|pitch| %.3f rad; ", stats_.min_base_height,
+                stats_.max_base_height, stats_.max_tilt);
+  out += falls;
+  out += stats_.fall_time < 0.0 ? std::string("fell: no.")
+                                 : std::string("fell: yes, ") + stats_.fall_cause + " at t=" + formatNumber(stats_.fall_time) + " s.";
   return out;
 }
 

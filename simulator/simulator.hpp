@@ -47,7 +47,17 @@ struct SimulatorStats {
   std::int64_t commands_late = 0;       // realtime: answered state published > control_period ago
   std::int64_t torque_clips = 0;        // joint torques clipped to the effort limit (per joint-step)
   std::string last_refusal;             // why the latest refused command was refused
+  // Falls (checked after every physics step): base height range, largest |roll| and |pitch|, and
+  // the first time the trunk touched the floor (trunk_contact) or |roll| or |pitch| passed
+  // kFallTilt; fall_time < 0 while the robot has not fallen.
+  double min_base_height = 0.0, max_base_height = 0.0;  // m, world z of the base origin
+  double max_tilt = 0.0;                                 // rad, max(|roll|, |pitch|)
+  double fall_time = -1.0;                               // s, sim time of the first fall
+  const char* fall_cause = "";                           // "trunk touched the floor", "roll beyond ..."
 };
+
+/// A roll or pitch beyond this (rad) counts as a fall (issue 8's "within 0.5 rad").
+inline constexpr double kFallTilt = 0.5;
 
 enum class StopReason { Completed, Interrupted, CommandTimeout, Unstable, HookStopped };
 
@@ -99,6 +109,7 @@ class Simulator {
   void fillState();
   bool stepPhysics(RunResult& result);  // false: stop (result filled)
   void updatePush();
+  void updateFallStats();  // SimulatorStats' fall fields, after each physics step (allocation-free)
   bool waitAndHandle(double seconds);   // true if a message was handled
   void logLine(const char* text);
   double wallNow() const;

@@ -8,7 +8,7 @@ src=$1 build=$2
 logs=$(mktemp -d)
 trap 'rm -rf "$logs"' EXIT
 cd "$src"
-SPLITMPC_BUILD=$build scripts/netns-run bash scripts/lib/demo-inside.sh "$logs" quadruped "" -- \
+SPLITMPC_BUILD=$build scripts/netns-run bash scripts/lib/demo-inside.sh "$logs" quadruped "" --mode stand -- \
   --duration 2 --seed 3 --clock lockstep > "$logs/out.txt" 2>&1 || { cat "$logs/out.txt"; exit 1; }
 cat "$logs/out.txt"
 fail() { echo "FAILED: $*"; exit 1; }

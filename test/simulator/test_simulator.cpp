@@ -140,6 +140,9 @@ TEST_CASE("lockstep: a standing PD controller keeps each robot up for 2 s", "[si
       CHECK(max_h < 0.40);
       // Roll/pitch 0.05 rad (3 deg): symmetric stance, only the arm's weight tilts the base.
       CHECK(max_tilt < 0.05);
+      CHECK(sim.stats().fall_time < 0.0);  // no fall reported
+      CHECK(sim.stats().min_base_height > 0.30);
+      CHECK_THAT(sim.summary(), Catch::Matchers::Contains("fell: no."));
       // All four feet carry the robot: the contact normal forces add up to its weight within 5 %
       // (the base still oscillates slightly, accelerations of a few % of g).
       const auto& s = sim.lastState();
@@ -407,4 +410,22 @@ TEST_CASE("the simulation loop does not allocate after start-up", "[simulator]")
     if (SPLITMPC_COUNT_ALLOCATIONS) CHECK(g_allocations.load() == 0);
     else WARN("allocation counting is off under AddressSanitizer");
   }
+}
+
+TEST_CASE("without joint torques the robot collapses and the fall is reported", "[simulator]") {
+  const RobotDescription robot = splitmpc::model::loadRobotDescription(robotYaml("quadruped"));
+  lcm::LCM lcm("memq://");
+  REQUIRE(lcm.good());
+  Simulator sim(robot, testConfig(), lcm);
+  TestController ctl(lcm, robot);  // answers every state with zero torque and zero gains
+  const auto result = sim.run(2.0);
+  INFO(sim.summary());
+  REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+  // Limp legs fold under 20 kg: the trunk reaches the floor well within 2 s (free fall of the
+  // 0.38 m base height takes 0.28 s; the folding legs slow it).
+  CHECK(sim.stats().fall_time > 0.0);
+  CHECK(sim.stats().fall_time < 2.0);
+  CHECK(std::string(sim.stats().fall_cause) == "trunk touched the floor");
+  CHECK(sim.stats().min_base_height < 0.2);
+  CHECK_THAT(sim.summary(), Catch::Matchers::Contains("fell: yes, trunk touched the floor at t="));
 }

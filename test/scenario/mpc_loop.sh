@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Scenario: the demo's process set with the MPC (simulator + coordinator + its solver processes,
+# real processes, LCM udpm inside a private network namespace, shared memory between coordinator
+# and solvers) runs in lockstep with pushes:
+#   centralized, trot in place, 3 s: every state answered once, no fall;
+#   distributed (front/hind), stand, 1 s: every state answered once (the mechanics of the
+#   multi-process ADMM in the loop; its control quality is issue 5's).
+# After each run: the solver processes and the segment are gone, no started pid remains.
+#   mpc_loop.sh SOURCE_DIR BUILD_DIR
+set -euo pipefail
+src=$1 build=$2
+logs=$(mktemp -d)
+trap 'rm -rf "$logs"' EXIT
+cd "$src"
+fail() { echo "FAILED: $*"; exit 1; }
+
+run() {  # NAME DURATION STATES COORDINATOR-ARGS...
+  local name=$1 duration=$2 states=$3
+  shift 3
+  local dir=$logs/$name id=scenario_${name}_$$
+  mkdir -p "$dir"
+  SPLITMPC_BUILD=$build scripts/netns-run bash scripts/lib/demo-inside.sh "$dir" quadruped "" --run-id "$id" "$@" -- \
+    --duration "$duration" --seed 3 --clock lockstep > "$dir/out.txt" 2>&1 || { cat "$dir/out.txt"; fail "$name: launcher failed"; }
+  cat "$dir/out.txt"
+  grep -q "published $states states; received $states commands ($states accepted, 0 refused, 0 late)" "$dir/out.txt" \
+    || fail "$name: not every state was answered once"
+  grep -q "splitmpc_coordinator: $states states received, $states commands sent, 0 states refused" "$dir/out.txt" \
+    || fail "$name: coordinator summary"
+  grep -q "ended: completed" "$dir/out.txt" || fail "$name: simulator did not complete"
+  grep -q "splitmpc_coordinator: solver processes ended, segment removed" "$dir/out.txt" || fail "$name: shutdown line"
+  [ ! -e "/dev/shm/splitmpc_$id" ] || fail "$name: segment /dev/shm/splitmpc_$id left behind"
+  # The solver pids the coordinator printed, and every pid the launcher started, must be gone.
+  grep -oE "^  solver [a-z_]+: pid [0-9]+" "$dir/coordinator.log" | awk '{print $4}' >> "$dir/pids"
+  [ "$(grep -cE '^  solver ' "$dir/coordinator.log")" -ge 1 ] || fail "$name: no solver process was started"
+  while read -r pid; do
+    if kill -0 "$pid" 2>/dev/null; then fail "$name: process $pid ($(tr '\0' ' ' < /proc/$pid/cmdline)) outlived the run"; fi
+  done < "$dir/pids"
+}
+
+run centralized 3 150 --mode centralized --gait trot
+grep -q "fell: no." "$logs/centralized/out.txt" || fail "centralized: the robot fell"
+run distributed 1 50 --mode distributed --partition quadruped_front_hind --gait stand
+[ "$(grep -cE '^  solver ' "$logs/distributed/coordinator.log")" = 2 ] || fail "distributed: expected 2 solver processes"
+echo "mpc loop: passed"
