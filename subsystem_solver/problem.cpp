@@ -71,19 +71,21 @@ OcpParameters makeParameters(const OcpProblem& p) {
 }
 
 void checkParameters(const OcpProblem& p, const OcpParameters& r) {
-  const OcpParameters z = makeParameters(p);
-  auto same = [](const auto& a, const auto& b, const char* name) {
-    if (a.rows() != b.rows() || a.cols() != b.cols())
+  // The sizes of makeParameters, without building it (this runs before every solve: no allocation).
+  const Eigen::Index N = p.layout.N, no = static_cast<Eigen::Index>(p.other_joints.size());
+  const Eigen::Index nf = 3 * static_cast<Eigen::Index>(p.other_contacts.size());
+  auto same = [](const auto& a, Eigen::Index rows, Eigen::Index cols, const char* name) {
+    if (a.rows() != rows || a.cols() != cols)
       throw std::invalid_argument(std::string("OcpParameters.") + name + " is " + std::to_string(a.rows()) + " x " +
-                                  std::to_string(a.cols()) + " (expected " + std::to_string(b.rows()) + " x " +
-                                  std::to_string(b.cols()) + ")");
+                                  std::to_string(a.cols()) + " (expected " + std::to_string(rows) + " x " +
+                                  std::to_string(cols) + ")");
   };
-  same(r.other_q, z.other_q, "other_q");
-  same(r.other_v, z.other_v, "other_v");
-  same(r.other_a, z.other_a, "other_a");
-  same(r.other_forces, z.other_forces, "other_forces");
-  same(r.twist_target, z.twist_target, "twist_target");
-  same(r.proximal_x, z.proximal_x, "proximal_x");
+  same(r.other_q, no, N + 1, "other_q");
+  same(r.other_v, no, N + 1, "other_v");
+  same(r.other_a, no, N, "other_a");
+  same(r.other_forces, nf, N, "other_forces");
+  same(r.twist_target, 6, N + 1, "twist_target");
+  same(r.proximal_x, p.layout.nx(), N + 1, "proximal_x");
   if (!(r.rho >= 0.0) || !(r.sigma >= 0.0)) throw std::invalid_argument("OcpParameters: rho and sigma must be >= 0");
 }
 

@@ -4,9 +4,10 @@ add_executable(splitmpc_test_runtime
   test_main.cpp
   test_packing.cpp
   test_processes.cpp
+  test_no_alloc.cpp
 )
-target_link_libraries(splitmpc_test_runtime PRIVATE splitmpc_runtime Catch2::Catch2)
-target_include_directories(splitmpc_test_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(splitmpc_test_runtime PRIVATE splitmpc_test_alloc_counter splitmpc_runtime Catch2::Catch2)
+target_include_directories(splitmpc_test_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(splitmpc_test_runtime PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}"
   SPLITMPC_COORDINATOR_EXE="$<TARGET_FILE:splitmpc_coordinator_exe>"
   SPLITMPC_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-runtime")
