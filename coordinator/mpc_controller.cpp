@@ -6,7 +6,11 @@
 namespace splitmpc::coordinator {
 
 MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescription& robot, MpcSettings settings)
-    : driver_(driver), robot_(robot), settings_(std::move(settings)) {
+    : driver_(driver),
+      robot_(robot),
+      settings_(std::move(settings)),
+      generator_(robot_, driver_.problem(0).model, driver_.problem(0).layout.N, driver_.problem(0).settings.dt,
+                 settings_.gait) {
   const model::Model& md = driver_.problem(0).model;
   const auto nj = static_cast<std::size_t>(md.nj);
   q_ = Eigen::VectorXd::Zero(md.nq);
@@ -35,15 +39,13 @@ MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescrip
   residual_.reserve(1 << 17);
 }
 
-ocp::Reference MpcController::referenceAt(double t) const {
-  const model::Model& md = driver_.problem(0).model;
-  const int N = driver_.problem(0).layout.N;
-  if (settings_.gait == Gait::Trot) return ocp::trotReference(robot_, md, N, driver_.problem(0).settings.dt, t, settings_.trot);
-  return ocp::standingReference(robot_, md, N);
+const ocp::Reference& MpcController::referenceAt(double t, const Eigen::VectorXd& q) {
+  generator_.fill(t, q, ref_);
+  return ref_;
 }
 
 void MpcController::start(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t) {
-  const ocp::Reference ref = referenceAt(t);
+  const ocp::Reference& ref = referenceAt(t, q);
   driver_.initialize(q, v, ref);
   const std::vector<admm::IterationRecord> run = driver_.run(q, v, ref);
   for (const auto& r : run)
@@ -81,9 +83,10 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
   {
     const int shifts = std::max(0, static_cast<int>(std::lround((state.sim_time - t_last_) / dt)));
     const int N = driver_.problem(0).layout.N;
-    for (int s = 1; s <= std::min(shifts, N); ++s) driver_.shift(referenceAt(t_last_ + s * dt));
+    // The references of the nodes that enter the horizon follow the gait from the measured base.
+    for (int s = 1; s <= std::min(shifts, N); ++s) driver_.shift(referenceAt(t_last_ + s * dt, q_));
     t_last_ += shifts * dt;
-    const ocp::Reference ref = referenceAt(state.sim_time);
+    const ocp::Reference& ref = referenceAt(state.sim_time, q_);
     for (int n = 0; n < settings_.admm_iterations; ++n) account(driver_.iterate(q_, v_, ref));
   }
   // Command: node-0 torques, PD around node 1.

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "coordinator/admm.hpp"
+#include "coordinator/gait.hpp"
 #include "coordinator/stand_controller.hpp"
 #include "model/robot_description.hpp"
 #include "splitmpc/lcmt_joint_command.hpp"
@@ -25,11 +26,8 @@
 
 namespace splitmpc::coordinator {
 
-enum class Gait { Stand, Trot };
-
 struct MpcSettings {
-  Gait gait = Gait::Stand;
-  ocp::TrotParams trot;        ///< duty factor 0.65, 1.35 Hz, step height 0.1 m
+  GaitSettings gait;           ///< gait, its timing and the initial command (coordinator/gait.hpp)
   int admm_iterations = 1;     ///< ADMM iterations per MPC cycle (the paper: 1), >= 1
   double kp = 30.0;            ///< Nm/rad, joint PD around the plan's node 1
   double kd = 1.0;             ///< Nm s/rad
@@ -52,8 +50,9 @@ class MpcController {
 
   const lcmt_joint_command& command() const { return command_; }
   const lcmt_mpc_telemetry& telemetry() const { return telemetry_; }
-  /// References of the gait at time t (s), N from the driver's problems.
-  ocp::Reference referenceAt(double t) const;
+  /// References of the gait at time t (s) from the measured configuration q (nq).
+  const ocp::Reference& referenceAt(double t, const Eigen::VectorXd& q);
+  ReferenceGenerator& references() { return generator_; }
 
   /// Per-cycle records since start (start-up excluded).
   const std::vector<double>& cycleSeconds() const { return cycle_s_; }
@@ -66,6 +65,8 @@ class MpcController {
   admm::AdmmDriver& driver_;
   const model::RobotDescription& robot_;
   MpcSettings settings_;
+  ReferenceGenerator generator_;
+  ocp::Reference ref_;
   bool started_ = false;
   double t_last_ = 0.0;
   int64_t tick_ = -1;

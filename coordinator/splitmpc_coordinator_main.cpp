@@ -42,7 +42,9 @@ const char* kUsage =
     "  --mode MODE           distributed (default), centralized or stand\n"
     "  --partition NAME      config/partitions/NAME.yaml or a YAML path (distributed; default\n"
     "                        <robot>_front_hind, or <robot>_front_hind_arm if that exists)\n"
-    "  --gait GAIT           stand (default) or trot (in place: duty 0.65, 1.35 Hz, 0.1 m steps)\n"
+    "  --gait GAIT           trot (default: duty 0.65, 1.35 Hz, 0.1 m steps), pace, crawl or stand\n"
+    "  --velocity VX,VY      commanded base velocity, heading frame, m/s (default 0,0)\n"
+    "  --yaw-rate W          commanded yaw rate, rad/s (default 0)\n"
     "  --ocp FILE            OCP settings (default config/ocp.yaml)\n"
     "  --admm FILE           ADMM settings (default config/admm.yaml)\n"
     "  --nodes N             override the OCP horizon\n"
@@ -121,7 +123,7 @@ struct Loop {
 
 int main(int argc, char** argv) {
   std::string robot_name = "quadruped", mode = "distributed", url = splitmpc::lcm_net::kDefaultUdpmUrl;
-  std::string partition, gait = "stand", cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
+  std::string partition, gait = "trot", cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
   splitmpc::runtime::RunConfig config;
   config.ocp_yaml = splitmpc::ocp::defaultOcpSettingsPath();
   config.admm_yaml = splitmpc::admm::defaultAdmmSettingsPath();
@@ -142,6 +144,11 @@ int main(int argc, char** argv) {
       else if (a == "--mode") mode = v;
       else if (a == "--partition") partition = v;
       else if (a == "--gait") gait = v;
+      else if (a == "--velocity") {
+        const auto comma = v.find(',');
+        if (comma == std::string::npos) throw splitmpc::ConfigError("--velocity: '" + v + "' (expected VX,VY in m/s)");
+        mpc_settings.gait.velocity = {number(a, v.substr(0, comma), -2, 2), number(a, v.substr(comma + 1), -2, 2)};
+      } else if (a == "--yaw-rate") mpc_settings.gait.yaw_rate = number(a, v, -3, 3);
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
@@ -157,8 +164,9 @@ int main(int argc, char** argv) {
     }
     if (mode != "stand" && mode != "distributed" && mode != "centralized")
       throw splitmpc::ConfigError("--mode: '" + mode + "' (expected distributed, centralized or stand)");
-    if (gait != "stand" && gait != "trot") throw splitmpc::ConfigError("--gait: '" + gait + "' (expected stand or trot)");
-    mpc_settings.gait = gait == "trot" ? splitmpc::coordinator::Gait::Trot : splitmpc::coordinator::Gait::Stand;
+    mpc_settings.gait.gait = gait;
+    mpc_settings.gait.source = "command line";
+    splitmpc::coordinator::validateGaitSettings(mpc_settings.gait);
     mpc_settings.mode = mode;
     if (kp_set) stand.kp = mpc_settings.kp = kp;
     if (kd_set) stand.kd = mpc_settings.kd = kd;

@@ -39,7 +39,7 @@ TEST_CASE("the MPC controller commands the merged plan and shifts by the elapsed
   const admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
   admm::AdmmDriver driver(robot, ocp::loadPartition(ocp::partitionPath("quadruped_front_hind"), robot), os, as);
   coordinator::MpcSettings ms;
-  ms.gait = coordinator::Gait::Trot;
+  ms.gait.gait = "trot";
   ms.admm_iterations = 2;
   coordinator::MpcController mpc(driver, robot, ms);
   mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);

@@ -1,0 +1,141 @@
+#include "coordinator/gait.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "model/config_error.hpp"
+
+namespace splitmpc::coordinator {
+
+namespace {
+
+const double kPi = std::acos(-1.0);
+
+Eigen::Matrix2d yawRotation(double yaw) {
+  Eigen::Matrix2d R;
+  R << std::cos(yaw), -std::sin(yaw), std::sin(yaw), std::cos(yaw);
+  return R;
+}
+
+double wrap01(double x) { return x - std::floor(x); }
+
+}  // namespace
+
+double yawOf(const Eigen::Vector4d& q) {
+  return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+}
+
+double phaseOffset(const std::string& gait, const std::string& c) {
+  auto fail = [&] {
+    throw std::invalid_argument("gait '" + gait + "': contact '" + c + "' is not one of LF, RF, LH, RH");
+  };
+  if (gait == "stand") return 0.0;
+  if (c != "LF" && c != "RF" && c != "LH" && c != "RH") fail();
+  if (gait == "trot") return (c == "LF" || c == "RH") ? 0.0 : 0.5;
+  if (gait == "pace") return (c == "LF" || c == "LH") ? 0.0 : 0.5;
+  if (gait == "crawl") return c == "LF" ? 0.0 : c == "RH" ? 0.25 : c == "RF" ? 0.5 : 0.75;
+  throw std::invalid_argument("gait '" + gait + "' (expected trot, pace, crawl or stand)");
+}
+
+void validateGaitSettings(const GaitSettings& s) {
+  auto bad = [&](const std::string& key, double v, const std::string& expected) {
+    throw ConfigError(s.source + ": " + key + ": " + std::to_string(v) + " (expected " + expected + ")");
+  };
+  if (s.gait != "trot" && s.gait != "pace" && s.gait != "crawl" && s.gait != "stand")
+    throw ConfigError(s.source + ": gait: '" + s.gait + "' (expected trot, pace, crawl or stand)");
+  if (!(s.duty_factor > 0.0 && s.duty_factor < 1.0)) bad("duty_factor", s.duty_factor, "a number in (0, 1)");
+  if (!(s.step_frequency > 0.0 && s.step_frequency <= 10.0)) bad("step_frequency", s.step_frequency, "Hz in (0, 10]");
+  if (!(s.step_height >= 0.0 && s.step_height <= 0.5)) bad("step_height", s.step_height, "m in [0, 0.5]");
+  for (int i = 0; i < 2; ++i)
+    if (!(std::abs(s.velocity[i]) <= 2.0)) bad(i == 0 ? "velocity[0]" : "velocity[1]", s.velocity[i], "m/s in [-2, 2]");
+  if (!(std::abs(s.yaw_rate) <= 3.0)) bad("yaw_rate", s.yaw_rate, "rad/s in [-3, 3]");
+  if (!(s.base_height >= 0.0 && s.base_height <= 1.0)) bad("base_height", s.base_height, "m in [0, 1] (0: nominal)");
+}
+
+ReferenceGenerator::ReferenceGenerator(const model::RobotDescription& robot, const model::Model& model, int N, double dt,
+                                       GaitSettings settings)
+    : robot_(robot), model_(model), N_(N), dt_(dt), settings_(std::move(settings)) {
+  validateGaitSettings(settings_);
+  base_ = ocp::standingReference(robot_, model_, N_);
+  nominal_height_ = base_.base_position(2, 0);
+  const Eigen::Matrix3Xd feet = ocp::nominalFootPositions(robot_, model_);
+  foot_offset_ = feet;
+  foot_offset_.row(0).array() -= base_.base_position(0, 0);
+  foot_offset_.row(1).array() -= base_.base_position(1, 0);
+  for (const auto& c : robot_.contacts) offsets_.push_back(phaseOffset(settings_.gait, c.name));
+}
+
+void ReferenceGenerator::setCommand(const Eigen::Vector2d& velocity, double yaw_rate, double base_height,
+                                    const std::string& gait) {
+  GaitSettings next = settings_;
+  next.velocity = velocity;
+  next.yaw_rate = yaw_rate;
+  next.base_height = base_height;
+  if (!gait.empty()) next.gait = gait;
+  next.source = "user command";
+  try {
+    validateGaitSettings(next);
+  } catch (const ConfigError& e) {
+    throw std::invalid_argument(e.what());
+  }
+  std::vector<double> offsets;
+  for (const auto& c : robot_.contacts) offsets.push_back(phaseOffset(next.gait, c.name));
+  settings_ = next;
+  offsets_ = offsets;
+}
+
+void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref) const {
+  if (ref.nodes != N_ || ref.base_position.cols() != N_ + 1) ref = base_;
+  const GaitSettings& s = settings_;
+  const double yaw0 = yawOf(q.segment<4>(3));
+  const Eigen::Vector2d p0 = q.head<2>();
+  const double height = s.base_height > 0.0 ? s.base_height : nominal_height_;
+  const double w = s.yaw_rate;
+  // Base pose tau seconds from now (constant command): yaw0 + w tau, and the position integrated
+  // exactly along the arc.
+  auto yawAt = [&](double tau) { return yaw0 + w * tau; };
+  auto positionAt = [&](double tau) -> Eigen::Vector2d {
+    if (std::abs(w) < 1e-9) return p0 + yawRotation(yaw0) * s.velocity * tau;
+    // integral of R(yaw0 + w u) v du from 0 to tau
+    const double a = yaw0, b = yaw0 + w * tau;
+    Eigen::Matrix2d I;
+    I << std::sin(b) - std::sin(a), std::cos(b) - std::cos(a), -(std::cos(b) - std::cos(a)), std::sin(b) - std::sin(a);
+    return p0 + I * s.velocity / w;
+  };
+  const double period = 1.0 / s.step_frequency;
+  const double t_stance = s.duty_factor * period, t_swing = (1.0 - s.duty_factor) * period;
+  for (int k = 0; k <= N_; ++k) {
+    const double tau = k * dt_;
+    const double yaw = yawAt(tau);
+    ref.base_position.col(k).head<2>() = positionAt(tau);
+    ref.base_position(2, k) = height;
+    ref.base_orientation.col(k) = Eigen::Vector4d(std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2));
+    ref.base_twist.col(k) << s.velocity[0], s.velocity[1], 0.0, 0.0, 0.0, w;
+    for (std::size_t c = 0; c < offsets_.size(); ++c) {
+      const auto ci = static_cast<Eigen::Index>(c);
+      Eigen::Matrix3Xd& foot = ref.foot_position[c];
+      const double phase = wrap01((t + tau) * s.step_frequency + offsets_[c]);
+      const bool stance = s.gait == "stand" || phase < s.duty_factor;
+      ref.stance(ci, k) = stance;
+      // Where the foot sits under the hip at time u from now, shifted by d of the stride.
+      auto footAt = [&](double u, double d) -> Eigen::Vector2d {
+        const Eigen::Matrix2d R = yawRotation(yawAt(u));
+        return positionAt(u) + R * (foot_offset_.col(ci).head<2>() + d * s.velocity * t_stance);
+      };
+      if (stance) {
+        foot.col(k).head<2>() = footAt(tau, 0.0);
+        foot(2, k) = foot_offset_(2, ci);
+        continue;
+      }
+      const double sw = (phase - s.duty_factor) / (1.0 - s.duty_factor);  // swing progress in [0, 1)
+      const double lift = tau - sw * t_swing, land = lift + t_swing;
+      const Eigen::Vector2d from = footAt(lift, -0.5), to = footAt(land, 0.5);
+      const double smooth = sw * sw * (3.0 - 2.0 * sw);
+      foot.col(k).head<2>() = from + smooth * (to - from);
+      const double bump = std::sin(kPi * sw);
+      foot(2, k) = foot_offset_(2, ci) + s.step_height * bump * bump;
+    }
+  }
+}
+
+}  // namespace splitmpc::coordinator

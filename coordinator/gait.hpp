@@ -1,0 +1,76 @@
+#pragma once
+// Gaits and the MPC's references (Section IV of the paper): a periodic contact schedule per gait,
+// base references integrated from the commanded velocity and yaw rate, and swing-foot references
+// (lift-off to a touch-down point ahead of the hip, raised by step_height at mid-swing).
+//
+// Gaits are phase patterns over the contacts, by contact name (LF, RF, LH, RH): a contact is in
+// stance while its phase (t * step_frequency + offset, modulo 1) is below the duty factor.
+//   trot   LF, RH 0.0; RF, LH 0.5   (duty 0.65, 1.35 Hz: the paper's)
+//   pace   LF, LH 0.0; RF, RH 0.5
+//   crawl  LF 0.0, RH 0.25, RF 0.5, LH 0.75 (duty 0.8: three feet on the ground)
+//   stand  every contact in stance
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/model.hpp"
+#include "model/robot_description.hpp"
+#include "subsystem_solver/reference.hpp"
+
+namespace splitmpc::coordinator {
+
+struct GaitSettings {
+  std::string gait = "trot";     // trot | pace | crawl | stand
+  double duty_factor = 0.65;     // stance share of a period, (0, 1)
+  double step_frequency = 1.35;  // Hz, > 0
+  double step_height = 0.1;      // m, >= 0
+  // The command until an lcmt_user_command arrives.
+  Eigen::Vector2d velocity{0.0, 0.0};  // forward, lateral in the heading frame, m/s
+  double yaw_rate = 0.0;               // rad/s
+  double base_height = 0.0;            // m; 0 = the robot's nominal height
+  std::string source = "<defaults>";
+};
+
+/// Phase offset of `contact` in `gait` (throws std::invalid_argument naming the contact and gait
+/// for a contact name the gait does not know or an unknown gait).
+double phaseOffset(const std::string& gait, const std::string& contact);
+
+/// Validates (ConfigError naming settings.source, the key, the value and the expectation).
+void validateGaitSettings(const GaitSettings& settings);
+
+class ReferenceGenerator {
+ public:
+  /// `robot` and `model` must outlive the generator. N nodes at dt (s).
+  ReferenceGenerator(const model::RobotDescription& robot, const model::Model& model, int N, double dt,
+                     GaitSettings settings);
+
+  /// New command: velocity (heading frame, m/s), yaw rate (rad/s), base height (m, 0 = nominal),
+  /// gait name (empty: unchanged). Throws std::invalid_argument for an unknown gait or a
+  /// non-finite value (the previous command stays).
+  void setCommand(const Eigen::Vector2d& velocity, double yaw_rate, double base_height, const std::string& gait);
+
+  /// References for nodes k = 0..N at times t + k dt from the measured configuration q (nq): base
+  /// from q's position and yaw moving with the command, twist = the command, nominal posture,
+  /// schedule of the gait, swing-foot positions. `ref` is resized only on the first call.
+  void fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref) const;
+
+  const GaitSettings& settings() const { return settings_; }
+
+ private:
+  const model::RobotDescription& robot_;
+  const model::Model& model_;
+  int N_;
+  double dt_;
+  GaitSettings settings_;
+  ocp::Reference base_;                 // standing reference (posture, end-effectors)
+  Eigen::Matrix3Xd foot_offset_;        // nominal foot positions relative to the base, yaw frame
+  double nominal_height_ = 0.0;
+  std::vector<double> offsets_;         // per contact: phase offset of the gait
+};
+
+/// Yaw (rad) of the base quaternion (w, x, y, z).
+double yawOf(const Eigen::Vector4d& quaternion);
+
+}  // namespace splitmpc::coordinator

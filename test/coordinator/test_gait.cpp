@@ -1,0 +1,147 @@
+// Gaits and references: the schedule of each gait, the base moving with the command, swing feet
+// from lift-off to a touch-down point ahead of the hip, raised by the step height at mid-swing.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "coordinator/gait.hpp"
+#include "model/config_error.hpp"
+
+using namespace splitmpc;
+using Catch::Matchers::Contains;
+
+namespace {
+
+struct Setup {
+  model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+  model::Model md = model::buildModel(robot);
+};
+
+int contactIndex(const model::RobotDescription& robot, const std::string& name) {
+  for (std::size_t c = 0; c < robot.contacts.size(); ++c)
+    if (robot.contacts[c].name == name) return static_cast<int>(c);
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("gait schedules: trot pairs diagonals, pace pairs sides, crawl keeps three feet down", "[gait]") {
+  Setup s;
+  const int N = 100;  // 1 s at dt 0.01: more than one period of every gait
+  for (const std::string gait : {"trot", "pace", "crawl", "stand"}) {
+    coordinator::GaitSettings g;
+    g.gait = gait;
+    if (gait == "crawl") g.duty_factor = 0.8;
+    coordinator::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
+    ocp::Reference r;
+    gen.fill(0.0, s.robot.nominalConfiguration(), r);
+    const int lf = contactIndex(s.robot, "LF"), rf = contactIndex(s.robot, "RF"), lh = contactIndex(s.robot, "LH"),
+              rh = contactIndex(s.robot, "RH");
+    int min_stance = 4;
+    for (int k = 0; k <= N; ++k) {
+      min_stance = std::min(min_stance, r.stanceCount(k));
+      if (gait == "trot") {
+        CHECK(r.stance(lf, k) == r.stance(rh, k));
+        CHECK(r.stance(rf, k) == r.stance(lh, k));
+      }
+      if (gait == "pace") {
+        CHECK(r.stance(lf, k) == r.stance(lh, k));
+        CHECK(r.stance(rf, k) == r.stance(rh, k));
+      }
+    }
+    INFO(gait);
+    if (gait == "stand") CHECK(min_stance == 4);
+    if (gait == "crawl") CHECK(min_stance == 3);  // duty 0.8 and quarter offsets: one foot up at a time
+    if (gait == "trot" || gait == "pace") CHECK(min_stance == 2);
+    // Stance share of each foot over whole periods equals the duty factor (1 node of 0.01 s).
+    if (gait != "stand") {
+      const int period_nodes = static_cast<int>(std::lround(100.0 / g.step_frequency));
+      int stance = 0;
+      for (int k = 0; k < period_nodes; ++k) stance += r.stance(lf, k) ? 1 : 0;
+      CHECK(std::abs(stance - g.duty_factor * period_nodes) <= 1.0);
+    }
+  }
+}
+
+TEST_CASE("the base reference moves with the commanded velocity and yaw rate from the measured base", "[gait]") {
+  Setup s;
+  coordinator::GaitSettings g;
+  g.velocity = {0.3, 0.1};
+  g.yaw_rate = 0.5;
+  const int N = 50;
+  coordinator::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
+  Eigen::VectorXd q = s.robot.nominalConfiguration();
+  q[0] = 1.0;
+  q[1] = -2.0;
+  const double yaw0 = 0.3;
+  q.segment<4>(3) << std::cos(yaw0 / 2), 0.0, 0.0, std::sin(yaw0 / 2);
+  ocp::Reference r;
+  gen.fill(2.0, q, r);
+  CHECK(r.base_position(0, 0) == Approx(1.0));
+  CHECK(r.base_position(1, 0) == Approx(-2.0));
+  CHECK(r.base_position(2, 0) == Approx(s.robot.nominalConfiguration()[2]));
+  // The position derivative is R(yaw_k) v: central differences of the exact arc (step 0.01 s,
+  // error O(dt^2 w^2 |v|) ~ 1e-5 m/s).
+  for (int k = 1; k < N; ++k) {
+    const double yaw = yaw0 + 0.5 * k * 0.01;
+    const Eigen::Vector2d vel = (r.base_position.col(k + 1).head<2>() - r.base_position.col(k - 1).head<2>()) / 0.02;
+    const Eigen::Vector2d expected(std::cos(yaw) * 0.3 - std::sin(yaw) * 0.1, std::sin(yaw) * 0.3 + std::cos(yaw) * 0.1);
+    CHECK((vel - expected).norm() < 1e-4);
+    CHECK(coordinator::yawOf(r.base_orientation.col(k)) == Approx(yaw).margin(1e-12));
+    CHECK(r.base_twist(0, k) == 0.3);
+    CHECK(r.base_twist(5, k) == 0.5);
+  }
+}
+
+TEST_CASE("swing feet rise by the step height and land ahead of the hip", "[gait]") {
+  Setup s;
+  coordinator::GaitSettings g;
+  g.velocity = {0.3, 0.0};
+  const int N = 100;
+  coordinator::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
+  ocp::Reference r;
+  const Eigen::VectorXd q = s.robot.nominalConfiguration();
+  gen.fill(0.0, q, r);
+  const Eigen::Matrix3Xd feet = ocp::nominalFootPositions(s.robot, s.md);
+  const double t_stance = g.duty_factor / g.step_frequency;
+  for (std::size_t c = 0; c < s.robot.contacts.size(); ++c) {
+    const auto ci = static_cast<Eigen::Index>(c);
+    double peak = -1.0;
+    int landings = 0;
+    for (int k = 1; k <= N; ++k) {
+      peak = std::max(peak, r.foot_position[c](2, k) - feet(2, ci));
+      // At the last swing node before touch-down the foot is near its landing point: the hip's
+      // position then plus half a stance stride (0.3 m/s x t_stance / 2).
+      if (!r.stance(ci, k - 1) && k < N && r.stance(ci, k + 1) && !r.stance(ci, k)) {
+        const double hip_x = r.base_position(0, k + 1) + (feet(0, ci) - q[0]);
+        CHECK(r.foot_position[c](0, k) == Approx(hip_x + 0.3 * t_stance / 2).margin(0.01));
+        CHECK(r.foot_position[c](2, k) - feet(2, ci) < 0.02);  // coming down
+        ++landings;
+      }
+    }
+    INFO(s.robot.contacts[c].name);
+    CHECK(landings >= 1);  // 1 s holds at least one touch-down per foot
+    // Sampled at 0.01 s, the sin^2 bump's peak is within 1% of the step height.
+    CHECK(peak == Approx(g.step_height).epsilon(0.01));
+  }
+}
+
+TEST_CASE("bad gait settings and commands are refused naming the key and value", "[gait]") {
+  Setup s;
+  coordinator::GaitSettings g;
+  g.source = "config/gait.yaml";
+  g.duty_factor = 1.2;
+  CHECK_THROWS_WITH(coordinator::validateGaitSettings(g),
+                    Contains("config/gait.yaml: duty_factor: 1.2") && Contains("(expected a number in (0, 1))"));
+  g.duty_factor = 0.65;
+  g.gait = "gallop";
+  CHECK_THROWS_WITH(coordinator::validateGaitSettings(g), Contains("gait: 'gallop' (expected trot, pace, crawl or stand)"));
+  g.gait = "trot";
+  coordinator::ReferenceGenerator gen(s.robot, s.md, 10, 0.01, g);
+  CHECK_THROWS_WITH(gen.setCommand({std::nan(""), 0.0}, 0.0, 0.0, ""), Contains("velocity[0]"));
+  CHECK_THROWS_WITH(gen.setCommand({0.1, 0.0}, 0.0, 0.0, "gallop"), Contains("gallop"));
+  CHECK(gen.settings().velocity[0] == 0.0);  // the previous command stays
+  gen.setCommand({0.2, 0.0}, 0.1, 0.0, "pace");
+  CHECK(gen.settings().gait == "pace");
+  CHECK(gen.settings().velocity[0] == 0.2);
+}
