@@ -437,7 +437,13 @@ void Simulator::updateFallStats() {
   const double h = q[2];
   const Eigen::Vector3d rpy = quaternionToRpy(q[3], q[4], q[5], q[6]);
   const double tilt = std::max(std::abs(rpy[0]), std::abs(rpy[1]));
-  if (stats_.physics_steps == 1) stats_.min_base_height = stats_.max_base_height = h;
+  if (stats_.physics_steps == 1) {
+    stats_.min_base_height = stats_.max_base_height = h;
+    stats_.start_x = q[0];
+    stats_.start_y = q[1];
+  }
+  stats_.end_x = q[0];
+  stats_.end_y = q[1];
   stats_.min_base_height = std::min(stats_.min_base_height, h);
   stats_.max_base_height = std::max(stats_.max_base_height, h);
   stats_.max_tilt = std::max(stats_.max_tilt, tilt);
@@ -485,8 +491,12 @@ std::string Simulator::summary() const {
     out += " " + last_result_.message + ".";
   if (stats_.commands_refused > 0) out += " Last refusal: " + stats_.last_refusal + ".";
   char falls[256];
-  std::snprintf(falls, sizeof falls, " Base height %.3f..%.3f m, max |roll|,|pitch| %.3f rad; ", stats_.min_base_height,
-                stats_.max_base_height, stats_.max_tilt);
+  const double dx = stats_.end_x - stats_.start_x, dy = stats_.end_y - stats_.start_y;
+  std::snprintf(falls, sizeof falls,
+                " Base moved (%.3f, %.3f) m, mean velocity %.3f m/s (x, world); height %.3f..%.3f m, max |roll|,|pitch| "
+                "%.3f rad; ",
+                dx, dy, data_->time > 0.0 ? dx / data_->time : 0.0, stats_.min_base_height, stats_.max_base_height,
+                stats_.max_tilt);
   out += falls;
   out += stats_.fall_time < 0.0 ? std::string("fell: no.")
                                  : std::string("fell: yes, ") + stats_.fall_cause + " at t=" + formatNumber(stats_.fall_time) + " s.";

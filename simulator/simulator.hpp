@@ -53,6 +53,8 @@ struct SimulatorStats {
   double min_base_height = 0.0, max_base_height = 0.0;  // m, world z of the base origin
   double max_tilt = 0.0;                                 // rad, max(|roll|, |pitch|)
   double fall_time = -1.0;                               // s, sim time of the first fall
+  double start_x = 0.0, start_y = 0.0;                  // m, base position after the first step
+  double end_x = 0.0, end_y = 0.0;                      // m, base position after the last step
   const char* fall_cause = "";                           // "trunk touched the floor", "roll beyond ..."
 };
 

@@ -654,8 +654,11 @@ bool OcpNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Number* x_
       if (ref_.stance(cf, kk)) {
         for (int r = 0; r < 3; ++r) g_l[rc + r] = g_u[rc + r] = 0.0;
         // Height equality only at touch-down: later stance heights follow from the Baumgarte
-        // velocity rows, and imposing both would make the rows nearly dependent.
-        if (isTouchdown(kk, cf)) {
+        // velocity rows, and imposing both would make the rows nearly dependent. Not at node 1:
+        // there the foot is where the measured state puts it (a foot still a centimetre up at
+        // its scheduled touch-down cannot reach the floor in one interval); the Baumgarte row
+        // brings it down over the next nodes.
+        if (isTouchdown(kk, cf) && kk >= 2) {
           g_l[rc + 3] = g_u[rc + 3] = 0.0;
         } else {
           g_l[rc + 3] = -kInf;

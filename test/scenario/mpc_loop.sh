@@ -2,7 +2,8 @@
 # Scenario: the demo's process set with the MPC (simulator + coordinator + its solver processes,
 # real processes, LCM udpm inside a private network namespace, shared memory between coordinator
 # and solvers) runs in lockstep with pushes:
-#   centralized, trot in place, 3 s: every state answered once, no fall;
+#   centralized, trot at 0.3 m/s, 5 s with pushes (issue 8's first scenario, through the
+#   centralized path): every state answered once, no fall, mean forward velocity within 20 %;
 #   distributed (front/hind), stand, 1 s: every state answered once (the mechanics of the
 #   multi-process ADMM in the loop; its control quality is issue 5's).
 # After each run: the solver processes and the segment are gone, no started pid remains.
@@ -37,8 +38,10 @@ run() {  # NAME DURATION STATES COORDINATOR-ARGS...
   done < "$dir/pids"
 }
 
-run centralized 3 150 --mode centralized --gait trot
+run centralized 5 250 --mode centralized --gait trot --velocity 0.3,0
 grep -q "fell: no." "$logs/centralized/out.txt" || fail "centralized: the robot fell"
+mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/centralized/out.txt" | awk '{print $3}')
+awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "centralized: mean velocity $mean m/s, not within 20 % of 0.3"
 run distributed 1 50 --mode distributed --partition quadruped_front_hind --gait stand
 [ "$(grep -cE '^  solver ' "$logs/distributed/coordinator.log")" = 2 ] || fail "distributed: expected 2 solver processes"
 echo "mpc loop: passed"
