@@ -14,6 +14,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -55,6 +56,8 @@ const char* kUsage =
     "  --log-dir DIR         solver logs DIR/solver_<subsystem>.log (default: this process's stderr)\n"
     "  --kp X --kd X         joint gains, Nm/rad and Nm s/rad (MPC default 30, 1; stand 80, 2)\n"
     "  --duration S          wall-clock seconds to run (default 0 = until SIGINT/SIGTERM)\n"
+    "  --summary FILE        also write the closing summary as JSON (cycle times, residuals, ...)\n"
+    "  --period S            MPC period for the deadline count, s (default 0.02: 50 Hz)\n"
     "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n"
     "Prints 'splitmpc_coordinator: ready' once it listens. Exit codes: 0 ended by signal or\n"
     "duration, 1 failure (a solver failed or did not answer), 2 bad command line or config.\n";
@@ -130,7 +133,8 @@ int main(int argc, char** argv) {
   splitmpc::coordinator::StandSettings stand;
   splitmpc::coordinator::MpcSettings mpc_settings;
   bool kp_set = false, kd_set = false;
-  double kp = 0, kd = 0, duration = 0.0;
+  double kp = 0, kd = 0, duration = 0.0, period = 0.02;
+  std::string summary_path;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -159,6 +163,8 @@ int main(int argc, char** argv) {
       else if (a == "--kp") kp = number(a, v, 0, 1e4), kp_set = true;
       else if (a == "--kd") kd = number(a, v, 0, 1e3), kd_set = true;
       else if (a == "--duration") duration = number(a, v, 0, 1e7);
+      else if (a == "--summary") summary_path = v;
+      else if (a == "--period") period = number(a, v, 1e-3, 10);
       else if (a == "--lcm-url") url = v;
       else throw splitmpc::ConfigError(a + ": unknown option");
     }
@@ -244,11 +250,28 @@ int main(int argc, char** argv) {
     if (mpc && !mpc->cycleSeconds().empty()) {
       double mean = 0.0;
       for (double r : mpc->residuals()) mean += r / static_cast<double>(mpc->residuals().size());
+      long misses = 0;
+      for (double c : mpc->cycleSeconds()) misses += c > period ? 1 : 0;
+      if (!summary_path.empty()) {
+        std::ofstream f(summary_path);
+        f << std::setprecision(6) << "{\n  \"robot\": \"" << robot.name << "\",\n  \"mode\": \"" << mode << "\",\n"
+          << "  \"partition\": \"" << (config.partition_yaml.empty() ? std::string("centralized") : config.partition_yaml)
+          << "\",\n  \"gait\": \"" << mpc_settings.gait.gait << "\",\n  \"commanded_velocity\": "
+          << mpc_settings.gait.velocity[0] << ",\n  \"commanded_lateral_velocity\": " << mpc_settings.gait.velocity[1]
+          << ",\n  \"cycles\": " << mpc->cycleSeconds().size() << ",\n  \"cycle_p50_ms\": "
+          << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << ",\n  \"cycle_p99_ms\": "
+          << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << ",\n  \"deadline_misses\": " << misses
+          << ",\n  \"period_s\": " << period << ",\n  \"admm_iterations_per_cycle\": " << mpc_settings.admm_iterations
+          << ",\n  \"residual_mean\": " << mean << ",\n  \"residual_worst\": "
+          << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ",\n  \"rejected_solves\": "
+          << mpc->rejectedSolves() << ",\n  \"startup_admm_iterations\": " << mpc->startupIterations() << "\n}\n";
+        if (!f) std::cerr << "splitmpc_coordinator: cannot write the summary to " << summary_path << "\n";
+      }
       std::cout << std::setprecision(3) << "splitmpc_coordinator: " << mpc->cycleSeconds().size()
                 << " MPC cycles, cycle p50 " << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << " ms, p99 "
                 << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << " ms, mean ||r|| " << mean << ", worst "
                 << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ", rejected local solves "
-                << mpc->rejectedSolves() << "\n";
+                << mpc->rejectedSolves() << ", " << misses << " cycles over the " << 1e3 * period << " ms period\n";
     }
   } catch (const splitmpc::ConfigError& e) {
     std::cerr << "splitmpc_coordinator: " << e.what() << "\n";

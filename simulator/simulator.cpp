@@ -503,4 +503,32 @@ std::string Simulator::summary() const {
   return out;
 }
 
+std::string Simulator::summaryJson() const {
+  const double t = data_->time;
+  const double dx = stats_.end_x - stats_.start_x, dy = stats_.end_y - stats_.start_y;
+  const char* ended = "completed";
+  switch (last_result_.reason) {
+    case StopReason::Completed: break;
+    case StopReason::Interrupted: ended = "interrupted"; break;
+    case StopReason::CommandTimeout: ended = "command timeout"; break;
+    case StopReason::Unstable: ended = "unstable simulation"; break;
+    case StopReason::HookStopped: ended = "viewer closed"; break;
+  }
+  char buf[2048];
+  std::snprintf(buf, sizeof buf,
+                "{\n  \"robot\": \"%s\",\n  \"sim_time_s\": %.6g,\n  \"fell\": %s,\n  \"fall_time_s\": %s,\n"
+                "  \"fall_cause\": %s,\n  \"displacement_m\": [%.6g, %.6g],\n  \"mean_velocity\": %.6g,\n"
+                "  \"min_base_height_m\": %.6g,\n  \"max_base_height_m\": %.6g,\n  \"max_tilt_rad\": %.6g,\n"
+                "  \"states_published\": %lld,\n  \"commands_accepted\": %lld,\n  \"commands_refused\": %lld,\n"
+                "  \"commands_late\": %lld,\n  \"torque_clips\": %lld,\n  \"pushes\": %zu,\n  \"ended\": \"%s\"\n}\n",
+                robot_.name.c_str(), t, stats_.fall_time >= 0.0 ? "true" : "false",
+                stats_.fall_time >= 0.0 ? std::to_string(stats_.fall_time).c_str() : "null",
+                stats_.fall_time >= 0.0 ? ("\"" + std::string(stats_.fall_cause) + "\"").c_str() : "null", dx, dy,
+                t > 0.0 ? dx / t : 0.0, stats_.min_base_height, stats_.max_base_height, stats_.max_tilt,
+                static_cast<long long>(stats_.states_published), static_cast<long long>(stats_.commands_accepted),
+                static_cast<long long>(stats_.commands_refused), static_cast<long long>(stats_.commands_late),
+                static_cast<long long>(stats_.torque_clips), pushes_.size(), ended);
+  return buf;
+}
+
 }  // namespace splitmpc::sim

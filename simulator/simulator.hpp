@@ -92,6 +92,11 @@ class Simulator {
 
   /// One-paragraph summary of the run (sim time, steps, states, commands, pushes).
   std::string summary() const;
+  /// The same as a JSON object, one "key": value per line (robot, sim_time_s, fell, fall_time_s,
+  /// fall_cause, displacement_m [x, y], mean_velocity (x, world, m/s), min/max_base_height_m,
+  /// max_tilt_rad, states_published, commands_accepted, commands_refused, commands_late,
+  /// torque_clips, pushes, ended).
+  std::string summaryJson() const;
 
   const mjModel& mujocoModel() const { return *model_; }
   const mjData& mujocoData() const { return *data_; }

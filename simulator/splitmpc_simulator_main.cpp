@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <chrono>
 #include <memory>
@@ -39,6 +40,7 @@ const char* kUsage =
     "  --viewer            open a MuJoCo window (GLFW; needs a display); paces the run to real time\n"
     "  --record DIR        write rendered frames DIR/frame_NNNNNN.png (headless: xvfb-run -a ...)\n"
     "  --fps F             frames per simulated second for --viewer/--record (default 30)\n"
+    "  --summary FILE      also write the closing summary as JSON (fell, mean_velocity, ...)\n"
     "  --lcm-url URL       LCM URL (default: the config's lcm_url, udpm://239.255.76.67:7667?ttl=0;\n"
     "                      udpm:// only inside a private network namespace, see scripts/netns-run)\n";
 
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
   double duration = -1.0;
   long long seed = -1;
   bool no_push = false;
-  std::string lcm_url, clock, record_dir;
+  std::string lcm_url, clock, record_dir, summary_path;
   bool viewer = false;
   double fps = 30.0;
   for (int i = 1; i < argc; ++i) {
@@ -74,6 +76,7 @@ int main(int argc, char** argv) {
       else if (a == "--viewer") viewer = true;
       else if (a == "--record") record_dir = value();
       else if (a == "--fps") fps = std::stod(value());
+      else if (a == "--summary") summary_path = value();
       else if (a == "--help" || a == "-h") {
         std::cout << kUsage;
         return 0;
@@ -136,6 +139,11 @@ int main(int argc, char** argv) {
       std::cout << " Recorded " << renderer->framesWritten() << " frames (" << fps << " per simulated second) in "
                 << record_dir << ".";
     std::cout << std::endl;
+    if (!summary_path.empty()) {
+      std::ofstream f(summary_path);
+      f << sim.summaryJson();
+      if (!f) std::cerr << "splitmpc_simulator: cannot write the summary to " << summary_path << "\n";
+    }
     return result.exitCode();
   } catch (const std::exception& e) {
     std::cerr << "splitmpc_simulator: " << e.what() << "\n";

@@ -26,7 +26,9 @@ if [ -n "$lcmlog" ]; then
   children+=($!)
   echo $! >> "$logs/pids"
 fi
-"$bin/coordinator/splitmpc_coordinator" --robot "$robot" --log-dir "$logs" "${coordinator_args[@]}" \
+rm -f "$logs/simulator.json" "$logs/coordinator.json" "$logs/summary.json"
+"$bin/coordinator/splitmpc_coordinator" --robot "$robot" --log-dir "$logs" --summary "$logs/coordinator.json" \
+  "${coordinator_args[@]}" \
   > "$logs/coordinator.log" 2>&1 &
 coordinator=$!
 children+=($coordinator)
@@ -44,7 +46,7 @@ if ! grep -q "splitmpc_coordinator: ready" "$logs/coordinator.log" 2>/dev/null; 
 fi
 grep -E "^  solver |start-up" "$logs/coordinator.log" || true
 
-"$bin/simulator/splitmpc_simulator" --robot "$robot" "$@" > "$logs/simulator.log" 2>&1 &
+"$bin/simulator/splitmpc_simulator" --robot "$robot" --summary "$logs/simulator.json" "$@" > "$logs/simulator.log" 2>&1 &
 simulator=$!
 echo $simulator >> "$logs/pids"
 wait $simulator
@@ -58,6 +60,32 @@ children=()
 # The simulator's closing summary, then the coordinator's.
 grep -v '^$' "$logs/simulator.log" | tail -n 12
 grep -E "states received|MPC cycles|solver processes ended" "$logs/coordinator.log"
+# The run's summary: the issue's keys at the top, both processes' summaries below.
+value() {  # FILE KEY: the value of "KEY" in one of our flat JSON files, null if absent
+  local v=""
+  [ -f "$1" ] && v=$(grep -oE "^  \"$2\": [^,]*" "$1" | head -n 1 | sed -E 's/^  "[^"]+": //')
+  echo "${v:-null}"
+}
+sim_json=$logs/simulator.json coord_json=$logs/coordinator.json
+{
+  echo "{"
+  echo "  \"fell\": $(value "$sim_json" fell),"
+  echo "  \"mean_velocity\": $(value "$sim_json" mean_velocity),"
+  echo "  \"commanded_velocity\": $(value "$coord_json" commanded_velocity),"
+  echo "  \"cycle_p50_ms\": $(value "$coord_json" cycle_p50_ms),"
+  echo "  \"cycle_p99_ms\": $(value "$coord_json" cycle_p99_ms),"
+  echo "  \"deadline_misses\": $(value "$coord_json" deadline_misses),"
+  echo "  \"residual_mean\": $(value "$coord_json" residual_mean),"
+  echo "  \"ee_rms_error_m\": null,"
+  echo "  \"simulator\": $( [ -f "$sim_json" ] && sed 's/^/  /' "$sim_json" | sed '1s/^  //' || echo null),"
+  echo "  \"coordinator\": $( [ -f "$coord_json" ] && sed 's/^/  /' "$coord_json" | sed '1s/^  //' || echo null)"
+  echo "}"
+} > "$logs/summary.json"
+echo "demo summary: fell $(value "$sim_json" fell); mean velocity $(value "$sim_json" mean_velocity) m/s" \
+  "(commanded $(value "$coord_json" commanded_velocity)); MPC cycle p50 $(value "$coord_json" cycle_p50_ms) ms," \
+  "p99 $(value "$coord_json" cycle_p99_ms) ms, $(value "$coord_json" deadline_misses) over the period;" \
+  "ADMM residual mean $(value "$coord_json" residual_mean); $logs/summary.json"
+
 if [ $coordinator_alive = 0 ]; then
   echo "demo: the coordinator ended before the simulator; see $logs/coordinator.log"
   exit 1

@@ -40,6 +40,12 @@ run() {  # NAME DURATION STATES COORDINATOR-ARGS...
 
 run centralized 5 250 --mode centralized --gait trot --velocity 0.3,0
 grep -q "fell: no." "$logs/centralized/out.txt" || fail "centralized: the robot fell"
+# The run's JSON summary carries the keys.
+for key in fell mean_velocity commanded_velocity cycle_p50_ms cycle_p99_ms residual_mean ee_rms_error_m; do
+  grep -q "^  \"$key\": " "$logs/centralized/summary.json" || fail "centralized: summary.json has no $key"
+done
+grep -q '^  "fell": false,' "$logs/centralized/summary.json" || fail "centralized: summary.json says it fell"
+grep -q '^  "commanded_velocity": 0.3,' "$logs/centralized/summary.json" || fail "centralized: commanded velocity in summary.json"
 mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/centralized/out.txt" | awk '{print $3}')
 awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "centralized: mean velocity $mean m/s, not within 20 % of 0.3"
 run distributed 1 50 --mode distributed --partition quadruped_front_hind --gait stand
