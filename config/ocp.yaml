@@ -20,7 +20,12 @@ weights:                    # cost 0.5 sum_k r^T W r, W diagonal
   end_effector: [3000.0, 3000.0, 3000.0]       # 1/m^2, end-effector position vs target
   terminal_scale: 10.0                         # state weights at node N are multiplied by it
 solver:
-  hessian: gauss_newton     # gauss_newton | limited_memory
+  hessian: gauss_newton     # gauss_newton | limited_memory | exact
+                            #   gauss_newton: the cost's J^T W J (PSD), allocation-free
+                            #   limited_memory: Ipopt's L-BFGS
+                            #   exact: Hessian of the Lagrangian (cost + constraint curvature) by
+                            #     automatic differentiation; its eval_h allocates and costs far more
+                            #     than gauss_newton (not for the real-time loop)
   max_iter: 3               # Ipopt iterations per warm (MPC) solve
   cold_max_iter: 200        # Ipopt iterations of a cold solve
   tol: 1.0e-6

@@ -6,6 +6,7 @@ add_library(splitmpc_subsystem_solver
   reference.cpp
   problem.cpp
   ocp_nlp.cpp
+  ocp_nlp_hessian.cpp
   solver.cpp
 )
 target_include_directories(splitmpc_subsystem_solver PUBLIC ${PROJECT_SOURCE_DIR})

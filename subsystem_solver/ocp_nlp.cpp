@@ -1,4 +1,5 @@
 #include "subsystem_solver/ocp_nlp.hpp"
+#include "subsystem_solver/ocp_nlp_hessian.hpp"
 
 #include <chrono>
 #include <algorithm>
@@ -120,7 +121,13 @@ OcpNlp::OcpNlp(const OcpProblem& problem) : p_(problem), L_(problem.layout), dat
   forEachJacobianEntry(nullptr, false, [this](int, int, double) { ++nnz_jac_; });
   nnz_h_ = 0;
   for (int k = 0; k <= N; ++k) nnz_h_ += L_.nq() * (L_.nq() + 1) / 2 + L_.nv() + (k < N ? L_.nu() : 0);
+  if (p_.settings.hessian == HessianMode::Exact) {
+    exact_ = std::make_unique<ExactHessian>(*this);
+    nnz_h_ = exact_->nonZeros();
+  }
 }
+
+OcpNlp::~OcpNlp() = default;
 
 // ---------------------------------------------------------------------------------------------
 // Inputs
@@ -599,7 +606,7 @@ bool OcpNlp::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_ja
   n = n_;
   m = m_;
   nnz_jac_g = nnz_jac_;
-  nnz_h_lag = p_.settings.hessian == HessianMode::GaussNewton ? nnz_h_ : 0;
+  nnz_h_lag = p_.settings.hessian == HessianMode::LimitedMemory ? 0 : nnz_h_;
   index_style = C_STYLE;
   return true;
 }
@@ -738,11 +745,22 @@ bool OcpNlp::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt:
 }
 
 bool OcpNlp::eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index,
-                    const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
+                    const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
                     Ipopt::Number* values) {
-  if (p_.settings.hessian != HessianMode::GaussNewton) return false;
+  if (p_.settings.hessian == HessianMode::LimitedMemory) return false;
   ScopedTimer t(eval_seconds_);
   if (new_x) ++x_version_;
+  if (p_.settings.hessian == HessianMode::Exact) {
+    if (values == nullptr) {
+      exact_->structure(iRow, jCol);
+      return true;
+    }
+    if (hess_version_ != x_version_) {
+      computeCost(x, true);  // the Gauss-Newton part (exact for the linear residuals)
+      hess_version_ = x_version_;
+    }
+    return exact_->values(x, obj_factor, lambda, values);  // allocates (exact mode only)
+  }
   int nz = 0;
   const int nq = L_.nq();
   if (values == nullptr) {

@@ -1,14 +1,16 @@
 #pragma once
 // The subsystem OCP as an Ipopt TNLP (eq. 6 of the paper, inverse-dynamics form): variables and
 // rows as in layout.hpp, exact sparse constraint Jacobian (analytical RNEA derivatives, raw
-// quaternion chain rule), Gauss-Newton Hessian of the least-squares cost. The sparsity is computed
-// once; the contact schedule acts only through bounds, so the structure never changes.
+// quaternion chain rule), Gauss-Newton Hessian of the least-squares cost by default or, with
+// `hessian: exact`, the exact Hessian of the Lagrangian (ocp_nlp_hessian.cpp). The sparsity is
+// computed once; the contact schedule acts only through bounds, so the structure never changes.
 //
 // Raw quaternion: the NLP holds quat (4), the model is evaluated at n = quat / |quat| and its
 // derivatives are along the tangent (right perturbation dtheta, base frame). For f(n):
 //   df/dquat = df/dtheta * G,  G = (2 / |quat|) [0 I3] QL(n)^T   (3 x 4),
 // and for the base position (world) df/dp = df/dp_base R(n)^T.
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,6 +26,9 @@ class OcpNlp : public Ipopt::TNLP {
  public:
   /// Sizes every buffer from `problem` (which must outlive this object).
   explicit OcpNlp(const OcpProblem& problem);
+  ~OcpNlp() override;
+  OcpNlp(const OcpNlp&) = delete;
+  OcpNlp& operator=(const OcpNlp&) = delete;
 
   // --- per-solve inputs (copied; sizes must match the problem) ---
   /// x_0 of the subsystem (layout nx: q_base raw (normalized here), q_own, v_base, v_own).
@@ -59,6 +64,7 @@ class OcpNlp : public Ipopt::TNLP {
   /// Bounds of variables (n) and rows (m) for the current x0 and reference.
   void bounds(Eigen::VectorXd& x_l, Eigen::VectorXd& x_u, Eigen::VectorXd& g_l, Eigen::VectorXd& g_u) const;
   int jacobianNonZeros() const { return nnz_jac_; }
+  /// Structural non-zeros of eval_h for the configured Hessian mode (lower triangle).
   int hessianNonZeros() const { return nnz_h_; }
 
   /// Full robot configuration (nq, normalized quaternion) and velocity (nv) at node k of the NLP
@@ -105,6 +111,10 @@ class OcpNlp : public Ipopt::TNLP {
   /// Adds 0.5 w |r|^2 of a residual r = J_raw dq_k + ... (3 rows, nonlinear in q_k) at node k.
   void addPointResidual(int k, const Eigen::Vector3d& r, const Eigen::Vector3d& w, const Eigen::Matrix3Xd& Jt,
                         const Eigen::Matrix3d& R, const Eigen::Matrix<double, 3, 4>& G, bool derivatives, double& f);
+
+  // The exact Lagrangian Hessian (HessianMode::Exact only; ocp_nlp_hessian.cpp).
+  class ExactHessian;
+  std::unique_ptr<ExactHessian> exact_;
 
   const OcpProblem& p_;
   const Layout& L_;

@@ -200,10 +200,8 @@ OcpSettings loadOcpSettings(const std::string& path) {
       const std::string h = r.string(v["hessian"], "solver.hessian");
       if (h == "gauss_newton") s.hessian = HessianMode::GaussNewton;
       else if (h == "limited_memory") s.hessian = HessianMode::LimitedMemory;
-      else if (h == "exact")
-        r.fail(v["hessian"], "solver.hessian",
-               "'exact' is not implemented (expected one of: gauss_newton, limited_memory)");
-      else r.fail(v["hessian"], "solver.hessian", "'" + h + "' (expected one of: gauss_newton, limited_memory)");
+      else if (h == "exact") s.hessian = HessianMode::Exact;
+      else r.fail(v["hessian"], "solver.hessian", "'" + h + "' (expected one of: gauss_newton, limited_memory, exact)");
     }
     if (v["max_iter"]) s.max_iter = r.integer(v["max_iter"], "solver.max_iter");
     if (v["cold_max_iter"]) s.cold_max_iter = r.integer(v["cold_max_iter"], "solver.cold_max_iter");

@@ -9,11 +9,12 @@
 
 namespace splitmpc::ocp {
 
-/// How the Hessian of the Lagrangian is given to Ipopt. (The exact Lagrangian Hessian is not
-/// implemented; `hessian: exact` is refused with that message.)
+/// How the Hessian of the Lagrangian is given to Ipopt.
 enum class HessianMode {
   GaussNewton,    // J_r^T W J_r of the least-squares cost (PSD, constraint curvature ignored)
   LimitedMemory,  // Ipopt's L-BFGS approximation (hessian_approximation limited-memory)
+  Exact,          // exact Hessian of obj_factor f + lambda^T g in the raw NLP variables (automatic
+                  // differentiation; eval_h allocates in this mode only, see ocp_nlp_hessian.cpp)
 };
 
 /// Weights of the least-squares cost 0.5 * sum_k r_k^T W r_k (diagonal W; units: 1/unit^2 of r).

@@ -17,7 +17,7 @@ SubsystemSolver::SubsystemSolver(const OcpProblem& problem) : problem_(problem) 
   o.SetStringValue("linear_solver", "mumps");
   o.SetIntegerValue("mumps_permuting_scaling", s.mumps_permuting_scaling);
   o.SetStringValue("fixed_variable_treatment", "make_parameter");
-  o.SetStringValue("hessian_approximation", s.hessian == HessianMode::GaussNewton ? "exact" : "limited-memory");
+  o.SetStringValue("hessian_approximation", s.hessian == HessianMode::LimitedMemory ? "limited-memory" : "exact");
   o.SetNumericValue("tol", s.tol);
   o.SetNumericValue("constr_viol_tol", s.constr_viol_tol);
   o.SetNumericValue("acceptable_tol", s.acceptable_tol);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "model/config_error.hpp"
 #include "ocp_test_util.hpp"
@@ -49,6 +50,20 @@ TEST_CASE("config/ocp.yaml loads and matches the documented defaults", "[setting
   CHECK(s.source == ocp::defaultOcpSettingsPath());
 }
 
+TEST_CASE("every documented Hessian option is accepted", "[settings]") {
+  const std::pair<const char*, ocp::HessianMode> options[] = {{"gauss_newton", ocp::HessianMode::GaussNewton},
+                                                              {"limited_memory", ocp::HessianMode::LimitedMemory},
+                                                              {"exact", ocp::HessianMode::Exact}};
+  for (const auto& [name, mode] : options) {
+    const std::string path = writeTemp(std::string("hessian_") + name, std::string("solver: {hessian: ") + name + "}\n");
+    ocp::OcpSettings s;
+    CHECK_NOTHROW(s = ocp::loadOcpSettings(path));
+    std::remove(path.c_str());
+    INFO(name);
+    CHECK(s.hessian == mode);
+  }
+}
+
 TEST_CASE("bad OCP settings are refused naming file and key and value and expectation", "[settings]") {
   std::string e = loadError("dt", "horizon: {dt: -0.01}\n");
   CHECK_THAT(e, Catch::Contains("splitmpc_test_ocp_dt.yaml") && Catch::Contains("horizon.dt") &&
@@ -56,9 +71,8 @@ TEST_CASE("bad OCP settings are refused naming file and key and value and expect
   e = loadError("unknown", "solver: {max_iterations: 3}\n");
   CHECK_THAT(e, Catch::Contains("solver.max_iterations") && Catch::Contains("unknown key") && Catch::Contains("max_iter"));
   e = loadError("hessian", "solver: {hessian: newton}\n");
-  CHECK_THAT(e, Catch::Contains("solver.hessian") && Catch::Contains("'newton'") && Catch::Contains("gauss_newton"));
-  e = loadError("exact", "solver: {hessian: exact}\n");
-  CHECK_THAT(e, Catch::Contains("solver.hessian") && Catch::Contains("not implemented"));
+  CHECK_THAT(e, Catch::Contains("solver.hessian") && Catch::Contains("'newton'") && Catch::Contains("gauss_newton") &&
+                    Catch::Contains("exact"));
   e = loadError("weights", "weights: {swing_foot: [1, 2]}\n");
   CHECK_THAT(e, Catch::Contains("weights.swing_foot") && Catch::Contains("list of 3"));
   e = loadError("negative", "weights: {joint_torque: -1}\n");
