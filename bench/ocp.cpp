@@ -8,10 +8,13 @@
 //   <robot>.centralized.eval_share           time in the TNLP eval_* callbacks / solve time
 //   <robot>.centralized.warm_infeasibility   worst primal infeasibility of the warm solves, cap 3
 //   <robot>.centralized.warm_infeasibility_1iter / _2iter   the same with caps of 1 and 2
+//   quadruped.centralized.exact_hessian_iteration_ms   per Ipopt iteration of the same warm MPC
+//                                            loop with `hessian: exact` (ratio to GN in the note)
 // The MPC loop: 40 cycles of a trot (duty 0.65, 1.35 Hz) from standing; the next state is the
 // plan's node 1 with a seeded push on the base twist (0.02 m/s, rad/s rms), one node shift per
 // cycle. Infeasibility in row units (dynamics N s, integration m / rad, contacts m/s / m).
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <numeric>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "bench/report.hpp"
+#include "subsystem_solver/ocp_nlp.hpp"
 #include "subsystem_solver/reference.hpp"
 #include "subsystem_solver/settings.hpp"
 #include "subsystem_solver/solver.hpp"
@@ -108,6 +112,41 @@ void benchRobot(const std::string& name, bench::Report& report) {
              "cap 2 iterations, worst of " + std::to_string(kCycles));
   report.add(p + "warm_infeasibility_1iter", *std::max_element(w1.violation.begin(), w1.violation.end()), "row units",
              "cap 1 iteration, worst of " + std::to_string(kCycles));
+
+  if (name != "quadruped") return;
+  // The exact Lagrangian Hessian option in the same loop (same seeds, cap, references).
+  ocp::OcpSettings exact_settings = settings;
+  exact_settings.hessian = ocp::HessianMode::Exact;
+  const ocp::OcpProblem exact_problem(robot, ocp::centralized(model::buildModel(robot)), exact_settings);
+  const LoopStats we = mpcLoop(robot, exact_problem, settings.max_iter);
+  // One eval_h (values) at the nominal standing state repeated over the horizon, unit multipliers,
+  // best of 5, for both options.
+  auto evalHms = [&](const ocp::OcpProblem& pr) {
+    ocp::OcpNlp nlp(pr);
+    const ocp::Layout& L = pr.layout;
+    nlp.setReference(ocp::trotReference(robot, pr.model, L.N, settings.dt, 0.2));
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(L.numVariables()), lambda = Eigen::VectorXd::Ones(L.numConstraints());
+    for (int k = 0; k <= L.N; ++k) x.segment(L.q(k), L.nq()) = robot.nominalConfiguration();
+    std::vector<double> values(static_cast<std::size_t>(nlp.hessianNonZeros()));
+    double best = 1e30;
+    for (int rep = 0; rep < 5; ++rep) {
+      const auto t0 = std::chrono::steady_clock::now();
+      nlp.eval_h(L.numVariables(), x.data(), true, 1.0, L.numConstraints(), lambda.data(), true, nlp.hessianNonZeros(),
+                 nullptr, nullptr, values.data());
+      best = std::min(best, 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+  };
+  const double eval_h_exact = evalHms(exact_problem), eval_h_gn = evalHms(problem);
+  const double exact_it = std::accumulate(we.iterations.begin(), we.iterations.end(), 0.0);
+  const double exact_ms = 1e3 * we.solve_s / exact_it, gn_ms = 1e3 * w3.solve_s / total_it;
+  report.add(p + "exact_hessian_iteration_ms", exact_ms, "ms",
+             std::to_string(exact_ms / gn_ms) + " x the Gauss-Newton ipopt_iteration_ms of this run (" +
+                 std::to_string(gn_ms) + " ms); eval share " + std::to_string(we.eval_s / we.solve_s) +
+                 "; iterations per warm solve " + std::to_string(exact_it / kCycles) + "; accepted " +
+                 std::to_string(we.accepted) + "/" + std::to_string(kCycles) + "; worst infeasibility " +
+                 std::to_string(*std::max_element(we.violation.begin(), we.violation.end())) + "; one eval_h " +
+                 std::to_string(eval_h_exact) + " ms (Gauss-Newton " + std::to_string(eval_h_gn) + " ms)");
 }
 
 }  // namespace
