@@ -274,3 +274,33 @@ TEST_CASE("SIGTERM to the coordinator ends every solver process and removes the 
 TEST_CASE("SIGINT to the coordinator ends every solver process and removes the segment", "[processes][signals]") {
   signalCoordinator(SIGINT);
 }
+
+TEST_CASE("SIGTERM to a solver process ends it cleanly and the coordinator is told at its next job", "[processes][signals]") {
+  const runtime::Run run = runtime::loadRun(test::runConfig("quadruped", "quadruped_front_hind", kNodes));
+  runtime::RuntimeOptions opt;
+  opt.run_id = test::uniqueRunId("solver_sigterm");
+  runtime::ProcessRuntime rt(run, opt);
+  admm::AdmmDriver d(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
+  const model::Model& md = d.problem(0).model;
+  const Eigen::VectorXd q = run.robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
+  const ocp::Reference ref = ocp::standingReference(run.robot, md, kNodes);
+  REQUIRE(d.initialize(q, v, ref));
+  const pid_t hind = rt.processes().pids()[1];
+  ::kill(hind, SIGTERM);
+  // It leaves its wait within the poll period (100 ms) and detaches: slot released, exit code 0.
+  for (int attempt = 0; attempt < 300 && rt.link().slot(1).solverPid() != 0; ++attempt) ::usleep(10000);
+  CHECK(rt.link().slot(1).solverPid() == 0);
+  std::string what;
+  try {
+    d.iterate(q, v, ref);
+  } catch (const admm::TransportError& e) {
+    what = e.what();
+  }
+  CHECK_THAT(what, Contains("subsystem hind: its solver detached during its warm job"));
+  rt.link().requestExit();
+  CHECK(rt.processes().stop(std::chrono::milliseconds(3000)) == 0);  // none had to be signalled again
+  CHECK(rt.processes().exitText(1) == "exit code 0");  // the SIGTERMed one
+  CHECK(rt.processes().exitText(0) == "exit code 0");  // the other, on the exit request
+  rt.shutdown();
+  CHECK_FALSE(test::segmentExists(opt.run_id));
+}
