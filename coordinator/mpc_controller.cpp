@@ -22,8 +22,7 @@ MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescrip
   command_.tau_ff.assign(nj, 0.0);
   command_.q_des.assign(nj, 0.0);
   command_.v_des.assign(nj, 0.0);
-  command_.kp.assign(nj, settings_.kp);
-  command_.kd.assign(nj, settings_.kd);
+  jointGains(robot_, settings_.kp, settings_.kd, settings_.physics_dt, command_.kp, command_.kd);
   const auto S = static_cast<std::size_t>(driver_.size());
   telemetry_.mode = settings_.mode;
   telemetry_.num_subsystems = driver_.size();

@@ -30,7 +30,8 @@ struct MpcSettings {
   GaitSettings gait;           ///< gait, its timing and the initial command (coordinator/gait.hpp)
   int admm_iterations = 1;     ///< ADMM iterations per MPC cycle (the paper: 1), >= 1
   double kp = 30.0;            ///< Nm/rad, joint PD around the plan's node 1
-  double kd = 1.0;             ///< Nm s/rad
+  double kd = 1.0;             ///< Nm s/rad (both capped per joint: jointGains)
+  double physics_dt = kDefaultPhysicsDt;  ///< s, the step at which the PD is applied
   std::string mode = "distributed";  ///< telemetry's mode ("distributed" or "centralized")
 };
 

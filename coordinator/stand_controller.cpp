@@ -1,6 +1,9 @@
 #include "coordinator/stand_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include "model/dynamics.hpp"
 
 namespace splitmpc::coordinator {
 
@@ -32,6 +35,21 @@ StateCheck checkState(const model::RobotDescription& robot, const lcmt_robot_sta
   return StateCheck::kOk;
 }
 
+void jointGains(const model::RobotDescription& robot, double kp, double kd, double dt, std::vector<double>& kp_out,
+                std::vector<double>& kd_out) {
+  const model::Model md = model::buildModel(robot);
+  model::Data data(md);
+  model::crba(md, data, robot.nominalConfiguration());
+  const auto n = static_cast<std::size_t>(md.nj);
+  kp_out.assign(n, kp);
+  kd_out.assign(n, kd);
+  for (int j = 0; j < md.nj; ++j) {
+    const double inertia = data.M(6 + j, 6 + j);
+    kd_out[static_cast<std::size_t>(j)] = std::min(kd, 0.2 * inertia / dt);
+    kp_out[static_cast<std::size_t>(j)] = std::min(kp, 0.2 * inertia / (dt * dt));
+  }
+}
+
 StandController::StandController(const model::RobotDescription& robot, StandSettings settings) : robot_(robot) {
   const int nj = robot.nj();
   const auto n = static_cast<std::size_t>(nj);
@@ -42,8 +60,7 @@ StandController::StandController(const model::RobotDescription& robot, StandSett
   command_.tau_ff.assign(n, 0.0);
   command_.q_des.assign(n, 0.0);
   command_.v_des.assign(n, 0.0);
-  command_.kp.assign(n, settings.kp);
-  command_.kd.assign(n, settings.kd);
+  jointGains(robot, settings.kp, settings.kd, kDefaultPhysicsDt, command_.kp, command_.kd);
   for (int j = 0; j < nj; ++j) command_.q_des[static_cast<std::size_t>(j)] = robot.nominal_posture[j];
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "model/robot_description.hpp"
 #include "splitmpc/lcmt_joint_command.hpp"
@@ -12,9 +13,21 @@
 namespace splitmpc::coordinator {
 
 struct StandSettings {
-  double kp = 80.0;  ///< Nm/rad, every joint
-  double kd = 2.0;   ///< Nm s/rad, every joint
+  double kp = 80.0;  ///< Nm/rad, every joint (capped per joint, see jointGains)
+  double kd = 2.0;   ///< Nm s/rad, every joint (capped per joint, see jointGains)
 };
+
+/// The simulator (or a robot's joint controller) applies tau = kp (q_des - q) + kd (v_des - v)
+/// explicitly at every physics step of `physics_dt` seconds; for a joint of inertia I (the diagonal
+/// of M at the nominal posture) that is stable only for kd dt / I < 2 and kp dt^2 / I < 1. A light
+/// wrist (I ~ 7e-5 kg m^2) with kd = 1 at 1 kHz is 7x past that and spins up within a few
+/// milliseconds. Per joint j: kd_j = min(kd, 0.2 I_j / dt), kp_j = min(kp, 0.2 I_j / dt^2), i.e. a
+/// tenth of the stability limits. Leg joints of the robots here keep the requested gains.
+void jointGains(const model::RobotDescription& robot, double kp, double kd, double physics_dt,
+                std::vector<double>& kp_out, std::vector<double>& kd_out);
+
+/// Physics step of the simulator's default configuration (config/simulator.yaml: 1 kHz), s.
+inline constexpr double kDefaultPhysicsDt = 0.001;
 
 /// Why a state message was not answered; kOk when it was.
 enum class StateCheck { kOk, kWrongSize, kNonFinite, kBadQuaternion };

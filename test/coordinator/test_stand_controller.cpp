@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "coordinator/stand_controller.hpp"
+#include "model/dynamics.hpp"
 
 using namespace splitmpc;
 
@@ -36,14 +37,46 @@ TEST_CASE("stand controller answers with the nominal posture and echoes the stat
   CHECK(c.utime == 2000);
   REQUIRE(c.num_joints == robot.nj());
   REQUIRE(c.q_des.size() == static_cast<std::size_t>(robot.nj()));
+  std::vector<double> kp, kd;
+  coordinator::jointGains(robot, 60.0, 1.5, coordinator::kDefaultPhysicsDt, kp, kd);
   for (int j = 0; j < robot.nj(); ++j) {
     const auto u = static_cast<std::size_t>(j);
     CHECK(c.q_des[u] == robot.nominal_posture[j]);
     CHECK(c.v_des[u] == 0.0);
     CHECK(c.tau_ff[u] == 0.0);
-    CHECK(c.kp[u] == 60.0);
-    CHECK(c.kd[u] == 1.5);
+    // The requested gains, capped per joint (jointGains; tested below).
+    CHECK(c.kp[u] == kp[u]);
+    CHECK(c.kd[u] == kd[u]);
+    CHECK(c.kp[u] <= 60.0);
+    CHECK(c.kd[u] <= 1.5);
   }
+  CHECK(c.kp[1] == 60.0);  // LF_HFE keeps both
+  CHECK(c.kd[1] == 1.5);
+}
+
+TEST_CASE("joint gains are capped to a tenth of the explicit-PD stability limits", "[coordinator]") {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped_arm"));
+  const model::Model md = model::buildModel(robot);
+  model::Data data(md);
+  model::crba(md, data, robot.nominalConfiguration());
+  std::vector<double> kp, kd;
+  const double dt = 0.001;
+  coordinator::jointGains(robot, 30.0, 1.0, dt, kp, kd);
+  REQUIRE(kp.size() == static_cast<std::size_t>(robot.nj()));
+  int capped = 0;
+  for (int j = 0; j < robot.nj(); ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    const double inertia = data.M(6 + j, 6 + j);
+    INFO(robot.joints[u] << ": I = " << inertia << ", kp " << kp[u] << ", kd " << kd[u]);
+    CHECK(kd[u] * dt / inertia <= 0.2 + 1e-12);  // explicit damping stable below 2
+    CHECK(kp[u] * dt * dt / inertia <= 0.2 + 1e-12);  // explicit stiffness stable below 1
+    CHECK(kp[u] <= 30.0);
+    CHECK(kd[u] <= 1.0);
+    capped += kd[u] < 1.0 ? 1 : 0;
+  }
+  // The wrist (arm_j4, arm_j6: I = 5e-4, 7e-5 kg m^2) is capped, the legs are not.
+  CHECK(capped >= 2);
+  for (int j = 0; j < 12; ++j) CHECK(kd[static_cast<std::size_t>(j)] == 1.0);
 }
 
 TEST_CASE("stand controller refuses states that do not fit the robot", "[coordinator]") {
