@@ -50,6 +50,10 @@ void validateGaitSettings(const GaitSettings& s) {
     if (!(std::abs(s.velocity[i]) <= 2.0)) bad(i == 0 ? "velocity[0]" : "velocity[1]", s.velocity[i], "m/s in [-2, 2]");
   if (!(std::abs(s.yaw_rate) <= 3.0)) bad("yaw_rate", s.yaw_rate, "rad/s in [-3, 3]");
   if (!(s.base_height >= 0.0 && s.base_height <= 1.0)) bad("base_height", s.base_height, "m in [0, 1] (0: nominal)");
+  if (s.ee_task != "none" && s.ee_task != "spiral")
+    throw ConfigError(s.source + ": ee_task: '" + s.ee_task + "' (expected none or spiral)");
+  if (!(s.spiral_radius >= 0.0 && s.spiral_radius <= 0.5)) bad("spiral_radius", s.spiral_radius, "m in [0, 0.5]");
+  if (!(s.spiral_period > 0.1 && s.spiral_period <= 100.0)) bad("spiral_period", s.spiral_period, "s in (0.1, 100]");
 }
 
 ReferenceGenerator::ReferenceGenerator(const model::RobotDescription& robot, const model::Model& model, int N, double dt,
@@ -63,6 +67,48 @@ ReferenceGenerator::ReferenceGenerator(const model::RobotDescription& robot, con
   foot_offset_.row(0).array() -= base_.base_position(0, 0);
   foot_offset_.row(1).array() -= base_.base_position(1, 0);
   for (const auto& c : robot_.contacts) offsets_.push_back(phaseOffset(settings_.gait, c.name));
+  ee_offset_ = Eigen::Matrix3Xd::Zero(3, static_cast<Eigen::Index>(base_.end_effector_position.size()));
+  for (std::size_t e = 0; e < base_.end_effector_position.size(); ++e)
+    ee_offset_.col(static_cast<Eigen::Index>(e)) = base_.end_effector_position[e].col(0) - base_.base_position.col(0);
+}
+
+Eigen::Vector3d ReferenceGenerator::endEffectorTarget(int e, double t) const {
+  if (user_target_) return user_target_position_;
+  if (!anchored_ || settings_.ee_task != "spiral") return Eigen::Vector3d::Constant(std::nan(""));
+  const GaitSettings& s = settings_;
+  // The commanded base path from the anchor (constant command: straight line or arc).
+  const double tau = t - anchor_t_, w = s.yaw_rate;
+  const double yaw = anchor_yaw_ + w * tau;
+  Eigen::Vector2d base = anchor_p_ + yawRotation(anchor_yaw_) * s.velocity * tau;
+  if (std::abs(w) >= 1e-9) {
+    const double a = anchor_yaw_, b = yaw;
+    Eigen::Matrix2d I;
+    I << std::sin(b) - std::sin(a), std::cos(b) - std::cos(a), -(std::cos(b) - std::cos(a)), std::sin(b) - std::sin(a);
+    base = anchor_p_ + I * s.velocity / w;
+  }
+  const double height = s.base_height > 0.0 ? s.base_height : nominal_height_;
+  // Triangle corners at 90, 210, 330 degrees in the (lateral, vertical) plane, visited in that
+  // order at constant speed along the edges, one lap per spiral_period.
+  const double r = s.spiral_radius;
+  double u = wrap01(t / s.spiral_period) * 3.0;
+  const int edge = std::min(2, static_cast<int>(u));
+  u -= edge;
+  auto corner = [&](int i) {
+    const double ang = kPi / 2 + i * 2 * kPi / 3;
+    return Eigen::Vector2d(r * std::cos(ang), r * std::sin(ang));
+  };
+  const Eigen::Vector2d p = corner(edge) + u * (corner((edge + 1) % 3) - corner(edge));
+  const Eigen::Vector3d off = ee_offset_.col(e);
+  Eigen::Vector3d out;
+  out.head<2>() = base + yawRotation(yaw) * (off.head<2>() + Eigen::Vector2d(0.0, p[0]));
+  out[2] = height + off[2] + p[1];
+  return out;
+}
+
+void ReferenceGenerator::setEndEffectorTarget(bool active, const Eigen::Vector3d& target) {
+  if (active && !target.allFinite()) throw std::invalid_argument("end-effector target is not finite");
+  user_target_ = active;
+  user_target_position_ = target;
 }
 
 void ReferenceGenerator::setCommand(const Eigen::Vector2d& velocity, double yaw_rate, double base_height,
@@ -84,8 +130,14 @@ void ReferenceGenerator::setCommand(const Eigen::Vector2d& velocity, double yaw_
   offsets_ = offsets;
 }
 
-void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref) const {
+void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref) {
   if (ref.nodes != N_ || ref.base_position.cols() != N_ + 1) ref = base_;
+  if (!anchored_) {
+    anchored_ = true;
+    anchor_t_ = t;
+    anchor_p_ = q.head<2>();
+    anchor_yaw_ = yawOf(q.segment<4>(3));
+  }
   const GaitSettings& s = settings_;
   const double yaw0 = yawOf(q.segment<4>(3));
   const Eigen::Vector2d p0 = q.head<2>();
@@ -111,6 +163,10 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
     ref.base_position(2, k) = height;
     ref.base_orientation.col(k) = Eigen::Vector4d(std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2));
     ref.base_twist.col(k) << s.velocity[0], s.velocity[1], 0.0, 0.0, 0.0, w;
+    for (std::size_t e = 0; e < ref.end_effector_position.size(); ++e) {
+      ref.end_effector_active[e] = endEffectorTaskActive();
+      if (endEffectorTaskActive()) ref.end_effector_position[e].col(k) = endEffectorTarget(static_cast<int>(e), t + tau);
+    }
     for (std::size_t c = 0; c < offsets_.size(); ++c) {
       const auto ci = static_cast<Eigen::Index>(c);
       Eigen::Matrix3Xd& foot = ref.foot_position[c];

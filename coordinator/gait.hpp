@@ -30,6 +30,13 @@ struct GaitSettings {
   Eigen::Vector2d velocity{0.0, 0.0};  // forward, lateral in the heading frame, m/s
   double yaw_rate = 0.0;               // rad/s
   double base_height = 0.0;            // m; 0 = the robot's nominal height
+  // End-effector task (robots with an end-effector): "none" holds the arm in its posture;
+  // "spiral" moves every end-effector around a triangle in the plane across the heading (lateral
+  // and vertical), centred at its nominal place relative to the moving base, so that its world
+  // path is a triangular spiral along the walk (the paper's Fig. 1 task).
+  std::string ee_task = "none";
+  double spiral_radius = 0.08;  // m, distance of the triangle's corners from its centre
+  double spiral_period = 2.0;   // s per lap of the triangle
   std::string source = "<defaults>";
 };
 
@@ -53,10 +60,21 @@ class ReferenceGenerator {
 
   /// References for nodes k = 0..N at times t + k dt from the measured configuration q (nq): base
   /// from q's position and yaw moving with the command, twist = the command, nominal posture,
-  /// schedule of the gait, swing-foot positions. `ref` is resized only on the first call.
-  void fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref) const;
+  /// schedule of the gait, swing-foot positions, end-effector targets. `ref` is resized only on
+  /// the first call. The first call also anchors the end-effector task in the world: the spiral
+  /// follows the path the command gives from the base's pose at that first call (not the measured
+  /// base), so it is a fixed world trajectory.
+  void fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref);
 
   const GaitSettings& settings() const { return settings_; }
+
+  /// The world target of end-effector e at time t (s): the operator's target if one is set, else
+  /// the spiral task (around the commanded base path from the anchor); NaN before the anchor or
+  /// without a task.
+  Eigen::Vector3d endEffectorTarget(int e, double t) const;
+  bool endEffectorTaskActive() const { return user_target_ || settings_.ee_task == "spiral"; }
+  /// An operator's end-effector target (world, m) replaces the task while `active`.
+  void setEndEffectorTarget(bool active, const Eigen::Vector3d& target);
 
  private:
   const model::RobotDescription& robot_;
@@ -68,6 +86,12 @@ class ReferenceGenerator {
   Eigen::Matrix3Xd foot_offset_;        // nominal foot positions relative to the base, yaw frame
   double nominal_height_ = 0.0;
   std::vector<double> offsets_;         // per contact: phase offset of the gait
+  Eigen::Matrix3Xd ee_offset_;          // nominal end-effector positions relative to the base, yaw frame
+  bool user_target_ = false;
+  bool anchored_ = false;
+  double anchor_t_ = 0.0, anchor_yaw_ = 0.0;
+  Eigen::Vector2d anchor_p_ = Eigen::Vector2d::Zero();
+  Eigen::Vector3d user_target_position_ = Eigen::Vector3d::Zero();
 };
 
 /// Yaw (rad) of the base quaternion (w, x, y, z).

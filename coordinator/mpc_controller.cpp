@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "model/kinematics.hpp"
+
 namespace splitmpc::coordinator {
 
 MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescription& robot, MpcSettings settings)
@@ -10,7 +12,8 @@ MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescrip
       robot_(robot),
       settings_(std::move(settings)),
       generator_(robot_, driver_.problem(0).model, driver_.problem(0).layout.N, driver_.problem(0).settings.dt,
-                 settings_.gait) {
+                 settings_.gait),
+      fk_(driver_.problem(0).model) {
   const model::Model& md = driver_.problem(0).model;
   const auto nj = static_cast<std::size_t>(md.nj);
   q_ = Eigen::VectorXd::Zero(md.nq);
@@ -88,6 +91,16 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
     const ocp::Reference& ref = referenceAt(state.sim_time, q_);
     for (int n = 0; n < settings_.admm_iterations; ++n) account(driver_.iterate(q_, v_, ref));
   }
+  // End-effector tracking error of the measured state against the world target.
+  if (generator_.endEffectorTaskActive()) {
+    const model::Model& mdl = driver_.problem(0).model;
+    model::forwardKinematics(mdl, fk_, q_);
+    for (std::size_t e = 0; e < mdl.end_effector_frames.size(); ++e) {
+      const Eigen::Vector3d p = model::updateFramePlacement(mdl, fk_, mdl.end_effector_frames[e]).p;
+      ee_sq_sum_ += (p - generator_.endEffectorTarget(static_cast<int>(e), state.sim_time)).squaredNorm();
+      ++ee_samples_;
+    }
+  }
   // Command: node-0 torques, PD around node 1.
   const Eigen::VectorXd tau = driver_.mergedTorques(0);
   driver_.mergedState(1, qn_, vn_);
@@ -111,6 +124,10 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
   cycle_s_.push_back(wall);
   residual_.push_back(telemetry_.residual_norm.empty() ? 0.0 : telemetry_.residual_norm.back());
   return StateCheck::kOk;
+}
+
+double MpcController::endEffectorRmsError() const {
+  return ee_samples_ > 0 ? std::sqrt(ee_sq_sum_ / static_cast<double>(ee_samples_)) : -1.0;
 }
 
 }  // namespace splitmpc::coordinator

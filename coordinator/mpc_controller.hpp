@@ -61,6 +61,9 @@ class MpcController {
   int startupIterations() const { return startup_iterations_; }
   double startupResidual() const { return startup_residual_; }
   long rejectedSolves() const { return rejected_; }
+  /// RMS over cycles of the distance (m) between every end-effector's measured position (forward
+  /// kinematics of the state) and its world target at that time; negative without a task.
+  double endEffectorRmsError() const;
 
  private:
   admm::AdmmDriver& driver_;
@@ -78,6 +81,9 @@ class MpcController {
   int startup_iterations_ = 0;
   double startup_residual_ = 0.0;
   long rejected_ = 0;
+  model::Data fk_;          // forward kinematics of the measured state (end-effector error)
+  double ee_sq_sum_ = 0.0;  // sum of squared end-effector errors, m^2
+  long ee_samples_ = 0;
 };
 
 }  // namespace splitmpc::coordinator

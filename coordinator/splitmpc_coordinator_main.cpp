@@ -46,6 +46,8 @@ const char* kUsage =
     "  --gait GAIT           trot (default: duty 0.65, 1.35 Hz, 0.1 m steps), pace, crawl or stand\n"
     "  --velocity VX,VY      commanded base velocity, heading frame, m/s (default 0,0)\n"
     "  --yaw-rate W          commanded yaw rate, rad/s (default 0)\n"
+    "  --ee-task TASK        none (default) or spiral: the end-effector follows a triangular spiral\n"
+    "                        in the world frame along the commanded walk (robots with an arm)\n"
     "  --ocp FILE            OCP settings (default config/ocp.yaml)\n"
     "  --admm FILE           ADMM settings (default config/admm.yaml)\n"
     "  --nodes N             override the OCP horizon\n"
@@ -153,6 +155,7 @@ int main(int argc, char** argv) {
         if (comma == std::string::npos) throw splitmpc::ConfigError("--velocity: '" + v + "' (expected VX,VY in m/s)");
         mpc_settings.gait.velocity = {number(a, v.substr(0, comma), -2, 2), number(a, v.substr(comma + 1), -2, 2)};
       } else if (a == "--yaw-rate") mpc_settings.gait.yaw_rate = number(a, v, -3, 3);
+      else if (a == "--ee-task") mpc_settings.gait.ee_task = v;
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
@@ -264,14 +267,19 @@ int main(int argc, char** argv) {
           << ",\n  \"period_s\": " << period << ",\n  \"admm_iterations_per_cycle\": " << mpc_settings.admm_iterations
           << ",\n  \"residual_mean\": " << mean << ",\n  \"residual_worst\": "
           << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ",\n  \"rejected_solves\": "
-          << mpc->rejectedSolves() << ",\n  \"startup_admm_iterations\": " << mpc->startupIterations() << "\n}\n";
+          << mpc->rejectedSolves() << ",\n  \"startup_admm_iterations\": " << mpc->startupIterations()
+          << ",\n  \"ee_rms_error_m\": "
+          << (mpc->endEffectorRmsError() >= 0.0 ? std::to_string(mpc->endEffectorRmsError()) : std::string("null"))
+          << "\n}\n";
         if (!f) std::cerr << "splitmpc_coordinator: cannot write the summary to " << summary_path << "\n";
       }
       std::cout << std::setprecision(3) << "splitmpc_coordinator: " << mpc->cycleSeconds().size()
                 << " MPC cycles, cycle p50 " << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << " ms, p99 "
                 << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << " ms, mean ||r|| " << mean << ", worst "
                 << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ", rejected local solves "
-                << mpc->rejectedSolves() << ", " << misses << " cycles over the " << 1e3 * period << " ms period\n";
+                << mpc->rejectedSolves() << ", " << misses << " cycles over the " << 1e3 * period << " ms period";
+      if (mpc->endEffectorRmsError() >= 0.0) std::cout << ", end-effector RMS error " << mpc->endEffectorRmsError() << " m";
+      std::cout << "\n";
     }
   } catch (const splitmpc::ConfigError& e) {
     std::cerr << "splitmpc_coordinator: " << e.what() << "\n";

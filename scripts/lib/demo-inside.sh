@@ -76,7 +76,7 @@ sim_json=$logs/simulator.json coord_json=$logs/coordinator.json
   echo "  \"cycle_p99_ms\": $(value "$coord_json" cycle_p99_ms),"
   echo "  \"deadline_misses\": $(value "$coord_json" deadline_misses),"
   echo "  \"residual_mean\": $(value "$coord_json" residual_mean),"
-  echo "  \"ee_rms_error_m\": null,"
+  echo "  \"ee_rms_error_m\": $(value "$coord_json" ee_rms_error_m),"
   echo "  \"simulator\": $( [ -f "$sim_json" ] && sed 's/^/  /' "$sim_json" | sed '1s/^  //' || echo null),"
   echo "  \"coordinator\": $( [ -f "$coord_json" ] && sed 's/^/  /' "$coord_json" | sed '1s/^  //' || echo null)"
   echo "}"
@@ -84,7 +84,8 @@ sim_json=$logs/simulator.json coord_json=$logs/coordinator.json
 echo "demo summary: fell $(value "$sim_json" fell); mean velocity $(value "$sim_json" mean_velocity) m/s" \
   "(commanded $(value "$coord_json" commanded_velocity)); MPC cycle p50 $(value "$coord_json" cycle_p50_ms) ms," \
   "p99 $(value "$coord_json" cycle_p99_ms) ms, $(value "$coord_json" deadline_misses) over the period;" \
-  "ADMM residual mean $(value "$coord_json" residual_mean); $logs/summary.json"
+  "ADMM residual mean $(value "$coord_json" residual_mean); end-effector RMS error $(value "$coord_json" ee_rms_error_m) m;" \
+  "$logs/summary.json"
 
 if [ $coordinator_alive = 0 ]; then
   echo "demo: the coordinator ended before the simulator; see $logs/coordinator.log"

@@ -145,3 +145,42 @@ TEST_CASE("bad gait settings and commands are refused naming the key and value",
   CHECK(gen.settings().gait == "pace");
   CHECK(gen.settings().velocity[0] == 0.2);
 }
+
+TEST_CASE("the end-effector spiral is a world trajectory: triangle corners around the commanded path", "[gait]") {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped_arm"));
+  const model::Model md = model::buildModel(robot);
+  coordinator::GaitSettings g;
+  g.velocity = {0.3, 0.0};
+  g.ee_task = "spiral";
+  g.spiral_radius = 0.08;
+  g.spiral_period = 2.0;
+  coordinator::ReferenceGenerator gen(robot, md, 20, 0.01, g);
+  CHECK(std::isnan(gen.endEffectorTarget(0, 0.0)[0]));  // no anchor yet
+  Eigen::VectorXd q = robot.nominalConfiguration();
+  q[0] = 0.5;  // the anchor: the base where the first fill finds it
+  ocp::Reference r;
+  gen.fill(0.0, q, r);
+  REQUIRE(r.end_effector_active.size() == 1);
+  CHECK(r.end_effector_active[0]);
+  const ocp::Reference nominal = ocp::standingReference(robot, md, 20);
+  const Eigen::Vector3d offset = nominal.end_effector_position[0].col(0) - nominal.base_position.col(0);
+  // Corners at t = 0, T/3, 2T/3: (lateral, vertical) = r (cos a, sin a), a = 90, 210, 330 deg,
+  // around the nominal end-effector place of the base moving at 0.3 m/s from x = 0.5.
+  const double pi = std::acos(-1.0);
+  for (int i = 0; i < 3; ++i) {
+    const double t = i * 2.0 / 3.0, a = pi / 2 + i * 2 * pi / 3;
+    const Eigen::Vector3d p = gen.endEffectorTarget(0, t);
+    CHECK(p[0] == Approx(0.5 + 0.3 * t + offset[0]).margin(1e-12));
+    CHECK(p[1] == Approx(q[1] + offset[1] + 0.08 * std::cos(a)).margin(1e-12));
+    CHECK(p[2] == Approx(nominal.base_position(2, 0) + offset[2] + 0.08 * std::sin(a)).margin(1e-12));
+  }
+  // A later fill from a different measured base does not move the world trajectory.
+  Eigen::VectorXd q2 = q;
+  q2[0] += 0.2;
+  gen.fill(1.0, q2, r);
+  CHECK((r.end_effector_position[0].col(0) - gen.endEffectorTarget(0, 1.0)).norm() == Approx(0.0).margin(1e-12));
+  CHECK(r.end_effector_position[0](0, 0) == Approx(0.5 + 0.3 * 1.0 + offset[0]).margin(1e-12));
+  // An operator target replaces the task.
+  gen.setEndEffectorTarget(true, Eigen::Vector3d(1.0, 2.0, 0.5));
+  CHECK(gen.endEffectorTarget(0, 3.0) == Eigen::Vector3d(1.0, 2.0, 0.5));
+}

@@ -4,4 +4,4 @@ add_test(NAME scenario.stand_loop_processes
 set_tests_properties(scenario.stand_loop_processes PROPERTIES LABELS scenario TIMEOUT 120)
 add_test(NAME scenario.mpc_loop_processes
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpc_loop.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(scenario.mpc_loop_processes PROPERTIES LABELS scenario TIMEOUT 300)
+set_tests_properties(scenario.mpc_loop_processes PROPERTIES LABELS scenario TIMEOUT 600)

@@ -4,6 +4,8 @@
 # and solvers) runs in lockstep with pushes:
 #   centralized, trot at 0.3 m/s, 5 s with pushes (issue 8's first scenario, through the
 #   centralized path): every state answered once, no fall, mean forward velocity within 20 %;
+#   quadruped_arm, centralized, trot at 0.3 m/s with the end-effector spiral, 5 s: no fall,
+#   end-effector RMS error at most 3 cm (issue 8's second scenario, centralized path);
 #   distributed (front/hind), stand, 1 s: every state answered once (the mechanics of the
 #   multi-process ADMM in the loop; its control quality is issue 5's).
 # After each run: the solver processes and the segment are gone, no started pid remains.
@@ -15,12 +17,12 @@ trap 'rm -rf "$logs"' EXIT
 cd "$src"
 fail() { echo "FAILED: $*"; exit 1; }
 
-run() {  # NAME DURATION STATES COORDINATOR-ARGS...
-  local name=$1 duration=$2 states=$3
-  shift 3
+run() {  # NAME ROBOT DURATION STATES COORDINATOR-ARGS...
+  local name=$1 robot=$2 duration=$3 states=$4
+  shift 4
   local dir=$logs/$name id=scenario_${name}_$$
   mkdir -p "$dir"
-  SPLITMPC_BUILD=$build scripts/netns-run bash scripts/lib/demo-inside.sh "$dir" quadruped "" --run-id "$id" "$@" -- \
+  SPLITMPC_BUILD=$build scripts/netns-run bash scripts/lib/demo-inside.sh "$dir" "$robot" "" --run-id "$id" "$@" -- \
     --duration "$duration" --seed 3 --clock lockstep > "$dir/out.txt" 2>&1 || { cat "$dir/out.txt"; fail "$name: launcher failed"; }
   cat "$dir/out.txt"
   grep -q "published $states states; received $states commands ($states accepted, 0 refused, 0 late)" "$dir/out.txt" \
@@ -38,7 +40,7 @@ run() {  # NAME DURATION STATES COORDINATOR-ARGS...
   done < "$dir/pids"
 }
 
-run centralized 5 250 --mode centralized --gait trot --velocity 0.3,0
+run centralized quadruped 5 250 --mode centralized --gait trot --velocity 0.3,0
 grep -q "fell: no." "$logs/centralized/out.txt" || fail "centralized: the robot fell"
 # The run's JSON summary carries the issue's keys.
 for key in fell mean_velocity commanded_velocity cycle_p50_ms cycle_p99_ms residual_mean ee_rms_error_m; do
@@ -48,6 +50,12 @@ grep -q '^  "fell": false,' "$logs/centralized/summary.json" || fail "centralize
 grep -q '^  "commanded_velocity": 0.3,' "$logs/centralized/summary.json" || fail "centralized: commanded velocity in summary.json"
 mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/centralized/out.txt" | awk '{print $3}')
 awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "centralized: mean velocity $mean m/s, not within 20 % of 0.3"
-run distributed 1 50 --mode distributed --partition quadruped_front_hind --gait stand
+run arm quadruped_arm 5 250 --mode centralized --gait trot --velocity 0.3,0 --ee-task spiral
+grep -q "fell: no." "$logs/arm/out.txt" || fail "arm: the robot fell"
+ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/arm/summary.json" | awk '{print $2}')
+[ -n "$ee" ] || fail "arm: no end-effector error in summary.json"
+awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "arm: end-effector RMS error $ee m above 3 cm"
+echo "arm: end-effector RMS error $ee m"
+run distributed quadruped 1 50 --mode distributed --partition quadruped_front_hind --gait stand
 [ "$(grep -cE '^  solver ' "$logs/distributed/coordinator.log")" = 2 ] || fail "distributed: expected 2 solver processes"
 echo "mpc loop: passed"
