@@ -126,6 +126,19 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
   return StateCheck::kOk;
 }
 
+bool MpcController::applyUserCommand(const lcmt_user_command& c, std::string* why) {
+  try {
+    const Eigen::Vector3d target(c.ee_target[0], c.ee_target[1], c.ee_target[2]);
+    if (c.has_ee_target && !target.allFinite()) throw std::invalid_argument("ee_target is not finite");
+    generator_.setCommand(Eigen::Vector2d(c.base_velocity[0], c.base_velocity[1]), c.yaw_rate, c.base_height, c.gait);
+    generator_.setEndEffectorTarget(c.has_ee_target, target);
+  } catch (const std::invalid_argument& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+  return true;
+}
+
 double MpcController::endEffectorRmsError() const {
   return ee_samples_ > 0 ? std::sqrt(ee_sq_sum_ / static_cast<double>(ee_samples_)) : -1.0;
 }

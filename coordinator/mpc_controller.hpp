@@ -22,6 +22,7 @@
 #include "splitmpc/lcmt_joint_command.hpp"
 #include "splitmpc/lcmt_mpc_telemetry.hpp"
 #include "splitmpc/lcmt_robot_state.hpp"
+#include "splitmpc/lcmt_user_command.hpp"
 #include "subsystem_solver/reference.hpp"
 
 namespace splitmpc::coordinator {
@@ -51,6 +52,11 @@ class MpcController {
 
   const lcmt_joint_command& command() const { return command_; }
   const lcmt_mpc_telemetry& telemetry() const { return telemetry_; }
+  /// An operator's command (USER_COMMAND): velocity, yaw rate, height, gait (empty: unchanged),
+  /// end-effector target. Returns false and leaves the previous command in force if a value is
+  /// not finite or out of range or the gait unknown; `why` says which.
+  bool applyUserCommand(const lcmt_user_command& command, std::string* why = nullptr);
+
   /// References of the gait at time t (s) from the measured configuration q (nq).
   const ocp::Reference& referenceAt(double t, const Eigen::VectorXd& q);
   ReferenceGenerator& references() { return generator_; }

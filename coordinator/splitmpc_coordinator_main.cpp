@@ -21,6 +21,7 @@
 #include <string>
 
 #include "coordinator/mpc_controller.hpp"
+#include "splitmpc/lcmt_user_command.hpp"
 #include "coordinator/stand_controller.hpp"
 #include "ipc/segment.hpp"
 #include "lcmtypes/lcm_network.hpp"
@@ -94,9 +95,18 @@ struct Loop {
   splitmpc::coordinator::StandController* stand = nullptr;
   splitmpc::coordinator::MpcController* mpc = nullptr;
   lcm::LCM& lcm;
-  long received = 0, answered = 0, refused = 0, repeated = 0;
+  long received = 0, answered = 0, refused = 0, repeated = 0, user_commands = 0, user_refused = 0;
   int64_t last_seq = -1;
   std::string failure;
+  void onUserCommand(const lcm::ReceiveBuffer*, const std::string&, const splitmpc::lcmt_user_command* c) {
+    if (!mpc) return;
+    std::string why;
+    if (mpc->applyUserCommand(*c, &why)) {
+      ++user_commands;
+    } else if (++user_refused <= 10) {
+      std::cerr << "splitmpc_coordinator: user command refused: " << why << "\n";
+    }
+  }
   void onState(const lcm::ReceiveBuffer*, const std::string&, const splitmpc::lcmt_robot_state* state) {
     ++received;
     if (!failure.empty() || g_stop) return;
@@ -235,8 +245,9 @@ int main(int argc, char** argv) {
     }
     lcm::LCM lcm(url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + url);
-    Loop loop{stand_controller.get(), mpc.get(), lcm, 0, 0, 0, 0, -1, {}};
+    Loop loop{stand_controller.get(), mpc.get(), lcm, 0, 0, 0, 0, 0, 0, -1, {}};
     lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Loop::onState, &loop);
+    lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Loop::onUserCommand, &loop);
     std::cout << "splitmpc_coordinator: ready, robot " << robot.name << ", mode " << mode << ", listening on "
               << splitmpc::lcm_net::kRobotStateChannel << std::endl;
     const auto start = std::chrono::steady_clock::now();
@@ -249,7 +260,8 @@ int main(int argc, char** argv) {
       code = 1;
     }
     std::cout << "splitmpc_coordinator: " << loop.received << " states received, " << loop.answered
-              << " commands sent, " << loop.refused << " states refused, " << loop.repeated << " repeats ignored\n";
+              << " commands sent, " << loop.refused << " states refused, " << loop.repeated << " repeats ignored, "
+              << loop.user_commands << " user commands taken, " << loop.user_refused << " refused\n";
     if (mpc && !mpc->cycleSeconds().empty()) {
       double mean = 0.0;
       for (double r : mpc->residuals()) mean += r / static_cast<double>(mpc->residuals().size());

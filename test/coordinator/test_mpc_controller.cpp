@@ -106,3 +106,37 @@ TEST_CASE("the MPC controller refuses bad states before they reach the solvers",
   CHECK(mpc.cycleSeconds().empty());
   CHECK(mpc.telemetry().mode == "centralized");
 }
+
+TEST_CASE("user commands change the references; bad ones are refused and the previous stays", "[mpc]") {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  os.nodes = 5;
+  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os,
+                          admm::loadAdmmSettings(admm::defaultAdmmSettingsPath()));
+  coordinator::MpcController mpc(driver, robot, {});
+  lcmt_user_command c{};
+  c.base_velocity[0] = 0.4;
+  c.base_velocity[1] = -0.1;
+  c.yaw_rate = 0.2;
+  c.base_height = 0.0;
+  c.gait = "pace";
+  c.has_ee_target = false;
+  std::string why;
+  REQUIRE(mpc.applyUserCommand(c, &why));
+  const Eigen::VectorXd q = robot.nominalConfiguration();
+  const ocp::Reference& r = mpc.referenceAt(0.0, q);
+  CHECK(r.base_twist(0, 3) == 0.4);
+  CHECK(r.base_twist(1, 3) == -0.1);
+  CHECK(r.base_twist(5, 3) == 0.2);
+  CHECK(mpc.references().settings().gait == "pace");
+  lcmt_user_command bad = c;
+  bad.base_velocity[0] = std::numeric_limits<double>::infinity();
+  CHECK_FALSE(mpc.applyUserCommand(bad, &why));
+  CHECK(why.find("velocity[0]") != std::string::npos);
+  bad = c;
+  bad.gait = "gallop";
+  CHECK_FALSE(mpc.applyUserCommand(bad, &why));
+  CHECK(why.find("gallop") != std::string::npos);
+  CHECK(mpc.references().settings().velocity[0] == 0.4);  // the previous command stays
+  CHECK(mpc.references().settings().gait == "pace");
+}
