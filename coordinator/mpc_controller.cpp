@@ -25,7 +25,12 @@ MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescrip
   command_.tau_ff.assign(nj, 0.0);
   command_.q_des.assign(nj, 0.0);
   command_.v_des.assign(nj, 0.0);
-  jointGains(robot_, settings_.kp, settings_.kd, settings_.physics_dt, command_.kp, command_.kd);
+  jointGains(robot_, settings_.kp, settings_.kd, settings_.physics_dt, mpc_kp_, mpc_kd_);
+  jointGains(robot_, settings_.stand_kp, settings_.stand_kd, settings_.physics_dt, stand_kp_, stand_kd_);
+  command_.kp = mpc_kp_;
+  command_.kd = mpc_kd_;
+  fresh_.assign(static_cast<std::size_t>(driver_.size()), true);
+  age_.assign(static_cast<std::size_t>(driver_.size()), 0);
   const auto S = static_cast<std::size_t>(driver_.size());
   telemetry_.mode = settings_.mode;
   telemetry_.num_subsystems = driver_.size();
@@ -71,9 +76,11 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
     telemetry_.ipopt_iterations[static_cast<std::size_t>(i)] = 0;
   }
   telemetry_.residual_norm.clear();
+  for (auto&& f : fresh_) f = false;
   auto account = [this, S](const admm::IterationRecord& r) {
     for (int i = 0; i < S; ++i) {
       const auto ui = static_cast<std::size_t>(i);
+      if (r.solves[ui].accepted) fresh_[ui] = true;
       telemetry_.solve_time_ms[ui] += 1e3 * r.solves[ui].solve_seconds;
       telemetry_.ipopt_iterations[ui] += r.solves[ui].iterations;
       telemetry_.ipopt_status[ui] = static_cast<int32_t>(r.solves[ui].status);
@@ -82,8 +89,9 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
     telemetry_.residual_norm.push_back(r.residuals.primal);
   };
   if (!started_) start(q_, v_, state.sim_time);
+  int shifts = 0;
   {
-    const int shifts = std::max(0, static_cast<int>(std::lround((state.sim_time - t_last_) / dt)));
+    shifts = std::max(0, static_cast<int>(std::lround((state.sim_time - t_last_) / dt)));
     const int N = driver_.problem(0).layout.N;
     // The references of the nodes that enter the horizon follow the gait from the measured base.
     for (int s = 1; s <= std::min(shifts, N); ++s) driver_.shift(referenceAt(t_last_ + s * dt, q_));
@@ -101,15 +109,50 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
       ++ee_samples_;
     }
   }
-  // Command: node-0 torques, PD around node 1.
-  const Eigen::VectorXd tau = driver_.mergedTorques(0);
-  driver_.mergedState(1, qn_, vn_);
-  const model::Model& md = driver_.problem(0).model;
-  for (int j = 0; j < md.nj; ++j) {
-    const auto uj = static_cast<std::size_t>(j);
-    command_.tau_ff[uj] = tau[j];
-    command_.q_des[uj] = qn_[7 + j];
-    command_.v_des[uj] = vn_[6 + j];
+  // Command: node-0 torques and a PD around node 1 of each subsystem's plan. A subsystem whose
+  // solves were all rejected this cycle keeps its last accepted plan, read `age` nodes later (the
+  // time elapsed since that plan's node 0): the shifted previous plan. Too old a plan, or too many
+  // failed cycles in a row, and the robot goes to the safe stand (PD on the nominal posture) until
+  // every subsystem has a fresh plan again.
+  const int N = driver_.problem(0).layout.N;
+  bool all_fresh = true;
+  int oldest = 0;
+  for (int i = 0; i < S; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    age_[ui] = fresh_[ui] ? 0 : age_[ui] + shifts;
+    all_fresh = all_fresh && fresh_[ui];
+    oldest = std::max(oldest, age_[ui]);
+  }
+  failed_cycles_ = all_fresh ? 0 : failed_cycles_ + 1;
+  const bool safe = failed_cycles_ > settings_.max_failed_cycles || oldest + 1 > std::min(N, settings_.max_plan_age);
+  if (!all_fresh) ++fallback_cycles_;
+  if (safe) {
+    ++safe_stand_cycles_;
+    telemetry_.mode = "safe_stand";
+    for (int j = 0; j < robot_.nj(); ++j) {
+      const auto uj = static_cast<std::size_t>(j);
+      command_.tau_ff[uj] = 0.0;
+      command_.q_des[uj] = robot_.nominal_posture[j];
+      command_.v_des[uj] = 0.0;
+      command_.kp[uj] = stand_kp_[uj];
+      command_.kd[uj] = stand_kd_[uj];
+    }
+  } else {
+    telemetry_.mode = all_fresh ? settings_.mode : "fallback";
+    for (int i = 0; i < S; ++i) {
+      const ocp::OcpProblem& p = driver_.problem(i);
+      const ocp::Layout& L = p.layout;
+      const Eigen::VectorXd& x = driver_.plan(i);
+      const int a = age_[static_cast<std::size_t>(i)];
+      for (int k = 0; k < L.nj; ++k) {
+        const auto uj = static_cast<std::size_t>(p.subsystem.joints[static_cast<std::size_t>(k)]);
+        command_.tau_ff[uj] = x[L.tau(a, k)];
+        command_.q_des[uj] = x[L.jointPosition(a + 1, k)];
+        command_.v_des[uj] = x[L.jointVelocity(a + 1, k)];
+        command_.kp[uj] = mpc_kp_[uj];
+        command_.kd[uj] = mpc_kd_[uj];
+      }
+    }
   }
   ++tick_;
   command_.utime = now_us;

@@ -34,6 +34,14 @@ struct MpcSettings {
   double kd = 1.0;             ///< Nm s/rad (both capped per joint: jointGains)
   double physics_dt = kDefaultPhysicsDt;  ///< s, the step at which the PD is applied
   std::string mode = "distributed";  ///< telemetry's mode ("distributed" or "centralized")
+  // Fallbacks (issue 10): a subsystem without an accepted solve in a cycle is commanded from its
+  // previous plan shifted by the time elapsed ("fallback"); more than max_failed_cycles such cycles
+  // in a row, or a plan older than max_plan_age nodes, switch to the safe stand ("safe_stand": PD
+  // on the nominal posture with the stand gains) until every subsystem has a fresh plan again.
+  int max_failed_cycles = 5;
+  int max_plan_age = 10;   ///< nodes (0.1 s at dt = 0.01)
+  double stand_kp = 80.0;  ///< Nm/rad (capped per joint)
+  double stand_kd = 2.0;   ///< Nm s/rad (capped per joint)
 };
 
 class MpcController {
@@ -67,6 +75,9 @@ class MpcController {
   int startupIterations() const { return startup_iterations_; }
   double startupResidual() const { return startup_residual_; }
   long rejectedSolves() const { return rejected_; }
+  /// Cycles commanded from a shifted previous plan, and cycles in the safe stand, since start.
+  long fallbackCycles() const { return fallback_cycles_; }
+  long safeStandCycles() const { return safe_stand_cycles_; }
   /// RMS over cycles of the distance (m) between every end-effector's measured position (forward
   /// kinematics of the state) and its world target at that time; negative without a task.
   double endEffectorRmsError() const;
@@ -87,6 +98,11 @@ class MpcController {
   int startup_iterations_ = 0;
   double startup_residual_ = 0.0;
   long rejected_ = 0;
+  std::vector<bool> fresh_;          // per subsystem: an accepted solve this cycle
+  std::vector<int> age_;             // per subsystem: nodes since its plan's node 0
+  int failed_cycles_ = 0;            // consecutive cycles with a subsystem not fresh
+  long fallback_cycles_ = 0, safe_stand_cycles_ = 0;
+  std::vector<double> mpc_kp_, mpc_kd_, stand_kp_, stand_kd_;
   model::Data fk_;          // forward kinematics of the measured state (end-effector error)
   double ee_sq_sum_ = 0.0;  // sum of squared end-effector errors, m^2
   long ee_samples_ = 0;

@@ -279,7 +279,9 @@ int main(int argc, char** argv) {
           << ",\n  \"period_s\": " << period << ",\n  \"admm_iterations_per_cycle\": " << mpc_settings.admm_iterations
           << ",\n  \"residual_mean\": " << mean << ",\n  \"residual_worst\": "
           << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ",\n  \"rejected_solves\": "
-          << mpc->rejectedSolves() << ",\n  \"startup_admm_iterations\": " << mpc->startupIterations()
+          << mpc->rejectedSolves() << ",\n  \"fallback_cycles\": " << mpc->fallbackCycles()
+          << ",\n  \"safe_stand_cycles\": " << mpc->safeStandCycles()
+          << ",\n  \"startup_admm_iterations\": " << mpc->startupIterations()
           << ",\n  \"ee_rms_error_m\": "
           << (mpc->endEffectorRmsError() >= 0.0 ? std::to_string(mpc->endEffectorRmsError()) : std::string("null"))
           << "\n}\n";
@@ -289,7 +291,8 @@ int main(int argc, char** argv) {
                 << " MPC cycles, cycle p50 " << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << " ms, p99 "
                 << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << " ms, mean ||r|| " << mean << ", worst "
                 << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ", rejected local solves "
-                << mpc->rejectedSolves() << ", " << misses << " cycles over the " << 1e3 * period << " ms period";
+                << mpc->rejectedSolves() << ", fallback cycles " << mpc->fallbackCycles() << ", safe-stand cycles "
+                << mpc->safeStandCycles() << ", " << misses << " cycles over the " << 1e3 * period << " ms period";
       if (mpc->endEffectorRmsError() >= 0.0) std::cout << ", end-effector RMS error " << mpc->endEffectorRmsError() << " m";
       std::cout << "\n";
     }

@@ -107,7 +107,7 @@ TEST_CASE("the MPC controller refuses bad states before they reach the solvers",
   CHECK(mpc.telemetry().mode == "centralized");
 }
 
-TEST_CASE("user commands change the references; bad ones are refused and the previous stays", "[mpc]") {
+TEST_CASE("user commands change the references, bad ones are refused and the previous one stays", "[mpc]") {
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
   ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
   os.nodes = 5;
@@ -139,4 +139,45 @@ TEST_CASE("user commands change the references; bad ones are refused and the pre
   CHECK(why.find("gallop") != std::string::npos);
   CHECK(mpc.references().settings().velocity[0] == 0.4);  // the previous command stays
   CHECK(mpc.references().settings().gait == "pace");
+}
+
+TEST_CASE("rejected solves fall back to the shifted previous plan, then to the safe stand", "[mpc][faults]") {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  os.nodes = 10;
+  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  // Every capped (1-iteration) solve from a perturbed state is rejected: a violation below 1e-12
+  // is not reached in one iteration; the converged start-up solves are accepted.
+  as.accept_infeasibility = 1e-12;
+  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, as);
+  coordinator::MpcSettings ms;
+  ms.mode = "centralized";
+  ms.gait.gait = "stand";
+  ms.max_failed_cycles = 3;
+  coordinator::MpcController mpc(driver, robot, ms);
+  mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+  const Eigen::VectorXd plan = driver.plan(0);  // the accepted start-up plan
+  const ocp::Layout& L = driver.problem(0).layout;
+  for (int cycle = 1; cycle <= 3; ++cycle) {
+    REQUIRE(mpc.answer(stateAt(robot, cycle, 0.02 * cycle), 0) == coordinator::StateCheck::kOk);
+    INFO("cycle " << cycle);
+    CHECK(mpc.telemetry().mode == "fallback");
+    CHECK(driver.plan(0) == plan);  // nothing accepted
+    // Commanded from the start-up plan 2 nodes per cycle later (0.02 s per cycle at dt 0.01).
+    const int age = 2 * cycle;
+    for (int a = 0; a < L.nj; ++a) {
+      CHECK(mpc.command().tau_ff[static_cast<std::size_t>(a)] == plan[L.tau(age, a)]);
+      CHECK(mpc.command().q_des[static_cast<std::size_t>(a)] == plan[L.jointPosition(age + 1, a)]);
+    }
+  }
+  // A fourth failed cycle (more than max_failed_cycles = 3): the safe stand.
+  REQUIRE(mpc.answer(stateAt(robot, 4, 0.08), 0) == coordinator::StateCheck::kOk);
+  CHECK(mpc.telemetry().mode == "safe_stand");
+  for (int j = 0; j < robot.nj(); ++j) {
+    CHECK(mpc.command().tau_ff[static_cast<std::size_t>(j)] == 0.0);
+    CHECK(mpc.command().q_des[static_cast<std::size_t>(j)] == robot.nominal_posture[j]);
+  }
+  CHECK(mpc.fallbackCycles() == 4);
+  CHECK(mpc.safeStandCycles() == 1);
+  CHECK(mpc.rejectedSolves() >= 4);
 }
