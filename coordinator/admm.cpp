@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "coordinator/yaml_util.hpp"
 #include "model/config_error.hpp"
 
 namespace splitmpc::admm {
@@ -15,48 +16,11 @@ namespace splitmpc::admm {
 
 namespace {
 
-std::string at(const YAML::Node& node, const std::string& key) {
-  if (node.IsDefined() && node.Mark().line >= 0) return key + " (line " + std::to_string(node.Mark().line + 1) + ")";
-  return key;
-}
-
-void onlyKeys(const std::string& file, const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& known) {
-  if (!map.IsMap())
-    throw configError(file, prefix.empty() ? "document" : at(map, prefix), "is not a mapping (expected keys " + joinNames(known) + ")");
-  for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
-    bool ok = false;
-    for (const auto& n : known) ok = ok || n == k;
-    if (!ok) throw configError(file, at(kv.first, prefix.empty() ? k : prefix + "." + k), "unknown key (expected one of: " + joinNames(known) + ")");
-  }
-}
-
-double number(const std::string& file, const YAML::Node& node, const std::string& key) {
-  if (!node.IsScalar()) throw configError(file, at(node, key), "is not a scalar (expected a number)");
-  double v = 0.0;
-  try {
-    v = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw configError(file, at(node, key), "'" + node.Scalar() + "' is not a number (expected a number)");
-  }
-  if (!std::isfinite(v)) throw configError(file, at(node, key), "'" + node.Scalar() + "' is not finite (expected a finite number)");
-  return v;
-}
-
-int integer(const std::string& file, const YAML::Node& node, const std::string& key) {
-  const double v = number(file, node, key);
-  if (v != std::floor(v) || std::fabs(v) > 1e9)
-    throw configError(file, at(node, key), formatNumber(v) + " is not an integer (expected an integer)");
-  return static_cast<int>(v);
-}
-
-bool boolean(const std::string& file, const YAML::Node& node, const std::string& key) {
-  if (node.IsScalar()) {
-    if (node.Scalar() == "true") return true;
-    if (node.Scalar() == "false") return false;
-  }
-  throw configError(file, at(node, key), "'" + (node.IsScalar() ? node.Scalar() : std::string("?")) + "' is not a boolean (expected true or false)");
-}
+using coordinator::yaml::at;
+using coordinator::yaml::boolean;
+using coordinator::yaml::integer;
+using coordinator::yaml::number;
+using coordinator::yaml::onlyKeys;
 
 void check(bool ok, const std::string& source, const std::string& key, const std::string& problem) {
   if (!ok) throw configError(source, key, problem);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "coordinator/yaml_util.hpp"
 #include "model/config_error.hpp"
 
 namespace splitmpc::coordinator {
@@ -55,6 +56,47 @@ void validateGaitSettings(const GaitSettings& s) {
   if (!(s.spiral_radius >= 0.0 && s.spiral_radius <= 0.5)) bad("spiral_radius", s.spiral_radius, "m in [0, 0.5]");
   if (!(s.spiral_period > 0.1 && s.spiral_period <= 100.0)) bad("spiral_period", s.spiral_period, "s in (0.1, 100]");
 }
+
+GaitSettings loadGaitSettings(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw configError(path, "file", "cannot be read (expected a gait settings YAML)");
+  } catch (const YAML::Exception& e) {
+    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
+  }
+  GaitSettings s;
+  s.source = path;
+  if (root.IsNull()) return s;
+  using namespace yaml;
+  onlyKeys(path, root, "", {"gait", "duty_factor", "step_frequency", "step_height", "velocity", "yaw_rate", "base_height",
+                           "ee_task", "spiral_radius", "spiral_period"});
+  auto text = [&](const char* key) {
+    const YAML::Node n = root[key];
+    if (!n.IsScalar()) throw configError(path, at(n, key), "is not a scalar (expected a name)");
+    return n.Scalar();
+  };
+  if (root["gait"]) s.gait = text("gait");
+  if (root["ee_task"]) s.ee_task = text("ee_task");
+  if (root["duty_factor"]) s.duty_factor = number(path, root["duty_factor"], "duty_factor");
+  if (root["step_frequency"]) s.step_frequency = number(path, root["step_frequency"], "step_frequency");
+  if (root["step_height"]) s.step_height = number(path, root["step_height"], "step_height");
+  if (root["yaw_rate"]) s.yaw_rate = number(path, root["yaw_rate"], "yaw_rate");
+  if (root["base_height"]) s.base_height = number(path, root["base_height"], "base_height");
+  if (root["spiral_radius"]) s.spiral_radius = number(path, root["spiral_radius"], "spiral_radius");
+  if (root["spiral_period"]) s.spiral_period = number(path, root["spiral_period"], "spiral_period");
+  if (const YAML::Node v = root["velocity"]) {
+    if (!v.IsSequence() || v.size() != 2)
+      throw configError(path, at(v, "velocity"), "is not a list of 2 numbers (expected [forward, lateral] in m/s)");
+    s.velocity[0] = number(path, v[0], "velocity[0]");
+    s.velocity[1] = number(path, v[1], "velocity[1]");
+  }
+  validateGaitSettings(s);
+  return s;
+}
+
+std::string defaultGaitSettingsPath() { return std::string(SPLITMPC_ADMM_CONFIG_DIR) + "/gait.yaml"; }
 
 ReferenceGenerator::ReferenceGenerator(const model::RobotDescription& robot, const model::Model& model, int N, double dt,
                                        GaitSettings settings)

@@ -47,6 +47,12 @@ double phaseOffset(const std::string& gait, const std::string& contact);
 /// Validates (ConfigError naming settings.source, the key, the value and the expectation).
 void validateGaitSettings(const GaitSettings& settings);
 
+/// Reads config/gait.yaml-style settings (every key optional, unknown keys refused); throws
+/// ConfigError naming the file, the key (with its line), the value and the expectation.
+GaitSettings loadGaitSettings(const std::string& path);
+/// config/gait.yaml in the source tree.
+std::string defaultGaitSettingsPath();
+
 class ReferenceGenerator {
  public:
   /// `robot` and `model` must outlive the generator. N nodes at dt (s).

@@ -18,6 +18,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "coordinator/mpc_controller.hpp"
@@ -44,7 +45,8 @@ const char* kUsage =
     "  --mode MODE           distributed (default), centralized or stand\n"
     "  --partition NAME      config/partitions/NAME.yaml or a YAML path (distributed; default\n"
     "                        <robot>_front_hind, or <robot>_front_hind_arm if that exists)\n"
-    "  --gait GAIT           trot (default: duty 0.65, 1.35 Hz, 0.1 m steps), pace, crawl or stand\n"
+    "  --gait-config FILE    gait, timing and initial command (default config/gait.yaml)\n"
+    "  --gait GAIT           trot, pace, crawl or stand (default: the gait config's, trot)\n"
     "  --velocity VX,VY      commanded base velocity, heading frame, m/s (default 0,0)\n"
     "  --yaw-rate W          commanded yaw rate, rad/s (default 0)\n"
     "  --ee-task TASK        none (default) or spiral: the end-effector follows a triangular spiral\n"
@@ -138,13 +140,16 @@ struct Loop {
 
 int main(int argc, char** argv) {
   std::string robot_name = "quadruped", mode = "distributed", url = splitmpc::lcm_net::kDefaultUdpmUrl;
-  std::string partition, gait = "trot", cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
+  std::string partition, gait, gait_config = splitmpc::coordinator::defaultGaitSettingsPath(), cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
   splitmpc::runtime::RunConfig config;
   config.ocp_yaml = splitmpc::ocp::defaultOcpSettingsPath();
   config.admm_yaml = splitmpc::admm::defaultAdmmSettingsPath();
   splitmpc::coordinator::StandSettings stand;
   splitmpc::coordinator::MpcSettings mpc_settings;
   bool kp_set = false, kd_set = false;
+  std::optional<Eigen::Vector2d> velocity;
+  std::optional<double> yaw_rate;
+  std::string ee_task;
   double kp = 0, kd = 0, duration = 0.0, period = 0.02;
   std::string summary_path;
   try {
@@ -160,12 +165,13 @@ int main(int argc, char** argv) {
       else if (a == "--mode") mode = v;
       else if (a == "--partition") partition = v;
       else if (a == "--gait") gait = v;
+      else if (a == "--gait-config") gait_config = v;
       else if (a == "--velocity") {
         const auto comma = v.find(',');
         if (comma == std::string::npos) throw splitmpc::ConfigError("--velocity: '" + v + "' (expected VX,VY in m/s)");
-        mpc_settings.gait.velocity = {number(a, v.substr(0, comma), -2, 2), number(a, v.substr(comma + 1), -2, 2)};
-      } else if (a == "--yaw-rate") mpc_settings.gait.yaw_rate = number(a, v, -3, 3);
-      else if (a == "--ee-task") mpc_settings.gait.ee_task = v;
+        velocity = {number(a, v.substr(0, comma), -2, 2), number(a, v.substr(comma + 1), -2, 2)};
+      } else if (a == "--yaw-rate") yaw_rate = number(a, v, -3, 3);
+      else if (a == "--ee-task") ee_task = v;
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
@@ -183,9 +189,15 @@ int main(int argc, char** argv) {
     }
     if (mode != "stand" && mode != "distributed" && mode != "centralized")
       throw splitmpc::ConfigError("--mode: '" + mode + "' (expected distributed, centralized or stand)");
-    mpc_settings.gait.gait = gait;
-    mpc_settings.gait.source = "command line";
-    splitmpc::coordinator::validateGaitSettings(mpc_settings.gait);
+    if (mode != "stand") {
+      mpc_settings.gait = splitmpc::coordinator::loadGaitSettings(gait_config);
+      if (!gait.empty()) mpc_settings.gait.gait = gait;
+      if (velocity) mpc_settings.gait.velocity = *velocity;
+      if (yaw_rate) mpc_settings.gait.yaw_rate = *yaw_rate;
+      if (!ee_task.empty()) mpc_settings.gait.ee_task = ee_task;
+      mpc_settings.gait.source = gait_config + " with the command line";
+      splitmpc::coordinator::validateGaitSettings(mpc_settings.gait);
+    }
     mpc_settings.mode = mode;
     if (kp_set) stand.kp = mpc_settings.kp = kp;
     if (kd_set) stand.kd = mpc_settings.kd = kd;

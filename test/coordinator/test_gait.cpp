@@ -2,7 +2,11 @@
 // from lift-off to a touch-down point ahead of the hip, raised by the step height at mid-swing.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "coordinator/gait.hpp"
 #include "model/config_error.hpp"
@@ -183,4 +187,32 @@ TEST_CASE("the end-effector spiral is a world trajectory: triangle corners aroun
   // An operator target replaces the task.
   gen.setEndEffectorTarget(true, Eigen::Vector3d(1.0, 2.0, 0.5));
   CHECK(gen.endEffectorTarget(0, 3.0) == Eigen::Vector3d(1.0, 2.0, 0.5));
+}
+
+TEST_CASE("gait settings load from YAML; bad files are refused naming file, key and value", "[gait]") {
+  const coordinator::GaitSettings d = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
+  CHECK(d.gait == "trot");
+  CHECK(d.duty_factor == 0.65);
+  CHECK(d.step_frequency == 1.35);
+  CHECK(d.step_height == 0.1);
+  const std::string f = "/tmp/splitmpc_test_gait_" + std::to_string(::getpid()) + ".yaml";
+  auto refused = [&](const std::string& text) {
+    { std::ofstream(f) << text; }
+    try {
+      coordinator::loadGaitSettings(f);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CHECK_THAT(refused("gait: pace\nspeed: 1\n"), Contains(f) && Contains("speed") && Contains("unknown key"));
+  CHECK_THAT(refused("step_frequency: 0\n"), Contains("step_frequency: 0") && Contains("(expected Hz in (0, 10])"));
+  CHECK_THAT(refused("velocity: 0.3\n"), Contains("velocity") && Contains("list of 2 numbers"));
+  CHECK_THAT(refused("velocity: [0.3, nan]\n"), Contains("velocity[1]"));
+  CHECK_THAT(refused("ee_task: wave\n"), Contains("ee_task: 'wave' (expected none or spiral)"));
+  CHECK(refused("gait: crawl\nduty_factor: 0.8\nvelocity: [0.2, 0.0]\n") == "accepted");
+  const coordinator::GaitSettings c = coordinator::loadGaitSettings(f);
+  CHECK(c.gait == "crawl");
+  CHECK(c.velocity[0] == 0.2);
+  std::remove(f.c_str());
 }

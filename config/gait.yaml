@@ -1,0 +1,13 @@
+# Gait and references of the MPC (coordinator/gait.hpp). Every key optional; unknown keys refused.
+# The coordinator's command line (--gait, --velocity, --yaw-rate, --ee-task) overrides these, and
+# lcmt_user_command messages on USER_COMMAND change the command while it runs.
+gait: trot                # trot | pace | crawl | stand (phase patterns by contact name LF RF LH RH)
+duty_factor: 0.65         # stance share of a period, in (0, 1) (crawl needs > 0.75 for 3 feet down)
+step_frequency: 1.35      # Hz, in (0, 10]
+step_height: 0.1          # m, swing-foot apex above its stance height, in [0, 0.5]
+velocity: [0.0, 0.0]      # forward, lateral in the heading frame, m/s, each in [-2, 2]
+yaw_rate: 0.0             # rad/s, in [-3, 3]
+base_height: 0.0          # m above the ground, in [0, 1]; 0 keeps the robot's nominal height
+ee_task: none             # none | spiral: the end-effector follows a triangular spiral in the world
+spiral_radius: 0.08       # m, corners of the spiral's triangle from its centre, in [0, 0.5]
+spiral_period: 2.0        # s per lap of the triangle, in (0.1, 100]

@@ -1,0 +1,59 @@
+#pragma once
+// Reading the coordinator's YAML files (config/admm.yaml, config/gait.yaml): typed scalars and key
+// checks whose errors name the file, the key (with its line) and the expectation.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "model/config_error.hpp"
+
+namespace splitmpc::coordinator::yaml {
+
+inline std::string at(const YAML::Node& node, const std::string& key) {
+  if (node.IsDefined() && node.Mark().line >= 0) return key + " (line " + std::to_string(node.Mark().line + 1) + ")";
+  return key;
+}
+
+inline void onlyKeys(const std::string& file, const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& known) {
+  if (!map.IsMap())
+    throw configError(file, prefix.empty() ? "document" : at(map, prefix), "is not a mapping (expected keys " + joinNames(known) + ")");
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    bool ok = false;
+    for (const auto& n : known) ok = ok || n == k;
+    if (!ok) throw configError(file, at(kv.first, prefix.empty() ? k : prefix + "." + k), "unknown key (expected one of: " + joinNames(known) + ")");
+  }
+}
+
+inline double number(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (!node.IsScalar()) throw configError(file, at(node, key), "is not a scalar (expected a number)");
+  double v = 0.0;
+  try {
+    v = node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw configError(file, at(node, key), "'" + node.Scalar() + "' is not a number (expected a number)");
+  }
+  if (!std::isfinite(v)) throw configError(file, at(node, key), "'" + node.Scalar() + "' is not finite (expected a finite number)");
+  return v;
+}
+
+inline int integer(const std::string& file, const YAML::Node& node, const std::string& key) {
+  const double v = number(file, node, key);
+  if (v != std::floor(v) || std::fabs(v) > 1e9)
+    throw configError(file, at(node, key), formatNumber(v) + " is not an integer (expected an integer)");
+  return static_cast<int>(v);
+}
+
+inline bool boolean(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (node.IsScalar()) {
+    if (node.Scalar() == "true") return true;
+    if (node.Scalar() == "false") return false;
+  }
+  throw configError(file, at(node, key), "'" + (node.IsScalar() ? node.Scalar() : std::string("?")) + "' is not a boolean (expected true or false)");
+}
+
+
+}  // namespace splitmpc::coordinator::yaml
