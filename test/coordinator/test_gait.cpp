@@ -189,7 +189,7 @@ TEST_CASE("the end-effector spiral is a world trajectory: triangle corners aroun
   CHECK(gen.endEffectorTarget(0, 3.0) == Eigen::Vector3d(1.0, 2.0, 0.5));
 }
 
-TEST_CASE("gait settings load from YAML; bad files are refused naming file, key and value", "[gait]") {
+TEST_CASE("gait settings load from YAML, bad files are refused naming file, key and value", "[gait]") {
   const coordinator::GaitSettings d = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
   CHECK(d.gait == "trot");
   CHECK(d.duty_factor == 0.65);
