@@ -462,16 +462,20 @@ void Simulator::updateFallStats() {
   }
 }
 
+const char* toString(StopReason reason) {
+  switch (reason) {
+    case StopReason::Completed: return "completed";
+    case StopReason::Interrupted: return "interrupted";
+    case StopReason::CommandTimeout: return "command timeout";
+    case StopReason::Unstable: return "unstable simulation";
+    case StopReason::HookStopped: return "viewer closed";
+  }
+  return "?";
+}
+
 std::string Simulator::summary() const {
   char buf[1024];
-  const char* ended = "completed";
-  switch (last_result_.reason) {
-    case StopReason::Completed: break;
-    case StopReason::Interrupted: ended = "interrupted"; break;
-    case StopReason::CommandTimeout: ended = "command timeout"; break;
-    case StopReason::Unstable: ended = "unstable simulation"; break;
-    case StopReason::HookStopped: ended = "viewer closed"; break;
-  }
+  const char* ended = toString(last_result_.reason);
   const double wall = wallNow() - wall_start_;
   std::snprintf(buf, sizeof buf,
                 "splitmpc_simulator summary: robot %s, %s clock; simulated %.3f s in %lld physics steps of %.4g s "
@@ -506,14 +510,7 @@ std::string Simulator::summary() const {
 std::string Simulator::summaryJson() const {
   const double t = data_->time;
   const double dx = stats_.end_x - stats_.start_x, dy = stats_.end_y - stats_.start_y;
-  const char* ended = "completed";
-  switch (last_result_.reason) {
-    case StopReason::Completed: break;
-    case StopReason::Interrupted: ended = "interrupted"; break;
-    case StopReason::CommandTimeout: ended = "command timeout"; break;
-    case StopReason::Unstable: ended = "unstable simulation"; break;
-    case StopReason::HookStopped: ended = "viewer closed"; break;
-  }
+  const char* ended = toString(last_result_.reason);
   char buf[2048];
   std::snprintf(buf, sizeof buf,
                 "{\n  \"robot\": \"%s\",\n  \"sim_time_s\": %.6g,\n  \"fell\": %s,\n  \"fall_time_s\": %s,\n"

@@ -62,6 +62,8 @@ struct SimulatorStats {
 inline constexpr double kFallTilt = 0.5;
 
 enum class StopReason { Completed, Interrupted, CommandTimeout, Unstable, HookStopped };
+/// "completed", "interrupted", "command timeout", "unstable simulation", "viewer closed".
+const char* toString(StopReason reason);
 
 struct RunResult {
   StopReason reason = StopReason::Completed;
