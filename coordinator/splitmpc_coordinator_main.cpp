@@ -94,12 +94,31 @@ double percentile(std::vector<double> v, double p) {
 
 /// Answers states with the stand controller or the MPC (exactly one of them set).
 struct Loop {
+  Loop(splitmpc::coordinator::StandController* s, splitmpc::coordinator::MpcController* m, lcm::LCM& l)
+      : stand(s), mpc(m), lcm(l) {}
   splitmpc::coordinator::StandController* stand = nullptr;
   splitmpc::coordinator::MpcController* mpc = nullptr;
   lcm::LCM& lcm;
-  long received = 0, answered = 0, refused = 0, repeated = 0, user_commands = 0, user_refused = 0;
+  long received = 0, answered = 0, refused = 0, repeated = 0, user_commands = 0, user_refused = 0, garbage = 0;
   int64_t last_seq = -1;
   std::string failure;
+  splitmpc::lcmt_robot_state state_msg;    // decoded in place (sizes settle after the first state)
+  splitmpc::lcmt_user_command user_msg;
+  /// Raw handlers: a packet that does not decode is counted and dropped, never handed on.
+  void onStateRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    if (state_msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+      if (++garbage <= 10) std::cerr << "splitmpc_coordinator: undecodable packet on " << channel << " dropped\n";
+      return;
+    }
+    onState(rbuf, channel, &state_msg);
+  }
+  void onUserCommandRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+    if (user_msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+      if (++garbage <= 10) std::cerr << "splitmpc_coordinator: undecodable packet on " << channel << " dropped\n";
+      return;
+    }
+    onUserCommand(rbuf, channel, &user_msg);
+  }
   void onUserCommand(const lcm::ReceiveBuffer*, const std::string&, const splitmpc::lcmt_user_command* c) {
     if (!mpc) return;
     std::string why;
@@ -257,9 +276,9 @@ int main(int argc, char** argv) {
     }
     lcm::LCM lcm(url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + url);
-    Loop loop{stand_controller.get(), mpc.get(), lcm, 0, 0, 0, 0, 0, 0, -1, {}};
-    lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Loop::onState, &loop);
-    lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Loop::onUserCommand, &loop);
+    Loop loop{stand_controller.get(), mpc.get(), lcm};
+    lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Loop::onStateRaw, &loop);
+    lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Loop::onUserCommandRaw, &loop);
     std::cout << "splitmpc_coordinator: ready, robot " << robot.name << ", mode " << mode << ", listening on "
               << splitmpc::lcm_net::kRobotStateChannel << std::endl;
     const auto start = std::chrono::steady_clock::now();
@@ -273,7 +292,8 @@ int main(int argc, char** argv) {
     }
     std::cout << "splitmpc_coordinator: " << loop.received << " states received, " << loop.answered
               << " commands sent, " << loop.refused << " states refused, " << loop.repeated << " repeats ignored, "
-              << loop.user_commands << " user commands taken, " << loop.user_refused << " refused\n";
+              << loop.user_commands << " user commands taken, " << loop.user_refused << " refused, " << loop.garbage
+              << " undecodable packets dropped\n";
     if (mpc && !mpc->cycleSeconds().empty()) {
       double mean = 0.0;
       for (double r : mpc->residuals()) mean += r / static_cast<double>(mpc->residuals().size());

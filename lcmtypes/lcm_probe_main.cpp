@@ -2,7 +2,9 @@
 // type on its channel, so that decoders and lcm-spy can be checked without a
 // running controller. The values are random test data, not robot data.
 //
-//   splitmpc_lcm_probe [--url URL] [--rate HZ] [--duration S] [--seed N]
+//   splitmpc_lcm_probe [--url URL] [--rate HZ] [--duration S] [--seed N] [--garbage]
+// --garbage also publishes, on ROBOT_STATE and USER_COMMAND, packets that do not decode (random
+// bytes, and valid encodings cut short), to check that receivers drop and count them.
 #include <lcm/lcm-cpp.hpp>
 
 #include <chrono>
@@ -11,6 +13,7 @@
 #include <iostream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "lcmtypes/lcm_network.hpp"
 #include "lcmtypes/sample_messages.hpp"
@@ -19,7 +22,7 @@ namespace {
 
 [[noreturn]] void usage(const std::string& error) {
   std::cerr << "splitmpc_lcm_probe: " << error
-            << "\nusage: splitmpc_lcm_probe [--url URL] [--rate HZ (0.1..1000)] [--duration S (>0)] [--seed N]\n";
+            << "\nusage: splitmpc_lcm_probe [--url URL] [--rate HZ (0.1..1000)] [--duration S (>0)] [--seed N] [--garbage]\n";
   std::exit(2);
 }
 
@@ -39,8 +42,13 @@ int main(int argc, char** argv) {
   std::string url = lcm_net::kDefaultUdpmUrl;
   double rate = 10.0, duration = 10.0;
   unsigned long seed = 1;
+  bool garbage = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--garbage") {
+      garbage = true;
+      continue;
+    }
     if (i + 1 >= argc) usage("missing value after " + a);
     if (a == "--url") url = argv[++i];
     else if (a == "--rate") rate = number("--rate", argv[++i], 0.1, 1000);
@@ -77,6 +85,21 @@ int main(int argc, char** argv) {
       return 1;
     }
     published += 4;
+    if (garbage) {
+      // Random bytes, and a valid state encoding cut short (its hash is right, its arrays are not).
+      unsigned char junk[64];
+      for (unsigned char& b : junk) b = static_cast<unsigned char>(rng());
+      std::vector<unsigned char> cut(static_cast<std::size_t>(state.getEncodedSize()));
+      state.encode(cut.data(), 0, static_cast<int>(cut.size()));
+      ok = lcm.publish(lcm_net::kRobotStateChannel, junk, sizeof junk) == 0;
+      ok = lcm.publish(lcm_net::kUserCommandChannel, junk, sizeof junk / 2) == 0 && ok;
+      ok = lcm.publish(lcm_net::kRobotStateChannel, cut.data(), static_cast<unsigned>(cut.size() / 2)) == 0 && ok;
+      if (!ok) {
+        std::cerr << "splitmpc_lcm_probe: publish failed on " << url << "\n";
+        return 1;
+      }
+      published += 3;
+    }
     std::this_thread::sleep_until(next);
   }
   std::cout << "splitmpc_lcm_probe: published " << published << " messages on 4 channels (" << url << ")\n";
