@@ -1,6 +1,7 @@
 #include "coordinator/admm.hpp"
 
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -422,11 +423,22 @@ IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::Vect
   // All parameters from the previous iterate first (Jacobi order: each solve independent).
   for (int i = 0; i < size(); ++i) core_->parameters(i, parameters_[static_cast<std::size_t>(i)]);
   for (int i = 0; i < size(); ++i) transport_->start(i, Job::Warm, parameters_[static_cast<std::size_t>(i)], cap, iteration_);
+  // Every job is finished even if one fails (nothing stays pending); the first failure is thrown
+  // after, and then the core is not updated with that iteration.
+  std::exception_ptr failure;
   for (int i = 0; i < size(); ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    rec.solves.push_back(transport_->finish(i));
+    try {
+      rec.solves.push_back(transport_->finish(i));
+    } catch (const TransportError&) {
+      if (!failure) failure = std::current_exception();
+      rec.solves.emplace_back();
+      continue;
+    }
     extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
   }
+  last_solves_ = rec.solves;
+  if (failure) std::rethrow_exception(failure);
   rec.residuals = core_->update(iterates_);
   transport_->publishConsensus(core_->consensus(), core_->duals());
   return rec;
@@ -441,21 +453,44 @@ std::vector<IterationRecord> AdmmDriver::run(const Eigen::VectorXd& q0, const Ei
   return out;
 }
 
-void AdmmDriver::shiftSolvers() {
+ocp::SolveResult AdmmDriver::restartSubsystem(int i, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                                              const ocp::Reference& reference) {
+  const auto ui = static_cast<std::size_t>(i);
+  transport_->abandonPending();
+  transport_->setTick(q0, v0, reference, tick_);
+  core_->parameters(i, parameters_[ui]);
+  transport_->start(i, Job::Cold, parameters_[ui], -1, iteration_);
+  const ocp::SolveResult r = transport_->finish(i);
+  extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
+  return r;
+}
+
+std::exception_ptr AdmmDriver::shiftSolvers() {
+  last_solves_.clear();
   for (int i = 0; i < size(); ++i) transport_->start(i, Job::Shift, parameters_[static_cast<std::size_t>(i)], -1, 0);
-  for (int i = 0; i < size(); ++i) transport_->finish(i);
+  std::exception_ptr failure;
+  for (int i = 0; i < size(); ++i) {
+    try {
+      transport_->finish(i);
+    } catch (const TransportError&) {
+      if (!failure) failure = std::current_exception();
+    }
+  }
   ++tick_;
   iteration_ = 0;
+  return failure;
 }
 
 void AdmmDriver::shift() {
-  shiftSolvers();
-  core_->shift();
+  const std::exception_ptr failure = shiftSolvers();
+  core_->shift();  // the core moves with the tick even if a solver failed to shift
+  if (failure) std::rethrow_exception(failure);
 }
 
 void AdmmDriver::shift(const ocp::Reference& next) {
-  shiftSolvers();
+  const std::exception_ptr failure = shiftSolvers();
   core_->shift(next);
+  if (failure) std::rethrow_exception(failure);
 }
 
 void AdmmDriver::mergedState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const {

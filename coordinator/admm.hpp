@@ -23,6 +23,7 @@
 // Receding horizon: shift() moves z, y and the stored iterates one node earlier (last node repeated),
 // in step with SubsystemSolver::shift().
 
+#include <exception>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -191,6 +192,11 @@ class AdmmDriver {
   IterationRecord iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
   /// Iterates until ||r||_2 < epsilon or max_iterations; returns every iteration's record.
   std::vector<IterationRecord> run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
+  /// After subsystem i's solver was replaced (its warm start lost): forgets every pending job, then
+  /// solves subsystem i cold from (q0, v0) with its current ADMM parameters and takes its plan as
+  /// its iterate. Returns that solve's result. The other subsystems and the core are unchanged.
+  ocp::SolveResult restartSubsystem(int i, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                                    const ocp::Reference& reference);
   /// Receding horizon: shifts every solver's primal/dual warm start and the core (z, y, iterates);
   /// the next iterate() belongs to the next tick.
   void shift();
@@ -210,16 +216,19 @@ class AdmmDriver {
   SubsystemTransport& transport() { return *transport_; }
   const AdmmCore& core() const { return *core_; }
   AdmmCore& core() { return *core_; }
+  /// The local solves of the last iterate() (also when it threw: default results for the failed).
+  const std::vector<ocp::SolveResult>& lastSolves() const { return last_solves_; }
   /// MPC tick of the next iterate (0 after construction, +1 per shift()).
   std::uint64_t tick() const { return tick_; }
 
  private:
-  void shiftSolvers();
+  std::exception_ptr shiftSolvers();  // every Shift job finished; the first failure returned
 
   std::vector<std::unique_ptr<ocp::OcpProblem>> problems_;
   std::unique_ptr<SubsystemTransport> transport_;
   std::unique_ptr<AdmmCore> core_;
   std::uint64_t tick_ = 0, iteration_ = 0;
+  std::vector<ocp::SolveResult> last_solves_;
   std::vector<SubsystemIterate> iterates_;
   std::vector<ocp::OcpParameters> parameters_;
 };

@@ -89,15 +89,27 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
     telemetry_.residual_norm.push_back(r.residuals.primal);
   };
   if (!started_) start(q_, v_, state.sim_time);
-  int shifts = 0;
-  {
-    shifts = std::max(0, static_cast<int>(std::lround((state.sim_time - t_last_) / dt)));
+  const int shifts = std::max(0, static_cast<int>(std::lround((state.sim_time - t_last_) / dt)));
+  try {
     const int N = driver_.problem(0).layout.N;
     // The references of the nodes that enter the horizon follow the gait from the measured base.
-    for (int s = 1; s <= std::min(shifts, N); ++s) driver_.shift(referenceAt(t_last_ + s * dt, q_));
+    const double t_from = t_last_;
     t_last_ += shifts * dt;
+    for (int s = 1; s <= std::min(shifts, N); ++s) driver_.shift(referenceAt(t_from + s * dt, q_));
     const ocp::Reference& ref = referenceAt(state.sim_time, q_);
     for (int n = 0; n < settings_.admm_iterations; ++n) account(driver_.iterate(q_, v_, ref));
+  } catch (const admm::TransportError& e) {
+    // A solver process failed (died, hung, detached): replace it, solve its subsystem cold from
+    // this state, and command this cycle from the plans there are (fallback below).
+    if (e.subsystem < 0 || !recover_) throw;
+    last_failure_ = e.what();
+    for (std::size_t i = 0; i < driver_.lastSolves().size() && i < fresh_.size(); ++i)
+      if (driver_.lastSolves()[i].accepted) fresh_[i] = true;  // the others' solves of that iteration
+    recover_(e.subsystem);
+    ++restarts_;
+    const ocp::SolveResult r = driver_.restartSubsystem(e.subsystem, q_, v_, referenceAt(state.sim_time, q_));
+    rejected_ += r.accepted ? 0 : 1;
+    fresh_[static_cast<std::size_t>(e.subsystem)] = r.accepted;  // a cold plan from this very state
   }
   // End-effector tracking error of the measured state against the world target.
   if (generator_.endEffectorTaskActive()) {

@@ -12,6 +12,7 @@
 //                iterations from the measured state.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,14 @@ class MpcController {
 
   const lcmt_joint_command& command() const { return command_; }
   const lcmt_mpc_telemetry& telemetry() const { return telemetry_; }
+  /// How a failed solver process is replaced (e.g. runtime::ProcessRuntime::restartSolver). With
+  /// it, a TransportError naming subsystem i in a cycle calls recover(i), re-solves subsystem i cold
+  /// (AdmmDriver::restartSubsystem) and the cycle is commanded by the fallback; without it, or if
+  /// recover throws, the error propagates.
+  void setRecovery(std::function<void(int subsystem)> recover) { recover_ = std::move(recover); }
+  long solverRestarts() const { return restarts_; }
+  const std::string& lastSolverFailure() const { return last_failure_; }
+
   /// An operator's command (USER_COMMAND): velocity, yaw rate, height, gait (empty: unchanged),
   /// end-effector target. Returns false and leaves the previous command in force if a value is
   /// not finite or out of range or the gait unknown; `why` says which.
@@ -98,6 +107,9 @@ class MpcController {
   int startup_iterations_ = 0;
   double startup_residual_ = 0.0;
   long rejected_ = 0;
+  std::function<void(int)> recover_;
+  long restarts_ = 0;
+  std::string last_failure_;
   std::vector<bool> fresh_;          // per subsystem: an accepted solve this cycle
   std::vector<int> age_;             // per subsystem: nodes since its plan's node 0
   int failed_cycles_ = 0;            // consecutive cycles with a subsystem not fresh

@@ -63,6 +63,7 @@ const char* kUsage =
     "  --duration S          wall-clock seconds to run (default 0 = until SIGINT/SIGTERM)\n"
     "  --summary FILE        also write the closing summary as JSON (cycle times, residuals, ...)\n"
     "  --period S            MPC period for the deadline count, s (default 0.02: 50 Hz)\n"
+    "  --solver-timeout MS   a solver silent this long after start-up is hung: it is replaced (500)\n"
     "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n"
     "Prints 'splitmpc_coordinator: ready' once it listens. Exit codes: 0 ended by signal or\n"
     "duration, 1 failure (a solver failed or did not answer), 2 bad command line or config.\n";
@@ -169,7 +170,7 @@ int main(int argc, char** argv) {
   std::optional<Eigen::Vector2d> velocity;
   std::optional<double> yaw_rate;
   std::string ee_task;
-  double kp = 0, kd = 0, duration = 0.0, period = 0.02;
+  double kp = 0, kd = 0, duration = 0.0, period = 0.02, solver_timeout_ms = 500.0;
   std::string summary_path;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -203,6 +204,7 @@ int main(int argc, char** argv) {
       else if (a == "--duration") duration = number(a, v, 0, 1e7);
       else if (a == "--summary") summary_path = v;
       else if (a == "--period") period = number(a, v, 1e-3, 10);
+      else if (a == "--solver-timeout") solver_timeout_ms = number(a, v, 10, 1e6);
       else if (a == "--lcm-url") url = v;
       else throw splitmpc::ConfigError(a + ": unknown option");
     }
@@ -270,6 +272,18 @@ int main(int argc, char** argv) {
       mpc = std::make_unique<splitmpc::coordinator::MpcController>(*driver, robot, mpc_settings);
       const auto t0 = std::chrono::steady_clock::now();
       mpc->start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+      // From now on a solver that does not answer within solver_timeout is taken for hung; a dead
+      // or hung solver is replaced and its subsystem re-solved (MpcController::setRecovery).
+      rt->transport().setTimeout(std::chrono::milliseconds(static_cast<long>(solver_timeout_ms)));
+      splitmpc::runtime::ProcessRuntime* runtime = rt.get();
+      splitmpc::coordinator::MpcController* controller = mpc.get();
+      splitmpc::admm::AdmmDriver* drv = driver.get();
+      mpc->setRecovery([runtime, controller, drv](int i) {
+        std::cerr << "splitmpc_coordinator: " << controller->lastSolverFailure() << "; restarting it\n";
+        const double took = runtime->restartSolver(i);
+        std::cerr << "splitmpc_coordinator: solver of " << drv->problem(i).subsystem.name << " restarted (pid "
+                  << runtime->processes().pids()[static_cast<std::size_t>(i)] << ") in " << took << " s\n";
+      });
       std::cout << "splitmpc_coordinator: start-up (cold solves + " << mpc->startupIterations()
                 << " ADMM iterations, ||r|| " << mpc->startupResidual() << ") took "
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
@@ -313,6 +327,7 @@ int main(int argc, char** argv) {
           << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ",\n  \"rejected_solves\": "
           << mpc->rejectedSolves() << ",\n  \"fallback_cycles\": " << mpc->fallbackCycles()
           << ",\n  \"safe_stand_cycles\": " << mpc->safeStandCycles()
+          << ",\n  \"solver_restarts\": " << mpc->solverRestarts()
           << ",\n  \"startup_admm_iterations\": " << mpc->startupIterations()
           << ",\n  \"ee_rms_error_m\": "
           << (mpc->endEffectorRmsError() >= 0.0 ? std::to_string(mpc->endEffectorRmsError()) : std::string("null"))
@@ -324,7 +339,8 @@ int main(int argc, char** argv) {
                 << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << " ms, mean ||r|| " << mean << ", worst "
                 << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ", rejected local solves "
                 << mpc->rejectedSolves() << ", fallback cycles " << mpc->fallbackCycles() << ", safe-stand cycles "
-                << mpc->safeStandCycles() << ", " << misses << " cycles over the " << 1e3 * period << " ms period";
+                << mpc->safeStandCycles() << ", solver restarts " << mpc->solverRestarts() << ", " << misses
+                << " cycles over the " << 1e3 * period << " ms period";
       if (mpc->endEffectorRmsError() >= 0.0) std::cout << ", end-effector RMS error " << mpc->endEffectorRmsError() << " m";
       std::cout << "\n";
     }

@@ -33,7 +33,9 @@ enum class Job {
 /// A solver did not answer in time, failed outside Ipopt, or the run is ending. The message names
 /// the subsystem, the job and the cause.
 struct TransportError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit TransportError(const std::string& what, int subsystem_index = -1)
+      : std::runtime_error(what), subsystem(subsystem_index) {}
+  int subsystem;  ///< the subsystem whose solver failed (partition order), -1 if none in particular
 };
 
 class SubsystemTransport {
@@ -56,6 +58,9 @@ class SubsystemTransport {
   virtual const ocp::SolveResult& finish(int i) = 0;
   /// The current plan of subsystem i (NLP vector of its last accepted solve), valid after finish(i).
   virtual const Eigen::VectorXd& plan(int i) const = 0;
+  /// After a TransportError: waits (briefly) for every job still pending and forgets them, so that
+  /// new jobs can start. Default: nothing pending can outlive a call (in-process).
+  virtual void abandonPending() {}
 };
 
 /// One SubsystemSolver per subsystem in this process; start() runs the job at once.

@@ -29,6 +29,14 @@ admm::TransportFactory ProcessRuntime::transportFactory() {
   };
 }
 
+double ProcessRuntime::restartSolver(int i) {
+  if (!link_ || !processes_) throw std::logic_error("ProcessRuntime::restartSolver before the transport was made");
+  const auto t0 = std::chrono::steady_clock::now();
+  processes_->restart(i, *link_, options_.attach_timeout);
+  ++restarts_;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 int ProcessRuntime::shutdown(std::chrono::milliseconds grace) {
   int signalled = 0;
   if (link_) link_->requestExit();

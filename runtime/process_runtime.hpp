@@ -46,6 +46,11 @@ class ProcessRuntime {
   /// removed. Idempotent. Returns the number of children that had to be signalled.
   int shutdown(std::chrono::milliseconds grace = std::chrono::milliseconds(3000));
 
+  /// Replaces the solver process of subsystem i (dead, hung or stopped) by a new one, attached
+  /// and ready for a Cold job (see AdmmDriver::restartSubsystem). Returns the seconds it took.
+  double restartSolver(int i);
+  int restarts() const { return restarts_; }
+
   bool started() const { return link_ != nullptr; }
   ipc::CoordinatorLink& link() { return *link_; }
   SolverProcesses& processes() { return *processes_; }
@@ -58,6 +63,7 @@ class ProcessRuntime {
   std::unique_ptr<ipc::CoordinatorLink> link_;
   std::unique_ptr<SolverProcesses> processes_;
   ShmTransport* transport_ = nullptr;  // owned by the driver
+  int restarts_ = 0;
 };
 
 }  // namespace splitmpc::runtime

@@ -107,22 +107,25 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
     if (w == ipc::WaitStatus::Ok) break;
     if (w == ipc::WaitStatus::Exit || link_.mode() == ipc::Mode::Exit)
       throw admm::TransportError("subsystem " + slot.name() + ": the run is ending (mode EXIT) during its " +
-                                 toString(jobs_[ui]) + " job");
+                                 toString(jobs_[ui]) + " job");  // no subsystem at fault
     const pid_t pid = slot.solverPid();
     if (pid == 0 || !ipc::processAlive(pid, 0))
       throw admm::TransportError("subsystem " + slot.name() + ": its solver " +
-                                 (pid == 0 ? std::string("detached") : "(pid " + std::to_string(pid) + ") died") +
-                                 " during its " + toString(jobs_[ui]) + " job");
+                                     (pid == 0 ? std::string("detached") : "(pid " + std::to_string(pid) + ") died") +
+                                     " during its " + toString(jobs_[ui]) + " job",
+                                 i);
     if (std::chrono::steady_clock::now() >= deadline)
       throw admm::TransportError("subsystem " + slot.name() + ": no answer to its " + toString(jobs_[ui]) +
-                                 " job within " + std::to_string(timeout_.count() / 1000) + " ms (solver pid " +
-                                 std::to_string(pid) + ")");
+                                     " job within " + std::to_string(timeout_.count() / 1000) + " ms (solver pid " +
+                                     std::to_string(pid) + ")",
+                                 i);
   }
   round_trip_[ui] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_[ui]).count();
   const ipc::Status& st = slot.status();
   if (st.error[0] != '\0')
     throw admm::TransportError("subsystem " + slot.name() + ": the solver failed its " + toString(jobs_[ui]) +
-                               " job: " + st.error);
+                                   " job: " + st.error,
+                               i);
   ocp::SolveResult& r = results_[ui];
   r.status = static_cast<Ipopt::ApplicationReturnStatus>(st.ipopt_status);
   r.iterations = st.iterations;
@@ -134,6 +137,16 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
   r.eval_seconds = st.eval_time_s;
   plans_[ui] = slot.primal;
   return r;
+}
+
+void ShmTransport::abandonPending() {
+  for (int i = 0; i < size(); ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (!pending_[ui]) continue;
+    pending_[ui] = false;
+    // A live solver answers within its solve; a late answer is dropped by the sequence numbers.
+    link_.slot(i).waitResponse(std::min(timeout_, std::chrono::microseconds(200000)));
+  }
 }
 
 }  // namespace splitmpc::runtime

@@ -31,6 +31,11 @@ class ShmTransport : public admm::SubsystemTransport {
   const ocp::SolveResult& finish(int i) override;
   const Eigen::VectorXd& plan(int i) const override { return plans_[static_cast<std::size_t>(i)]; }
 
+  void abandonPending() override;
+  /// Longest wait for one answer from now on (e.g. shorter once the cold start-up is done, so that
+  /// a hung solver is noticed within an MPC cycle or two).
+  void setTimeout(std::chrono::microseconds timeout) { timeout_ = timeout; }
+
   /// Wall time (s) between the last start(i) and the return of finish(i) for subsystem i.
   double roundTripSeconds(int i) const { return round_trip_[static_cast<std::size_t>(i)]; }
 

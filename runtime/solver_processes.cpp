@@ -50,36 +50,72 @@ SolverProcesses::SolverProcesses(const SolverLaunch& launch, const std::vector<s
                                           : launch.cores[i % launch.cores.size()];
     cores_.push_back(core);
     logs_.push_back(launch.log_dir.empty() ? "" : launch.log_dir + "/solver_" + subsystems[i] + ".log");
-    // Everything the child needs is built before fork (no allocation between fork and exec).
     std::vector<std::string> args = solverArguments(launch.config, launch.run_id, subsystems[i], core);
     args.insert(args.begin(), launch.executable);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t parent = ::getpid();
-    const pid_t pid = ::fork();
+    args_.push_back(args);
+    pids_.push_back(0);
+    status_.push_back(0);
+    done_.push_back(false);
+    const pid_t pid = spawn(static_cast<int>(i), false);
     if (pid < 0) {
       const std::string why = std::strerror(errno);
+      pids_.pop_back();
+      status_.pop_back();
+      done_.pop_back();
       stop(std::chrono::milliseconds(500));
       throw std::runtime_error("cannot start the solver of " + subsystems[i] + ": fork failed (" + why + ")");
     }
-    if (pid == 0) {
-      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-      if (::getppid() != parent) ::_exit(127);  // the parent died before prctl
-      if (!logs_.back().empty()) {
-        const int fd = ::open(logs_.back().c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (fd >= 0) {
-          ::dup2(fd, 1);
-          ::dup2(fd, 2);
-          ::close(fd);
-        }
+  }
+}
+
+pid_t SolverProcesses::spawn(int i, bool append) {
+  const auto ui = static_cast<std::size_t>(i);
+  // Everything the child needs is built before fork (no allocation between fork and exec).
+  std::vector<char*> argv;
+  for (std::string& a : args_[ui]) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string& log = logs_[ui];
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) return pid;
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl
+    if (!log.empty()) {
+      const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
+      if (fd >= 0) {
+        ::dup2(fd, 1);
+        ::dup2(fd, 2);
+        ::close(fd);
       }
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
     }
-    pids_.push_back(pid);
-    status_.push_back(0);
-    done_.push_back(false);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  pids_[ui] = pid;
+  done_[ui] = false;
+  status_[ui] = 0;
+  return pid;
+}
+
+void SolverProcesses::restart(int i, const ipc::CoordinatorLink& link, std::chrono::milliseconds timeout) {
+  const auto ui = static_cast<std::size_t>(i);
+  if (!done_[ui]) {
+    ::kill(pids_[ui], SIGKILL);  // also ends a stopped (SIGSTOP) or hung solver
+    reap(i, true);
+  }
+  if (spawn(i, true) < 0)  // the log continues after the predecessor's
+    throw std::runtime_error("cannot restart the solver of " + names_[ui] + ": fork failed (" + std::strerror(errno) + ")");
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto& l = const_cast<ipc::CoordinatorLink&>(link);
+  while (l.slot(i).solverPid() != pids_[ui]) {
+    if (reap(i, false))
+      throw std::runtime_error("the restarted solver of " + names_[ui] + " ended before attaching: " + exitText(i) +
+                               (logs_[ui].empty() ? "" : "; see " + logs_[ui]));
+    if (std::chrono::steady_clock::now() > deadline)
+      throw std::runtime_error("the restarted solver of " + names_[ui] + " did not attach within " +
+                               std::to_string(timeout.count()) + " ms");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
 

@@ -43,6 +43,10 @@ class SolverProcesses {
   /// Waits until every slot of `link` is claimed by its child. Throws std::runtime_error naming
   /// the subsystem, its exit status and log if a child ends first, or on timeout.
   void waitAttached(const ipc::CoordinatorLink& link, std::chrono::milliseconds timeout);
+  /// Replaces child i (dead, hung or stopped): SIGKILL, reaped, started again with the same
+  /// arguments, and waits until it has claimed its slot of `link`. Throws std::runtime_error as
+  /// waitAttached does.
+  void restart(int i, const ipc::CoordinatorLink& link, std::chrono::milliseconds timeout);
   /// Ends every child still running: waits up to `grace` (after an exit request they leave by
   /// themselves), then SIGTERM, another `grace`, then SIGKILL; reaps all. Returns the number of
   /// children that had to be signalled.
@@ -57,6 +61,8 @@ class SolverProcesses {
 
  private:
   bool reap(int i, bool block);
+  pid_t spawn(int i, bool append);  // fork + exec of child i's stored arguments (log truncated or appended)
+  std::vector<std::vector<std::string>> args_;
   std::vector<std::string> names_, logs_;
   std::vector<pid_t> pids_;
   std::vector<int> cores_, status_;

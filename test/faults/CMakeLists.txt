@@ -2,3 +2,8 @@
 add_test(NAME faults.bad_lcm_input
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lcm_input.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(faults.bad_lcm_input PROPERTIES LABELS faults TIMEOUT 180)
+
+add_executable(splitmpc_test_faults test_solver_faults.cpp)
+target_link_libraries(splitmpc_test_faults PRIVATE splitmpc_runtime Catch2::Catch2)
+add_dependencies(splitmpc_test_faults splitmpc_subsystem_solver_exe)
+splitmpc_catch_tests(splitmpc_test_faults faults)

@@ -1,0 +1,97 @@
+// Faults of the solver processes in the middle of an MPC run (real splitmpc_subsystem_solver
+// processes, front/hind, N = 10, the coordinator's MpcController with ProcessRuntime's restart as
+// its recovery): a solver killed with SIGKILL, or stopped with SIGSTOP (hung), is detected, the
+// cycle is commanded from the remaining plans, the process is replaced and re-attached, its
+// subsystem re-solved cold, and the next cycles are normal again, within 1 s of the fault.
+#define CATCH_CONFIG_MAIN
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "coordinator/mpc_controller.hpp"
+#include "runtime/process_runtime.hpp"
+#include "subsystem_solver/partition.hpp"
+#include "subsystem_solver/settings.hpp"
+
+using namespace splitmpc;
+
+namespace {
+
+lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, double t) {
+  lcmt_robot_state s{};
+  s.seq = seq;
+  s.sim_time = t;
+  s.num_joints = robot.nj();
+  s.nq = robot.nq();
+  s.nv = robot.nv();
+  const Eigen::VectorXd q = robot.nominalConfiguration();
+  s.q.assign(q.data(), q.data() + q.size());
+  s.v.assign(static_cast<std::size_t>(s.nv), 0.0);
+  return s;
+}
+
+void faultAndRecover(int signal_number) {
+  runtime::RunConfig config;
+  config.robot_yaml = model::robotYamlPath("quadruped");
+  config.partition_yaml = ocp::partitionPath("quadruped_front_hind");
+  config.ocp_yaml = ocp::defaultOcpSettingsPath();
+  config.admm_yaml = admm::defaultAdmmSettingsPath();
+  config.nodes = 10;
+  const runtime::Run run = runtime::loadRun(config);
+  runtime::RuntimeOptions opt;
+  opt.run_id = "test_faults_" + std::to_string(::getpid()) + "_" + std::to_string(signal_number);
+  runtime::ProcessRuntime rt(run, opt);
+  admm::AdmmDriver driver(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
+  coordinator::MpcSettings ms;
+  ms.gait.gait = "stand";
+  coordinator::MpcController mpc(driver, run.robot, ms);
+  mpc.setRecovery([&rt](int i) { rt.restartSolver(i); });
+  mpc.start(run.robot.nominalConfiguration(), Eigen::VectorXd::Zero(run.robot.nv()), 0.0);
+  // A hung solver is noticed after this long (a warm cycle here takes a few ms to ~50 ms).
+  rt.transport().setTimeout(std::chrono::milliseconds(300));
+  int seq = 0;
+  auto cycle = [&] {
+    ++seq;
+    REQUIRE(mpc.answer(stateAt(run.robot, seq, 0.02 * seq), 0) == coordinator::StateCheck::kOk);
+    return mpc.telemetry().mode;
+  };
+  for (int k = 0; k < 3; ++k) CHECK(cycle() == "distributed");
+  const pid_t victim = rt.processes().pids()[1];
+  ::kill(victim, signal_number);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string during = cycle();  // detects the fault, replaces the process, re-solves hind
+  std::string after;
+  int cycles_to_normal = 0;
+  do {
+    after = cycle();
+    ++cycles_to_normal;
+  } while (after != "distributed" && cycles_to_normal < 20);
+  const double recovery_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO("signal " << signal_number << ": fault cycle mode " << during << ", failure: " << mpc.lastSolverFailure()
+                 << "; normal again after " << cycles_to_normal << " cycles, " << recovery_s << " s");
+  CHECK(mpc.solverRestarts() == 1);
+  CHECK(rt.restarts() == 1);
+  CHECK(after == "distributed");
+  CHECK(recovery_s < 1.0);  // the bound for resuming consensus (not a speed benchmark)
+  const pid_t replacement = rt.processes().pids()[1];
+  CHECK(replacement != victim);
+  CHECK(ipc::processAlive(replacement, 0));
+  CHECK_FALSE(ipc::processAlive(victim, 0));
+  CHECK(rt.link().slot(1).solverPid() == replacement);
+  CHECK(mpc.lastSolverFailure().find("subsystem hind") != std::string::npos);
+  rt.shutdown();
+}
+
+}  // namespace
+
+TEST_CASE("a solver killed with SIGKILL mid-run is replaced and the MPC resumes within 1 s", "[faults]") {
+  faultAndRecover(SIGKILL);
+}
+
+TEST_CASE("a solver stopped with SIGSTOP (hung) is detected, replaced and the MPC resumes within 1 s", "[faults]") {
+  faultAndRecover(SIGSTOP);
+}
