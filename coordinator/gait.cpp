@@ -40,7 +40,7 @@ double phaseOffset(const std::string& gait, const std::string& c) {
 
 void validateGaitSettings(const GaitSettings& s) {
   auto bad = [&](const std::string& key, double v, const std::string& expected) {
-    throw ConfigError(s.source + ": " + key + ": " + std::to_string(v) + " (expected " + expected + ")");
+    throw ConfigError(s.source + ": " + key + ": " + formatNumber(v) + " (expected " + expected + ")");
   };
   if (s.gait != "trot" && s.gait != "pace" && s.gait != "crawl" && s.gait != "stand")
     throw ConfigError(s.source + ": gait: '" + s.gait + "' (expected trot, pace, crawl or stand)");

@@ -7,3 +7,7 @@ add_executable(splitmpc_test_faults test_solver_faults.cpp)
 target_link_libraries(splitmpc_test_faults PRIVATE splitmpc_runtime Catch2::Catch2)
 add_dependencies(splitmpc_test_faults splitmpc_subsystem_solver_exe)
 splitmpc_catch_tests(splitmpc_test_faults faults)
+
+add_test(NAME faults.bad_config_stops_startup
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_config.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(faults.bad_config_stops_startup PROPERTIES LABELS faults TIMEOUT 120)

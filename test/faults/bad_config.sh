@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Faults: a malformed config stops start-up with exit code 2 and an error naming the file, the key,
+# the value and what is expected; nothing is started (no solver process, no segment).
+#   bad_config.sh SOURCE_DIR BUILD_DIR
+set -uo pipefail
+src=$1 build=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+coordinator=$build/coordinator/splitmpc_coordinator
+fail() { echo "FAILED: $*"; exit 1; }
+
+# CASE NAME EXPECTED-TEXT ARGS...: exit code 2, the text in stderr, no segment, no child left.
+check() {
+  local name=$1 expect=$2
+  shift 2
+  local id=faults_cfg_${name}_$$
+  "$coordinator" --mode distributed --nodes 10 --run-id "$id" --lcm-url memq:// --duration 1 "$@" \
+    > "$tmp/$name.out" 2> "$tmp/$name.err"
+  local rc=$?
+  [ $rc = 2 ] || { cat "$tmp/$name.err"; fail "$name: exit code $rc (expected 2)"; }
+  grep -qF -- "$expect" "$tmp/$name.err" || { cat "$tmp/$name.err"; fail "$name: no '$expect' in the error"; }
+  [ ! -e "/dev/shm/splitmpc_$id" ] || fail "$name: a segment was created"
+  ! grep -q "solver " "$tmp/$name.out" || fail "$name: solver processes were started"
+  echo "$name: refused: $(head -n 1 "$tmp/$name.err")"
+}
+
+printf 'horizon:\n  nodes: 50\n  dt: -0.01\n' > "$tmp/ocp_dt.yaml"
+check ocp_value "horizon.dt" --ocp "$tmp/ocp_dt.yaml"
+printf 'rho: 200\nrhoo: 1\n' > "$tmp/admm_key.yaml"
+check admm_key "$tmp/admm_key.yaml: rhoo" --admm "$tmp/admm_key.yaml"
+printf 'rho: [1, 2\n' > "$tmp/admm_yaml.yaml"
+check admm_syntax "$tmp/admm_yaml.yaml: line" --admm "$tmp/admm_yaml.yaml"
+printf 'robot: quadruped\nsubsystems:\n  - {name: front, joints: [LF_HAA], contacts: [LF]}\n' > "$tmp/partition_gap.yaml"
+check partition_gap "$tmp/partition_gap.yaml" --partition "$tmp/partition_gap.yaml"
+printf 'gait: trot\nduty_factor: 1.5\n' > "$tmp/gait.yaml"
+check gait_value "$tmp/gait.yaml: duty_factor: 1.5" --gait-config "$tmp/gait.yaml"
+check cores "--cores: '0,7'" --cores 0,7
+check robot "nosuchrobot" --robot nosuchrobot
+echo "bad configs: passed"
