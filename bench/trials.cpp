@@ -1,0 +1,102 @@
+// Benchmark suite "trials" (issue 8, not in CI): seeded 5 s push trials per robot, as in the
+// paper: the demo's processes (simulator, coordinator, solver processes) in lockstep, trot at
+// 0.3 m/s, random pushes up to 30 N every 2 s, the arm robot with its end-effector spiral. Each
+// trial runs scripts/lib/demo-inside.sh in its own private network namespace and reads the run's
+// summary.json. Figures: <robot>.trials_fallen, <robot>.trials_mean_velocity (mean over trials),
+// <robot>.trials_velocity_error_max (worst |mean velocity - commanded| / commanded),
+// quadruped_arm.trials_ee_rms_error_max_m.
+//
+//   splitmpc_bench_trials [--out DIR] [--trials N (default 100)] [--mode centralized|distributed]
+//                         [--robots quadruped,quadruped_arm]
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/report.hpp"
+
+namespace {
+
+/// The value of "key" in one of the project's flat summary JSON files (NaN if absent or null).
+double jsonValue(const std::string& text, const std::string& key) {
+  const std::string needle = "\n  \"" + key + "\": ";
+  const auto at = text.find(needle);
+  if (at == std::string::npos) return std::nan("");
+  const std::string rest = text.substr(at + needle.size(), 32);
+  if (rest.rfind("true", 0) == 0) return 1.0;
+  if (rest.rfind("false", 0) == 0) return 0.0;
+  char* end = nullptr;
+  const double v = std::strtod(rest.c_str(), &end);
+  return end == rest.c_str() ? std::nan("") : v;
+}
+
+std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback) {
+  for (int i = 1; i + 1 < argc; ++i)
+    if (argv[i] == flag) return argv[i + 1];
+  return fallback;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string source = SPLITMPC_SOURCE_DIR, build = SPLITMPC_BUILD_DIR;
+  const int trials = std::max(1, std::atoi(argValue(argc, argv, "--trials", "100").c_str()));
+  const std::string mode = argValue(argc, argv, "--mode", "centralized");
+  std::vector<std::string> robots;
+  {
+    std::stringstream ss(argValue(argc, argv, "--robots", "quadruped,quadruped_arm"));
+    std::string r;
+    while (std::getline(ss, r, ',')) robots.push_back(r);
+  }
+  const double commanded = 0.3;
+  splitmpc::bench::Report report("trials", 2);
+  for (const std::string& robot : robots) {
+    int fallen = 0, completed = 0;
+    double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0;
+    for (int seed = 1; seed <= trials; ++seed) {
+      const std::string dir = build + "/bench/trials/" + robot + "_" + std::to_string(seed);
+      const std::string ee = robot == "quadruped_arm" ? " --ee-task spiral" : "";
+      const std::string cmd = "mkdir -p '" + dir + "' && cd '" + source + "' && SPLITMPC_BUILD='" + build +
+                              "' scripts/netns-run bash scripts/lib/demo-inside.sh '" + dir + "' " + robot +
+                              " '' --mode " + mode + " --gait trot --velocity 0.3,0" + ee +
+                              " --run-id trials_" + std::to_string(::getpid()) + " -- --duration 5 --seed " +
+                              std::to_string(seed) + " --clock lockstep > '" + dir + "/out.txt' 2>&1";
+      const int rc = std::system(cmd.c_str());
+      std::ifstream f(dir + "/summary.json");
+      std::stringstream text;
+      text << f.rdbuf();
+      const std::string s = "\n" + text.str();
+      const double fell = jsonValue(s, "fell"), v = jsonValue(s, "mean_velocity"), e = jsonValue(s, "ee_rms_error_m");
+      const bool ok = rc == 0 && std::isfinite(fell) && std::isfinite(v);
+      if (!ok) {
+        std::fprintf(stderr, "trials: %s seed %d did not complete (exit %d); see %s/out.txt\n", robot.c_str(), seed,
+                     rc, dir.c_str());
+        ++fallen;  // a run that did not complete counts as a failure
+        continue;
+      }
+      ++completed;
+      fallen += fell > 0.5 ? 1 : 0;
+      velocity_sum += v;
+      worst_velocity_error = std::max(worst_velocity_error, std::abs(v - commanded) / commanded);
+      if (std::isfinite(e)) worst_ee = std::max(worst_ee, e);
+      std::printf("trials: %s seed %d: fell %s, mean velocity %.3f m/s%s\n", robot.c_str(), seed,
+                  fell > 0.5 ? "yes" : "no", v, std::isfinite(e) ? (", ee RMS " + std::to_string(e) + " m").c_str() : "");
+      std::fflush(stdout);
+    }
+    const std::string what = std::to_string(trials) + " seeded 5 s trials, " + mode + ", trot at 0.3 m/s, pushes up to 30 N";
+    report.add(robot + ".trials_fallen", fallen, "trials", what + "; goal 0: " + (fallen == 0 ? "met" : "not met"));
+    report.add(robot + ".trials_mean_velocity", completed ? velocity_sum / completed : 0.0, "m/s", "commanded 0.3");
+    report.add(robot + ".trials_velocity_error_max", worst_velocity_error, "-", "worst |mean - commanded| / commanded");
+    if (robot == "quadruped_arm") report.add(robot + ".trials_ee_rms_error_max_m", worst_ee, "m", "worst trial; goal <= 0.03");
+  }
+  report.write(splitmpc::bench::outputDir(argc, argv));
+  return 0;
+}
