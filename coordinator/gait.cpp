@@ -20,6 +20,16 @@ Eigen::Matrix2d yawRotation(double yaw) {
 
 double wrap01(double x) { return x - std::floor(x); }
 
+/// Displacement (world xy, m) after tau seconds of a constant command: heading-frame velocity v,
+/// yaw rate w, starting at yaw yaw0; the exact integral of R(yaw0 + w u) v du over [0, tau].
+Eigen::Vector2d arcDisplacement(double yaw0, double w, const Eigen::Vector2d& v, double tau) {
+  if (std::abs(w) < 1e-9) return yawRotation(yaw0) * v * tau;
+  const double a = yaw0, b = yaw0 + w * tau;
+  Eigen::Matrix2d I;
+  I << std::sin(b) - std::sin(a), std::cos(b) - std::cos(a), -(std::cos(b) - std::cos(a)), std::sin(b) - std::sin(a);
+  return I * v / w;
+}
+
 }  // namespace
 
 double yawOf(const Eigen::Vector4d& q) {
@@ -121,13 +131,7 @@ Eigen::Vector3d ReferenceGenerator::endEffectorTarget(int e, double t) const {
   // The commanded base path from the anchor (constant command: straight line or arc).
   const double tau = t - anchor_t_, w = s.yaw_rate;
   const double yaw = anchor_yaw_ + w * tau;
-  Eigen::Vector2d base = anchor_p_ + yawRotation(anchor_yaw_) * s.velocity * tau;
-  if (std::abs(w) >= 1e-9) {
-    const double a = anchor_yaw_, b = yaw;
-    Eigen::Matrix2d I;
-    I << std::sin(b) - std::sin(a), std::cos(b) - std::cos(a), -(std::cos(b) - std::cos(a)), std::sin(b) - std::sin(a);
-    base = anchor_p_ + I * s.velocity / w;
-  }
+  const Eigen::Vector2d base = anchor_p_ + arcDisplacement(anchor_yaw_, w, s.velocity, tau);
   const double height = s.base_height > 0.0 ? s.base_height : nominal_height_;
   // Triangle corners at 90, 210, 330 degrees in the (lateral, vertical) plane, visited in that
   // order at constant speed along the edges, one lap per spiral_period.
@@ -188,14 +192,7 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
   // Base pose tau seconds from now (constant command): yaw0 + w tau, and the position integrated
   // exactly along the arc.
   auto yawAt = [&](double tau) { return yaw0 + w * tau; };
-  auto positionAt = [&](double tau) -> Eigen::Vector2d {
-    if (std::abs(w) < 1e-9) return p0 + yawRotation(yaw0) * s.velocity * tau;
-    // integral of R(yaw0 + w u) v du from 0 to tau
-    const double a = yaw0, b = yaw0 + w * tau;
-    Eigen::Matrix2d I;
-    I << std::sin(b) - std::sin(a), std::cos(b) - std::cos(a), -(std::cos(b) - std::cos(a)), std::sin(b) - std::sin(a);
-    return p0 + I * s.velocity / w;
-  };
+  auto positionAt = [&](double tau) -> Eigen::Vector2d { return p0 + arcDisplacement(yaw0, w, s.velocity, tau); };
   const double period = 1.0 / s.step_frequency;
   const double t_stance = s.duty_factor * period, t_swing = (1.0 - s.duty_factor) * period;
   for (int k = 0; k <= N_; ++k) {

@@ -90,8 +90,8 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
   };
   if (!started_) start(q_, v_, state.sim_time);
   const int shifts = std::max(0, static_cast<int>(std::lround((state.sim_time - t_last_) / dt)));
+  const int N = driver_.problem(0).layout.N;
   try {
-    const int N = driver_.problem(0).layout.N;
     // The references of the nodes that enter the horizon follow the gait from the measured base.
     const double t_from = t_last_;
     t_last_ += shifts * dt;
@@ -126,7 +126,6 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
   // time elapsed since that plan's node 0): the shifted previous plan. Too old a plan, or too many
   // failed cycles in a row, and the robot goes to the safe stand (PD on the nominal posture) until
   // every subsystem has a fresh plan again.
-  const int N = driver_.problem(0).layout.N;
   bool all_fresh = true;
   int oldest = 0;
   for (int i = 0; i < S; ++i) {

@@ -100,7 +100,7 @@ class MpcController {
   bool started_ = false;
   double t_last_ = 0.0;
   int64_t tick_ = -1;
-  Eigen::VectorXd q_, v_, qn_, vn_;
+  Eigen::VectorXd q_, v_;
   lcmt_joint_command command_;
   lcmt_mpc_telemetry telemetry_;
   std::vector<double> cycle_s_, residual_;

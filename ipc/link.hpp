@@ -111,6 +111,7 @@ class CoordinatorLink {
   int numSubsystems() const { return static_cast<int>(slots_.size()); }
   /// Slot of subsystem i (partition order, 0 <= i < numSubsystems()).
   CoordinatorSlot& slot(int i) { return slots_[static_cast<std::size_t>(i)]; }
+  const CoordinatorSlot& slot(int i) const { return slots_[static_cast<std::size_t>(i)]; }
   /// Index of the subsystem called `name`, -1 if none.
   int indexOf(const std::string& name) const;
   ConsensusViews<true>& consensus() { return consensus_; }

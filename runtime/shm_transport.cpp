@@ -49,7 +49,6 @@ ShmTransport::ShmTransport(const std::vector<const ocp::OcpProblem*>& problems, 
   jobs_.assign(problems_.size(), admm::Job::Warm);
   pending_.assign(problems_.size(), false);
   started_.resize(problems_.size());
-  round_trip_.assign(problems_.size(), 0.0);
 }
 
 void ShmTransport::setTick(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
@@ -120,7 +119,6 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
                                      std::to_string(pid) + ")",
                                  i);
   }
-  round_trip_[ui] = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_[ui]).count();
   const ipc::Status& st = slot.status();
   if (st.error[0] != '\0')
     throw admm::TransportError("subsystem " + slot.name() + ": the solver failed its " + toString(jobs_[ui]) +

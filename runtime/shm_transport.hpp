@@ -36,9 +36,6 @@ class ShmTransport : public admm::SubsystemTransport {
   /// a hung solver is noticed within an MPC cycle or two).
   void setTimeout(std::chrono::microseconds timeout) { timeout_ = timeout; }
 
-  /// Wall time (s) between the last start(i) and the return of finish(i) for subsystem i.
-  double roundTripSeconds(int i) const { return round_trip_[static_cast<std::size_t>(i)]; }
-
  private:
   std::vector<const ocp::OcpProblem*> problems_;
   ipc::CoordinatorLink& link_;
@@ -49,7 +46,6 @@ class ShmTransport : public admm::SubsystemTransport {
   std::vector<admm::Job> jobs_;
   std::vector<bool> pending_;
   std::vector<std::chrono::steady_clock::time_point> started_;
-  std::vector<double> round_trip_;
 };
 
 /// "cold", "warm", "shift".

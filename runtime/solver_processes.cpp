@@ -107,16 +107,20 @@ void SolverProcesses::restart(int i, const ipc::CoordinatorLink& link, std::chro
   if (spawn(i, true) < 0)  // the log continues after the predecessor's
     throw std::runtime_error("cannot restart the solver of " + names_[ui] + ": fork failed (" + std::strerror(errno) + ")");
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  auto& l = const_cast<ipc::CoordinatorLink&>(link);
-  while (l.slot(i).solverPid() != pids_[ui]) {
-    if (reap(i, false))
-      throw std::runtime_error("the restarted solver of " + names_[ui] + " ended before attaching: " + exitText(i) +
-                               (logs_[ui].empty() ? "" : "; see " + logs_[ui]));
+  while (!claimed(i, link, "the restarted solver of ")) {
     if (std::chrono::steady_clock::now() > deadline)
       throw std::runtime_error("the restarted solver of " + names_[ui] + " did not attach within " +
                                std::to_string(timeout.count()) + " ms");
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
+}
+
+bool SolverProcesses::claimed(int i, const ipc::CoordinatorLink& link, const char* who) {
+  const auto ui = static_cast<std::size_t>(i);
+  if (reap(i, false))
+    throw std::runtime_error(who + names_[ui] + " (pid " + std::to_string(pids_[ui]) + ") ended before attaching: " +
+                             exitText(i) + (logs_[ui].empty() ? "" : "; see " + logs_[ui]));
+  return link.slot(i).solverPid() == pids_[ui];
 }
 
 SolverProcesses::~SolverProcesses() { stop(std::chrono::milliseconds(2000)); }
@@ -146,18 +150,9 @@ std::string SolverProcesses::exitText(int i) const {
 
 void SolverProcesses::waitAttached(const ipc::CoordinatorLink& link, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  auto& l = const_cast<ipc::CoordinatorLink&>(link);  // slot() is the non-const accessor; read only
   for (;;) {
     bool all = true;
-    for (int i = 0; i < static_cast<int>(pids_.size()); ++i) {
-      if (reap(i, false)) {
-        const std::string log = logs_[static_cast<std::size_t>(i)];
-        throw std::runtime_error("the solver of " + names_[static_cast<std::size_t>(i)] + " (pid " +
-                                 std::to_string(pids_[static_cast<std::size_t>(i)]) + ") ended before attaching: " +
-                                 exitText(i) + (log.empty() ? "" : "; see " + log));
-      }
-      all = all && l.slot(i).solverPid() == pids_[static_cast<std::size_t>(i)];
-    }
+    for (int i = 0; i < static_cast<int>(pids_.size()); ++i) all = claimed(i, link, "the solver of ") && all;
     if (all) return;
     if (std::chrono::steady_clock::now() > deadline)
       throw std::runtime_error("the solver processes did not attach within " + std::to_string(timeout.count()) + " ms");

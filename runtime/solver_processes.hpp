@@ -61,6 +61,9 @@ class SolverProcesses {
 
  private:
   bool reap(int i, bool block);
+  /// True once child i holds its slot of `link`; throws (naming `who` + the subsystem, its exit
+  /// status and log) if it ended first.
+  bool claimed(int i, const ipc::CoordinatorLink& link, const char* who);
   pid_t spawn(int i, bool append);  // fork + exec of child i's stored arguments (log truncated or appended)
   std::vector<std::vector<std::string>> args_;
   std::vector<std::string> names_, logs_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/robot_state.hpp"
 #include "coordinator/mpc_controller.hpp"
 #include "subsystem_solver/partition.hpp"
 #include "subsystem_solver/settings.hpp"
@@ -17,17 +18,9 @@ using namespace splitmpc;
 namespace {
 
 lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, double t) {
-  lcmt_robot_state s{};
-  s.seq = seq;
-  s.sim_time = t;
-  s.num_joints = robot.nj();
-  s.nq = robot.nq();
-  s.nv = robot.nv();
   Eigen::VectorXd q = robot.nominalConfiguration();
   q[2] -= 0.005;
-  s.q.assign(q.data(), q.data() + q.size());
-  s.v.assign(static_cast<std::size_t>(s.nv), 0.0);
-  return s;
+  return testing::robotStateMessage(robot, q, seq, t);
 }
 
 }  // namespace

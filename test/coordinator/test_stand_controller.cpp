@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/robot_state.hpp"
 #include "coordinator/stand_controller.hpp"
 #include "model/dynamics.hpp"
 
@@ -13,15 +14,7 @@ using namespace splitmpc;
 namespace {
 
 lcmt_robot_state standingState(const model::RobotDescription& robot, int64_t seq) {
-  lcmt_robot_state s{};
-  s.seq = seq;
-  s.num_joints = robot.nj();
-  s.nq = robot.nq();
-  s.nv = robot.nv();
-  const Eigen::VectorXd q = robot.nominalConfiguration();
-  s.q.assign(q.data(), q.data() + q.size());
-  s.v.assign(static_cast<std::size_t>(s.nv), 0.0);
-  return s;
+  return testing::robotStateMessage(robot, robot.nominalConfiguration(), seq, 0.0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@ set_tests_properties(faults.bad_lcm_input PROPERTIES LABELS faults TIMEOUT 180)
 
 add_executable(splitmpc_test_faults test_solver_faults.cpp)
 target_link_libraries(splitmpc_test_faults PRIVATE splitmpc_runtime Catch2::Catch2)
+target_include_directories(splitmpc_test_faults PRIVATE ${PROJECT_SOURCE_DIR}/test)
 add_dependencies(splitmpc_test_faults splitmpc_subsystem_solver_exe)
 splitmpc_catch_tests(splitmpc_test_faults faults)
 

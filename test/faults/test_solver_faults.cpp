@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "common/robot_state.hpp"
 #include "coordinator/mpc_controller.hpp"
 #include "runtime/process_runtime.hpp"
 #include "subsystem_solver/partition.hpp"
@@ -22,16 +23,7 @@ using namespace splitmpc;
 namespace {
 
 lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, double t) {
-  lcmt_robot_state s{};
-  s.seq = seq;
-  s.sim_time = t;
-  s.num_joints = robot.nj();
-  s.nq = robot.nq();
-  s.nv = robot.nv();
-  const Eigen::VectorXd q = robot.nominalConfiguration();
-  s.q.assign(q.data(), q.data() + q.size());
-  s.v.assign(static_cast<std::size_t>(s.nv), 0.0);
-  return s;
+  return testing::robotStateMessage(robot, robot.nominalConfiguration(), seq, t);
 }
 
 void faultAndRecover(int signal_number) {
