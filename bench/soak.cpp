@@ -9,16 +9,18 @@
 // and the run's shared-memory segments in /dev/shm (splitmpc_<run id>; other runs' segments are
 // counted apart). The samples go to <out>/soak.csv, one row per process and sample plus a "total"
 // row. Growth = last sample with every process alive minus the first one after the warm-up
-// (10 % of the simulated duration: 60 s of 600 s).
+// (--warmup S simulated; default 60 s, at most half the run: the solver's heap fills in over its
+// first tens of seconds, MUMPS's factorization workspace being touched page by page).
 // Figures: soak.falls, soak.warnings (MuJoCo warnings in the simulator's log; any of them ends the
 // run as unstable), soak.rss_growth_mb (total and per process), soak.fd_growth,
 // soak.segment_growth, soak.segments_left_after, soak.mean_velocity, soak.cycle_p50_ms,
-// soak.cycle_p99_ms, soak.sim_time_s, soak.solver_restarts; the closing table says which goal is met.
+// soak.cycle_p99_ms, soak.sim_time_s, soak.solver_restarts, soak.rejected_solves, soak.fallback_cycles,
+// soak.safe_stand_cycles; the closing table says which goal is met.
 // Exit code 0 if every goal is met, 1 otherwise.
 //
 //   splitmpc_bench_soak [--out DIR] [--duration S (default 600)] [--robot quadruped|quadruped_arm]
 //                       [--seed N (default 1)] [--sample S (wall seconds, default 5)]
-//                       [--rss-bound MB (default 5)]
+//                       [--warmup S (simulated, default min(60, duration / 2))] [--rss-bound MB (default 5)]
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -263,7 +265,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "soak: no config/robots/%s.yaml\n", robot.c_str());
     return 2;
   }
-  const double warmup_s = 0.1 * duration;
+  const double warmup_s = std::atof(argValue(argc, argv, "--warmup", fmt("%g", std::min(60.0, 0.5 * duration))).c_str());
   const std::string out_dir = splitmpc::bench::outputDir(argc, argv);
   const std::string dir = build + "/bench/soak", bin = dir + "/bin";
   const std::string run_id = "soak_" + std::to_string(::getpid()), segment = "splitmpc_" + run_id;
@@ -425,7 +427,12 @@ int main(int argc, char** argv) {
     rss_growth = static_cast<double>(l.totalRss() - b.totalRss()) / 1024.0;
     fd_growth = static_cast<double>(l.totalFds() - b.totalFds());
     seg_growth = l.segments_ours - b.segments_ours;
-    base_text = "sim " + fmt("%.0f", b.sim_s) + " s -> " + fmt("%.0f", l.sim_s) + " s";
+    // The bound: 5 MB over the 27,000 MPC cycles after a 60 s warm-up is ~190 B per cycle, a few
+    // allocations a cycle never freed; below that are the allocator's high-water marks.
+    const double cycles_measured = (l.sim_s - b.sim_s) / 0.02;
+    base_text = "sim " + fmt("%.0f", b.sim_s) + " s -> " + fmt("%.0f", l.sim_s) + " s, " +
+                fmt("%.0f", cycles_measured) + " cycles, " + fmt("%.1f", rss_growth * 1048576.0 / cycles_measured) +
+                " B per cycle";
   }
 
   splitmpc::bench::Report report("soak", 2);
@@ -458,6 +465,10 @@ int main(int argc, char** argv) {
   report.add("soak.cycle_p99_ms", p99, "ms",
              "MPC cycle; " + fmt("%.0f", misses) + " of " + fmt("%.0f", cycles) + " cycles over the 20 ms period");
   report.add("soak.solver_restarts", restarts, "restarts", "solver processes replaced by the coordinator");
+  report.add("soak.rejected_solves", jsonValue(coord_json, "rejected_solves"), "solves", "local solves the MPC rejected");
+  report.add("soak.fallback_cycles", jsonValue(coord_json, "fallback_cycles"), "cycles",
+             "cycles commanded from the shifted previous plan");
+  report.add("soak.safe_stand_cycles", jsonValue(coord_json, "safe_stand_cycles"), "cycles", "cycles in the safe stand");
   report.write(out_dir);
   std::printf("wrote %s/soak.csv (%zu samples)\n", out_dir.c_str(), samples.size());
 
