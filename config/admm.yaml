@@ -1,13 +1,15 @@
 # Consensus ADMM over the subsystems of a partition (coordinator/admm.hpp documents every key; all
 # keys optional, unknown keys refused).
-rho: 200.0                # weight of the consensus term 0.5 rho |v_base_i,k - (z_k - y_i,k)|^2, s^2/m^2 (and s^2/rad^2)
+rho: 50.0                 # weight of the consensus term 0.5 rho |v_base_i,k - (z_k - y_i,k)|^2, s^2/m^2 (and s^2/rad^2)
 sigma: 1.0                # weight of the proximal term 0.5 sigma |x_i,k - x_i,k^prev|^2 (per state unit^-2)
 epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^2) < epsilon (m/s, rad/s)
 max_iterations: 20        # ADMM iteration cap of a run to convergence
 ipopt_iterations: 1       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step)
 coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1 - beta) previous (1: the paper)
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
-split_base_cost: false    # false: every local cost has the full base weights; true: divided by the subsystem count
+split_base_cost: true     # true: base weights divided by the subsystem count (the local costs sum to the centralized one); false: full in each
+free_contactless_base: true  # a subsystem without contacts (arm) leaves its base dynamics rows free (its base copy follows the consensus)
+coupling_prices: true     # each local cost prices its joints and forces by the others' base-row multipliers (fixed point = centralized optimum)
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
   enabled: false

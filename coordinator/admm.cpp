@@ -60,7 +60,8 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   s.source = path;
   if (root.IsNull()) return s;
   onlyKeys(path, root, "", {"rho", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
-                           "accept_infeasibility", "coupling_relaxation", "split_base_cost"});
+                           "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
+                           "coupling_prices"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
   if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
@@ -69,6 +70,9 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["over_relaxation"]) s.over_relaxation = number(path, root["over_relaxation"], "over_relaxation");
   if (root["accept_infeasibility"]) s.accept_infeasibility = number(path, root["accept_infeasibility"], "accept_infeasibility");
   if (root["split_base_cost"]) s.split_base_cost = boolean(path, root["split_base_cost"], "split_base_cost");
+  if (root["free_contactless_base"])
+    s.free_contactless_base = boolean(path, root["free_contactless_base"], "free_contactless_base");
+  if (root["coupling_prices"]) s.coupling_prices = boolean(path, root["coupling_prices"], "coupling_prices");
   if (root["coupling_relaxation"]) s.coupling_relaxation = number(path, root["coupling_relaxation"], "coupling_relaxation");
   if (const YAML::Node a = root["adaptive_rho"]) {
     onlyKeys(path, a, "adaptive_rho", {"enabled", "mu", "tau"});
@@ -91,6 +95,8 @@ ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_sub
   s.weights.base_linear_velocity *= share;
   s.weights.base_angular_velocity *= share;
   s.accept_infeasibility = admm.accept_infeasibility;
+  s.free_base_dynamics = admm.free_contactless_base;
+  s.coupling_prices = admm.coupling_prices;
   return s;
 }
 
@@ -173,6 +179,21 @@ AdmmCore::AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings se
   joint_v_ = Eigen::MatrixXd::Zero(md.nj, N_ + 1);
   joint_a_ = Eigen::MatrixXd::Zero(md.nj, N_);
   forces_ = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(md.contact_frames.size()), N_);
+  price_q_ = joint_q_;
+  price_v_ = joint_v_;
+  price_a_ = joint_a_;
+  price_f_ = forces_;
+  price_sum_q_ = joint_q_;
+  price_sum_v_ = joint_v_;
+  price_sum_a_ = joint_a_;
+  price_sum_f_ = forces_;
+  price_bq_ = Eigen::MatrixXd::Zero(7, N_ + 1);
+  price_bv_ = Eigen::MatrixXd::Zero(6, N_ + 1);
+  price_ba_ = Eigen::MatrixXd::Zero(6, N_);
+  price_sum_bq_ = price_bq_;
+  price_sum_bv_ = price_bv_;
+  price_sum_ba_ = price_ba_;
+  for (int i = 0; i < size(); ++i) base_row_subsystems_ += hasBaseRows(i) ? 1 : 0;
   rho_ = settings_.rho;
 }
 
@@ -192,11 +213,53 @@ void AdmmCore::assemble(double beta) {
       f = beta * it.forces.middleRows(3 * c, 3) + keep * f;
     }
   }
+  // Prices: M <- (1 - g) M + g sum_j prices_j over the S_b subsystems with base rows (M = the sum
+  // at the first call), g = 4 S_b / (1 + S_b)^2. Subsystem i pays M minus its own last prices if
+  // it has base rows, M if not; at a fixed point that is the sum of the others' multipliers times
+  // the derivatives of their base rows (the centralized optimality conditions). Plain Jacobi
+  // (M = the last sum) does not converge: the sum of the multipliers oscillates with factor -1
+  // when every local problem fixes its own total; with g the linearized iteration has a double
+  // eigenvalue (1 - S_b) / (1 + S_b) (-1/3 for two subsystems with base rows).
+  price_sum_q_.setZero();
+  price_sum_v_.setZero();
+  price_sum_a_.setZero();
+  price_sum_f_.setZero();
+  price_sum_bq_.setZero();
+  price_sum_bv_.setZero();
+  price_sum_ba_.setZero();
+  for (std::size_t i = 0; i < problems_.size(); ++i) {
+    const ocp::CouplingPrices& pr = iterates_[i].prices;
+    if (!hasBaseRows(static_cast<int>(i)) || pr.q.rows() != price_q_.rows() || pr.q.cols() != price_q_.cols()) continue;
+    price_sum_q_ += pr.q;
+    price_sum_v_ += pr.v;
+    price_sum_a_ += pr.a;
+    price_sum_f_ += pr.forces;
+    price_sum_bq_ += pr.base_q;
+    price_sum_bv_ += pr.base_v;
+    price_sum_ba_ += pr.base_a;
+  }
+  const double sb = std::max(1, base_row_subsystems_);
+  const double g = prices_started_ ? 4.0 * sb / ((1.0 + sb) * (1.0 + sb)) : 1.0;
+  const double h = 1.0 - g;
+  price_q_ = h * price_q_ + g * price_sum_q_;
+  price_v_ = h * price_v_ + g * price_sum_v_;
+  price_a_ = h * price_a_ + g * price_sum_a_;
+  price_f_ = h * price_f_ + g * price_sum_f_;
+  price_bq_ = h * price_bq_ + g * price_sum_bq_;
+  price_bv_ = h * price_bv_ + g * price_sum_bv_;
+  price_ba_ = h * price_ba_ + g * price_sum_ba_;
+  prices_started_ = true;
+}
+
+bool AdmmCore::hasBaseRows(int i) const {
+  const ocp::OcpProblem& p = *problems_[static_cast<std::size_t>(i)];
+  return !(p.settings.free_base_dynamics && p.layout.nc == 0);
 }
 
 void AdmmCore::initialize(const std::vector<SubsystemIterate>& iterates) {
   if (static_cast<int>(iterates.size()) != size()) throw std::invalid_argument("AdmmCore::initialize: wrong number of iterates");
   iterates_ = iterates;
+  prices_started_ = false;
   assemble(1.0);
   z_.setZero();
   for (const auto& it : iterates_) z_ += it.twist;
@@ -223,6 +286,49 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   out.rho = rho_;
   out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
   out.sigma = settings_.sigma;
+  // Linear cost of the prices on the own joints and forces (a_k = (v_{k+1} - v_k) / dt).
+  const ocp::Layout& L = p.layout;
+  const double inv_dt = 1.0 / p.settings.dt;
+  const bool own = hasBaseRows(i);
+  const ocp::CouplingPrices& mine = iterates_[static_cast<std::size_t>(i)].prices;
+  auto own_price = [&](const Eigen::MatrixXd& m, int r, int k) {
+    return own && m.rows() > r && m.cols() > k ? m(r, k) : 0.0;
+  };
+  auto jp = [&](const Eigen::MatrixXd& M, const Eigen::MatrixXd& m, int r, int k) { return M(r, k) - own_price(m, r, k); };
+  out.linear_cost.setZero();
+  for (int a = 0; a < L.nj; ++a) {
+    const int j = p.subsystem.joints[static_cast<std::size_t>(a)];
+    for (int k = 0; k <= N_; ++k) {
+      out.linear_cost[L.jointPosition(k, a)] += jp(price_q_, mine.q, j, k);
+      out.linear_cost[L.jointVelocity(k, a)] += jp(price_v_, mine.v, j, k);
+      if (k == N_) break;
+      const double pa = jp(price_a_, mine.a, j, k) * inv_dt;
+      out.linear_cost[L.jointVelocity(k + 1, a)] += pa;
+      out.linear_cost[L.jointVelocity(k, a)] -= pa;
+    }
+  }
+  // Base: a subsystem with base rows pays M / S_b minus its own prices, so that every local
+  // problem sees an equal share of the multipliers on the base (these terms add up to zero over
+  // the subsystems at a fixed point; they only balance the consensus duals).
+  if (own) {
+    const double share = 1.0 / std::max(1, base_row_subsystems_);
+    for (int k = 0; k <= N_; ++k) {
+      for (int d = 0; d < 7; ++d) out.linear_cost[L.q(k) + d] += share * price_bq_(d, k) - own_price(mine.base_q, d, k);
+      for (int d = 0; d < 6; ++d) out.linear_cost[L.v(k) + d] += share * price_bv_(d, k) - own_price(mine.base_v, d, k);
+      if (k == N_) break;
+      for (int d = 0; d < 6; ++d) {
+        const double pa = (share * price_ba_(d, k) - own_price(mine.base_a, d, k)) * inv_dt;
+        out.linear_cost[L.v(k + 1) + d] += pa;
+        out.linear_cost[L.v(k) + d] -= pa;
+      }
+    }
+  }
+  for (int c = 0; c < L.nc; ++c) {
+    const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
+    for (int k = 0; k < N_; ++k)
+      for (int d = 0; d < 3; ++d)
+        out.linear_cost[L.lambda(k, c) + d] += jp(price_f_, mine.forces, 3 * cg + d, k);
+  }
 }
 
 Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
@@ -285,11 +391,25 @@ void AdmmCore::shift() {
     shiftColumns(it.forces);
     shiftColumns(it.twist);
     shiftColumns(it.x);
+    shiftColumns(it.prices.q);
+    shiftColumns(it.prices.v);
+    shiftColumns(it.prices.a);
+    shiftColumns(it.prices.forces);
+    shiftColumns(it.prices.base_q);
+    shiftColumns(it.prices.base_v);
+    shiftColumns(it.prices.base_a);
   }
   shiftColumns(joint_q_);
   shiftColumns(joint_v_);
   shiftColumns(joint_a_);
   shiftColumns(forces_);
+  shiftColumns(price_q_);
+  shiftColumns(price_v_);
+  shiftColumns(price_a_);
+  shiftColumns(price_f_);
+  shiftColumns(price_bq_);
+  shiftColumns(price_bv_);
+  shiftColumns(price_ba_);
 }
 
 void AdmmCore::shift(const ocp::Reference& next) {
@@ -410,6 +530,7 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
     const auto ui = static_cast<std::size_t>(i);
     ok = transport_->finish(i).accepted && ok;
     extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
+    iterates_[ui].prices = transport_->prices(i);
   }
   core_->initialize(iterates_);
   return ok;
@@ -436,6 +557,7 @@ IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::Vect
       continue;
     }
     extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
+    iterates_[ui].prices = transport_->prices(i);
   }
   last_solves_ = rec.solves;
   if (failure) std::rethrow_exception(failure);
@@ -462,6 +584,7 @@ ocp::SolveResult AdmmDriver::restartSubsystem(int i, const Eigen::VectorXd& q0, 
   transport_->start(i, Job::Cold, parameters_[ui], -1, iteration_);
   const ocp::SolveResult r = transport_->finish(i);
   extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
+  iterates_[ui].prices = transport_->prices(i);
   return r;
 }
 

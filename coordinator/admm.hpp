@@ -8,8 +8,20 @@
 //
 // One ADMM iteration n (AdmmCore, transport-free; the order of operations is fixed):
 //   1. for i = 0..S-1 (independent, may run in parallel): parameters(i) built from the iterate of
-//      n-1 only (others' q, v, a, forces; twist_target = z - y_i; rho; proximal_x = own x; sigma);
-//      the subsystem solves warm-started with settings.ipopt_iterations Ipopt iterations.
+//      n-1 only (others' q, v, a, forces; twist_target = z - y_i; rho; proximal_x = own x; sigma;
+//      linear_cost = the coupling prices on its own variables, see below); the subsystem solves
+//      warm-started with settings.ipopt_iterations Ipopt iterations.
+// Coupling prices (settings.coupling_prices): every subsystem replicates the base dynamics rows
+// with the others' quantities fixed, so without them the fixed point is a Nash equilibrium: each
+// local problem ignores how its joints and forces enter the others' copies of the base rows. Each
+// accepted solve reports pi_j = mu_j^T d(base rows_j)/d(every joint, force and base coordinate)
+// (ocp::CouplingPrices); the core keeps M <- (1 - g) M + g sum_j pi_j over the S_b subsystems with
+// base rows, g = 4 S_b / (1 + S_b)^2, and charges subsystem i the linear cost (M - pi_i) on its
+// joints and forces (M for one without base rows), plus (M / S_b - pi_i) on its base coordinates
+// (these add up to zero over the subsystems and balance the consensus duals). At a fixed point the
+// local optimality conditions add up to the centralized ones. Measured (test_centralized.cpp):
+// without prices the converged quadruped plan is 9 mm / 0.025 rad / 5.2 % of the torque limit
+// away from the centralized one, with them 4.8 mm / 0.011 rad / 3.3 %.
 //   2. update(iterates): for i = 0..S-1 in order, w_i = alpha v_i + (1 - alpha) z^{n-1}; then
 //      z^n = (1/S) sum_i (w_i + y_i) (summed in subsystem order); y_i += w_i - z^n;
 //      primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual s = rho sqrt(S) ||z^n - z^{n-1}||_F,
@@ -65,6 +77,16 @@ struct AdmmSettings {
   // centralized optimum is a fixed point with zero duals up to the rows a subsystem does not
   // have); true = divided by the number of subsystems (the local costs sum to the centralized one).
   bool split_base_cost = false;
+  // A subsystem without contacts (an arm) leaves its base dynamics rows free: its coupling wrench
+  // (eq. 7a) is whatever makes its copy of the base follow the consensus, and its effect on the
+  // base reaches the others through its joint trajectories (and the coupling prices). With the
+  // rows imposed, the arm can move its copy of the base only by swinging itself.
+  bool free_contactless_base = true;
+  // Coupling prices (ocp::CouplingPrices): each local cost gets the other subsystems' base-row
+  // multipliers times the derivatives of their base rows with respect to its joints and forces, so
+  // that the fixed point is the centralized optimum rather than a Nash equilibrium of the local
+  // problems (with split_base_cost). See AdmmCore::parameters.
+  bool coupling_prices = true;
   std::string source = "<defaults>";  // file or "<defaults>", for error messages
 };
 
@@ -103,6 +125,7 @@ struct SubsystemIterate {
   Eigen::MatrixXd forces;  // own contacts, 3 nc_i x N, N, world
   Eigen::Matrix<double, 6, Eigen::Dynamic> twist;  // base twist, 6 x (N+1), base frame
   Eigen::MatrixXd x;       // states x_k, nx_i x (N+1), layout order (proximal target)
+  ocp::CouplingPrices prices;  // what its base rows charge the others' joints and forces
 };
 
 /// Fills `out` from an NLP vector of `problem` (layout.numVariables()).
@@ -150,6 +173,8 @@ class AdmmCore {
 
  private:
   void assemble(double beta);
+  /// False for a subsystem without contacts whose base rows are free (free_base_dynamics).
+  bool hasBaseRows(int i) const;
 
   std::vector<const ocp::OcpProblem*> problems_;
   AdmmSettings settings_;
@@ -159,6 +184,13 @@ class AdmmCore {
   Eigen::Matrix<double, 6, Eigen::Dynamic> z_, z_prev_, w_sum_;
   std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> y_, w_;
   Eigen::MatrixXd joint_q_, joint_v_, joint_a_, forces_;
+  // Coupling prices summed over the subsystems, per joint (nj x (N+1), nj x (N+1), nj x N) and
+  // contact force (3 nc x N), global (YAML) order.
+  Eigen::MatrixXd price_q_, price_v_, price_a_, price_f_, price_bq_, price_bv_, price_ba_;
+  Eigen::MatrixXd price_sum_q_, price_sum_v_, price_sum_a_, price_sum_f_, price_sum_bq_, price_sum_bv_,
+      price_sum_ba_;  // scratch
+  int base_row_subsystems_ = 0;  // S_b
+  bool prices_started_ = false;
 };
 
 /// Per node reduced decision variables of each subsystem beside the paper's figures (61

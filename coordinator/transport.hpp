@@ -58,6 +58,9 @@ class SubsystemTransport {
   virtual const ocp::SolveResult& finish(int i) = 0;
   /// The current plan of subsystem i (NLP vector of its last accepted solve), valid after finish(i).
   virtual const Eigen::VectorXd& plan(int i) const = 0;
+  /// Coupling prices of subsystem i's current plan (zero unless the OCP settings compute them),
+  /// valid after finish(i).
+  virtual const ocp::CouplingPrices& prices(int i) const = 0;
   /// After a TransportError: waits (briefly) for every job still pending and forgets them, so that
   /// new jobs can start. Default: nothing pending can outlive a call (in-process).
   virtual void abandonPending() {}
@@ -74,6 +77,7 @@ class InProcessTransport : public SubsystemTransport {
   void start(int i, Job job, const ocp::OcpParameters& parameters, int max_iter, std::uint64_t iteration) override;
   const ocp::SolveResult& finish(int i) override;
   const Eigen::VectorXd& plan(int i) const override { return solvers_[static_cast<std::size_t>(i)]->solution(); }
+  const ocp::CouplingPrices& prices(int i) const override { return solvers_[static_cast<std::size_t>(i)]->prices(); }
   ocp::SubsystemSolver& solver(int i) { return *solvers_[static_cast<std::size_t>(i)]; }
 
  private:

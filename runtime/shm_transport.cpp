@@ -44,6 +44,10 @@ ShmTransport::ShmTransport(const std::vector<const ocp::OcpProblem*>& problems, 
       throw std::invalid_argument("ShmTransport: slot " + std::to_string(i) + " (" + link_.slot(i).name() +
                                   ") was not made for subsystem " + p.subsystem.name);
     plans_.push_back(Eigen::VectorXd::Zero(p.layout.numVariables()));
+    prices_.push_back(ocp::makeCouplingPrices(p));
+    price_nlps_.push_back(p.settings.coupling_prices ? std::make_unique<ocp::OcpNlp>(p) : nullptr);
+    job_parameters_.push_back(ocp::makeParameters(p));
+    duals_.push_back(Eigen::VectorXd::Zero(p.layout.numConstraints()));
   }
   results_.resize(problems_.size());
   jobs_.assign(problems_.size(), admm::Job::Warm);
@@ -83,7 +87,10 @@ void ShmTransport::start(int i, admm::Job job, const ocp::OcpParameters& paramet
   const auto ui = static_cast<std::size_t>(i);
   if (pending_[ui]) throw std::logic_error("ShmTransport: a job of subsystem " + link_.slot(i).name() + " is pending");
   ipc::CoordinatorSlot& slot = link_.slot(i);
-  if (job != admm::Job::Shift) ocp::packParameters(*problems_[ui], parameters, slot.parameters.data());
+  if (job != admm::Job::Shift) {
+    ocp::packParameters(*problems_[ui], parameters, slot.parameters.data());
+    if (price_nlps_[ui]) job_parameters_[ui] = parameters;  // same sizes: no allocation
+  }
   *link_.consensus().iteration = iteration;
   jobs_[ui] = job;
   pending_[ui] = true;
@@ -134,6 +141,11 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
   r.solve_seconds = st.solve_time_s;
   r.eval_seconds = st.eval_time_s;
   plans_[ui] = slot.primal;
+  if (price_nlps_[ui] && r.accepted && jobs_[ui] != admm::Job::Shift) {
+    duals_[ui] = slot.dual;
+    price_nlps_[ui]->setParameters(job_parameters_[ui]);
+    price_nlps_[ui]->couplingPrices(plans_[ui], duals_[ui], prices_[ui]);
+  }
   return r;
 }
 

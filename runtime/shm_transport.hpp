@@ -6,12 +6,14 @@
 // allocation-free except the error paths.
 
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "coordinator/transport.hpp"
 #include "ipc/link.hpp"
+#include "subsystem_solver/ocp_nlp.hpp"
 
 namespace splitmpc::runtime {
 
@@ -30,6 +32,7 @@ class ShmTransport : public admm::SubsystemTransport {
   void start(int i, admm::Job job, const ocp::OcpParameters& parameters, int max_iter, std::uint64_t iteration) override;
   const ocp::SolveResult& finish(int i) override;
   const Eigen::VectorXd& plan(int i) const override { return plans_[static_cast<std::size_t>(i)]; }
+  const ocp::CouplingPrices& prices(int i) const override { return prices_[static_cast<std::size_t>(i)]; }
 
   void abandonPending() override;
   /// Longest wait for one answer from now on (e.g. shorter once the cold start-up is done, so that
@@ -42,6 +45,13 @@ class ShmTransport : public admm::SubsystemTransport {
   std::chrono::microseconds timeout_;
   std::uint64_t tick_ = 0;
   std::vector<Eigen::VectorXd> plans_;
+  // Coupling prices (when the OCP settings ask for them) are evaluated here, from the plan and the
+  // constraint multipliers the solver publishes and the parameters of the job, by the same code
+  // as in the solver's process (OcpNlp::couplingPrices), so the iterates match the in-process ones.
+  std::vector<ocp::CouplingPrices> prices_;
+  std::vector<std::unique_ptr<ocp::OcpNlp>> price_nlps_;
+  std::vector<ocp::OcpParameters> job_parameters_;
+  std::vector<Eigen::VectorXd> duals_;
   std::vector<ocp::SolveResult> results_;
   std::vector<admm::Job> jobs_;
   std::vector<bool> pending_;

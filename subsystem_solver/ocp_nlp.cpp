@@ -539,6 +539,12 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
         }
       }
     }
+    // Coupling prices of the ADMM (linear in x): over the node's variables.
+    if (par_.linear_cost.size() == n_) {
+      const int o = L_.x(k), len = L_.nodeSize(k);
+      f += par_.linear_cost.segment(o, len).dot(Eigen::Map<const Eigen::VectorXd>(x + o, len));
+      if (derivatives) grad_.segment(o, len) += par_.linear_cost.segment(o, len);
+    }
     // Nonlinear point residuals: swing feet (owned) and tracked end-effectors.
     bool any = false;
     for (int c = 0; c < L_.nc && !any; ++c) any = !ref_.stance(p_.subsystem.contacts[static_cast<std::size_t>(c)], k);
@@ -570,6 +576,34 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
     }
   }
   return f;
+}
+
+void OcpNlp::couplingPrices(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, CouplingPrices& out) {
+  const model::Model& md = p_.model;
+  const double dt = p_.settings.dt;
+  out.q.setZero();
+  out.v.setZero();
+  out.a.setZero();
+  out.forces.setZero();
+  out.base_q.setZero();
+  out.base_v.setZero();
+  out.base_a.setZero();
+  for (int k = 0; k < L_.N; ++k) {
+    const Eigen::Matrix<double, 6, 1> mu = lambda.segment<6>(L_.dynamics(k));
+    if (mu.isZero(0.0)) continue;  // free base rows (no contacts) or an idle interval
+    computeNodeDynamicsDerivatives(x.data(), k);  // rows g = dt (RNEA - J^T lambda) - dt S tau
+    for (int j = 0; j < md.nj; ++j) {
+      out.q(j, k) = mu.dot(Dq_.block<6, 1>(0, 6 + j));
+      out.v(j, k) = dt * mu.dot(data_.dtau_dv.block<6, 1>(0, 6 + j));
+      out.a(j, k) = dt * mu.dot(Mn_.block<6, 1>(0, 6 + j));
+    }
+    out.base_q.col(k).noalias() = DqBase_.topLeftCorner<6, 7>().transpose() * mu;
+    out.base_v.col(k) = dt * data_.dtau_dv.topLeftCorner<6, 6>().transpose() * mu;
+    out.base_a.col(k) = dt * Mn_.topLeftCorner<6, 6>().transpose() * mu;
+    // d(rows)/d(lambda_c) = -dt J_c^T (linear rows of the LWA Jacobian, base columns).
+    for (std::size_t c = 0; c < md.contact_frames.size(); ++c)
+      out.forces.block<3, 1>(3 * static_cast<Eigen::Index>(c), k) = -dt * Jc_[c].topLeftCorner<3, 6>() * mu;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -648,6 +682,11 @@ bool OcpNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Number* x_
   }
   for (int k = 0; k < L_.N; ++k) {
     for (int r = 0; r < L_.dynamicsRows(); ++r) g_l[L_.dynamics(k) + r] = g_u[L_.dynamics(k) + r] = 0.0;
+    if (p_.settings.free_base_dynamics && L_.nc == 0)
+      for (int r = 0; r < 6; ++r) {
+        g_l[L_.dynamics(k) + r] = -kInf;
+        g_u[L_.dynamics(k) + r] = kInf;
+      }
     for (int r = 0; r < L_.integrationRows(); ++r) g_l[L_.integration(k) + r] = g_u[L_.integration(k) + r] = 0.0;
     for (int c = 0; c < L_.nc; ++c) {
       const int cf = p_.subsystem.contacts[static_cast<std::size_t>(c)];

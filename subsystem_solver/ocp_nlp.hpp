@@ -67,6 +67,10 @@ class OcpNlp : public Ipopt::TNLP {
   /// Structural non-zeros of eval_h for the configured Hessian mode (lower triangle).
   int hessianNonZeros() const { return nnz_h_; }
 
+  /// The coupling prices of the plan x with constraint multipliers lambda (m), for the parameters
+  /// last set (see CouplingPrices). Allocates nothing once `out` has makeCouplingPrices' sizes.
+  void couplingPrices(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, CouplingPrices& out);
+
   /// Full robot configuration (nq, normalized quaternion) and velocity (nv) at node k of the NLP
   /// vector x, joints not owned taken from the parameters.
   void nodeState(const double* x, int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const;

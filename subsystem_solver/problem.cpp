@@ -67,6 +67,20 @@ OcpParameters makeParameters(const OcpProblem& p) {
   r.other_forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.other_contacts.size()), N);
   r.twist_target = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, N + 1);
   r.proximal_x = Eigen::MatrixXd::Zero(p.layout.nx(), N + 1);
+  r.linear_cost = Eigen::VectorXd::Zero(p.layout.numVariables());
+  return r;
+}
+
+CouplingPrices makeCouplingPrices(const OcpProblem& p) {
+  const int N = p.layout.N;
+  CouplingPrices r;
+  r.q = Eigen::MatrixXd::Zero(p.model.nj, N + 1);
+  r.v = Eigen::MatrixXd::Zero(p.model.nj, N + 1);
+  r.a = Eigen::MatrixXd::Zero(p.model.nj, N);
+  r.forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.model.contact_frames.size()), N);
+  r.base_q = Eigen::MatrixXd::Zero(7, N + 1);
+  r.base_v = Eigen::MatrixXd::Zero(6, N + 1);
+  r.base_a = Eigen::MatrixXd::Zero(6, N);
   return r;
 }
 
@@ -86,6 +100,7 @@ void checkParameters(const OcpProblem& p, const OcpParameters& r) {
   same(r.other_forces, nf, N, "other_forces");
   same(r.twist_target, 6, N + 1, "twist_target");
   same(r.proximal_x, p.layout.nx(), N + 1, "proximal_x");
+  same(r.linear_cost, p.layout.numVariables(), 1, "linear_cost");
   if (!(r.rho >= 0.0) || !(r.sigma >= 0.0)) throw std::invalid_argument("OcpParameters: rho and sigma must be >= 0");
 }
 

@@ -52,7 +52,32 @@ struct OcpParameters {
   double rho = 0.0;              // weight of 0.5 rho |v_base_k - twist_target_k|^2
   Eigen::MatrixXd proximal_x;    // nx x (N+1): proximal target of x_k (layout order)
   double sigma = 0.0;            // weight of 0.5 sigma |x_k - proximal_x_k|^2
+  /// n (layout.numVariables()): linear cost term linear_cost . x, the coupling prices of the ADMM
+  /// (the other subsystems' base-row multipliers times the derivatives of their base rows with
+  /// respect to this subsystem's joints and forces; see CouplingPrices).
+  Eigen::VectorXd linear_cost;
 };
+
+/// What a solved subsystem reports about its base dynamics rows: mu_k^T d(base rows_k)/d(quantity)
+/// for every joint and contact force of the robot (own and others'), with mu_k the Ipopt
+/// multipliers of its 6 base rows of interval k (Lagrangian f + mu^T g). The ADMM averages them
+/// over the subsystems and adds the result to each owner's cost as a linear term
+/// (OcpParameters::linear_cost): every subsystem then sees the effect of its joints and forces on
+/// the base dynamics of the whole robot, and the fixed point satisfies the centralized optimality
+/// conditions (the replicated base rows' multipliers add up to the centralized one) instead of
+/// being a Nash equilibrium of the local problems.
+struct CouplingPrices {
+  Eigen::MatrixXd q;       // nj x (N+1), YAML joint order: per joint angle at node k (k < N used)
+  Eigen::MatrixXd v;       // nj x (N+1): per joint velocity at node k
+  Eigen::MatrixXd a;       // nj x N: per joint acceleration of interval k
+  Eigen::MatrixXd forces;  // 3 nc x N, YAML contact order: per contact force component
+  Eigen::MatrixXd base_q;  // 7 x (N+1): per base position and raw quaternion coordinate at node k
+  Eigen::MatrixXd base_v;  // 6 x (N+1): per base twist coordinate at node k
+  Eigen::MatrixXd base_a;  // 6 x N: per base acceleration coordinate of interval k
+};
+
+/// Zero prices of the right sizes.
+CouplingPrices makeCouplingPrices(const OcpProblem& problem);
 
 /// Zero parameters of the right sizes (rho = sigma = 0: the centralized problem).
 OcpParameters makeParameters(const OcpProblem& problem);

@@ -59,6 +59,12 @@ struct OcpSettings {
   // time per warm MPC iteration of the centralized quadruped by a quarter to a third against
   // Ipopt's defaults (same-run A/B on one core).
   int mumps_permuting_scaling = 0;
+  // Local problems of the ADMM only (set by admm::subsystemSettings from config/admm.yaml, not read
+  // from ocp.yaml): a subsystem without contacts leaves its 6 base dynamics rows free (its coupling
+  // wrench F_i of eq. 7a is whatever makes its copy of the base follow the consensus) ...
+  bool free_base_dynamics = false;
+  // ... and every accepted solve computes the coupling prices of its plan (CouplingPrices).
+  bool coupling_prices = false;
 
   /// Where these settings came from (file path or "<defaults>"), for error messages.
   std::string source = "<defaults>";

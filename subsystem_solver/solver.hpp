@@ -61,6 +61,10 @@ class SubsystemSolver {
   /// Full robot q (nq) and v (nv) at node k of the current plan (others from the parameters).
   void planState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const;
 
+  /// Coupling prices of the current plan (computed at each accepted solve when
+  /// settings.coupling_prices; zero otherwise). See CouplingPrices.
+  const CouplingPrices& prices() const { return prices_; }
+
   const OcpProblem& problem() const { return problem_; }
   OcpNlp& nlp() { return *nlp_; }
   Ipopt::IpoptApplication& application() { return *app_; }
@@ -75,6 +79,7 @@ class SubsystemSolver {
   bool has_solution_ = false;
   Eigen::VectorXd solution_;
   Eigen::VectorXd guess_x_, guess_zl_, guess_zu_, guess_lambda_;
+  CouplingPrices prices_;
 };
 
 }  // namespace splitmpc::ocp

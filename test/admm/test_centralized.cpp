@@ -1,12 +1,12 @@
 // Fig. 5: the converged distributed solution matches the centralized solution of the same problem
 // (same initial state, reference and OCP settings): base trajectory, joint trajectories and the
 // first-node torques.
-// NOT MET yet (hidden, tag [.goal]: the default run holds no case that
-// cannot fail; `splitmpc_test_admm "[goal]"` runs and measures them): the ADMM fixed point is not the centralized optimum. A subsystem lacks
-// the others' rows that depend on the shared base (their joint-torque and contact rows and their
-// multipliers), and only the base twist is in consensus. Quadruped: base 9 mm, 0.002 rad, joints
-// 0.025 rad, torques 5.2 % of the limit. With the arm, the arm joints swing to their velocity
-// limits to drive their own copy of the base (joints 0.65 rad off).
+// The fixed point is the centralized optimum only with the coupling prices (admm.hpp): without
+// them a subsystem ignores how its joints and forces enter the others' copies of the base rows and
+// the ADMM converges to a Nash equilibrium of the local problems (measured before the prices, rho
+// 200, full base weights in each local cost: quadruped base 9 mm, joints 0.025 rad, torques 5.2 %
+// of the limit; with the arm's base rows imposed its joints swung to their velocity limits, 0.65
+// rad off).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -81,7 +81,7 @@ void report(const std::string& name, const Match& m) {
 
 }  // namespace
 
-TEST_CASE("centralized: the converged front/hind solution matches the centralized one", "[centralized][.goal]") {
+TEST_CASE("centralized: the converged front/hind solution matches the centralized one", "[centralized]") {
   const Match m = compare("quadruped", "quadruped_front_hind");
   report("quadruped", m);
   // Bounds of issue 5: 1 cm, 0.02 rad, 0.02 rad, 5 % of the torque limit.
@@ -92,7 +92,7 @@ TEST_CASE("centralized: the converged front/hind solution matches the centralize
   CHECK(m.torque_share <= 0.05);
 }
 
-TEST_CASE("centralized: the converged front/hind/arm solution matches the centralized one", "[centralized][.goal]") {
+TEST_CASE("centralized: the converged front/hind/arm solution matches the centralized one", "[centralized]") {
   const Match m = compare("quadruped_arm", "quadruped_arm_front_hind_arm");
   report("quadruped_arm", m);
   CHECK(m.residual < 1e-3);

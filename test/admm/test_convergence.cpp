@@ -97,10 +97,10 @@ TEST_CASE("convergence: quadruped front/hind reaches ||r|| < 1e-3 within 20 iter
   convergence("quadruped", "quadruped_front_hind");
 }
 
-// NOT MET for every trial yet (hidden, tag [.goal]: the default run holds no case that
-// cannot fail; `splitmpc_test_admm "[goal]"` runs and measures them): the arm case converges more slowly (mean ||r|| about
-// 1.6e-3 after 20 iterations; about half of the trials below 1e-3 by iteration 20).
+// The arm leaves its base rows free (free_contactless_base): with them imposed it converged in
+// about half of the trials only (mean ||r|| 1.6e-3 after 20 iterations), the arm swinging to move
+// its own copy of the base.
 TEST_CASE("convergence: quadruped with arm front/hind/arm reaches ||r|| < 1e-3 within 20 iterations",
-          "[convergence][.goal]") {
+          "[convergence]") {
   convergence("quadruped_arm", "quadruped_arm_front_hind_arm");
 }

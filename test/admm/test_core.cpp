@@ -11,6 +11,7 @@
 
 #include "admm_test_util.hpp"
 #include "model/config_error.hpp"
+#include "subsystem_solver/ocp_nlp.hpp"
 
 using namespace splitmpc;
 
@@ -67,7 +68,7 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
         "rhoo (line 1): unknown key (expected one of: rho, sigma, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
-        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost)");
+        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices)");
   CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
@@ -174,4 +175,33 @@ TEST_CASE("core: the in-process driver is deterministic (bitwise equal iterates)
   }
   for (int n = 0; n < 4; ++n) CHECK(residuals[0][static_cast<std::size_t>(n)] == residuals[1][static_cast<std::size_t>(n)]);
   for (std::size_t i = 0; i < twists[0].size(); ++i) CHECK((twists[0][i] - twists[1][i]).norm() == 0.0);
+}
+
+TEST_CASE("core: free_contactless_base frees the base rows of the arm only, and sets the prices flag", "[core]") {
+  const model::RobotDescription robot = test::loadRobot("quadruped_arm");
+  const auto parts = ocp::loadPartition(ocp::partitionPath("quadruped_arm_front_hind_arm"), robot);
+  for (const bool free_base : {true, false}) {
+    admm::AdmmSettings as = test::admmSettings();
+    as.free_contactless_base = free_base;
+    const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), static_cast<int>(parts.size()), as);
+    CHECK(local.coupling_prices == as.coupling_prices);
+    for (const auto& s : parts) {
+      const ocp::OcpProblem p(robot, s, local);
+      ocp::OcpNlp nlp(p);
+      nlp.setReference(ocp::standingReference(robot, p.model, 4));
+      Eigen::VectorXd xl, xu, gl, gu;
+      nlp.bounds(xl, xu, gl, gu);
+      const bool expect_free = free_base && s.nc() == 0;
+      for (int k = 0; k < 4; ++k)
+        for (int r = 0; r < 6; ++r) {
+          const int row = p.layout.dynamics(k) + r;
+          INFO(s.name << " free_contactless_base " << free_base << " row " << row);
+          CHECK((gl[row] < -1e18 && gu[row] > 1e18) == expect_free);
+          CHECK((gl[row] == 0.0 && gu[row] == 0.0) == !expect_free);
+        }
+      // The joint rows are always imposed.
+      CHECK(gl[p.layout.dynamics(0) + 6] == 0.0);
+      CHECK(gu[p.layout.dynamics(0) + 6] == 0.0);
+    }
+  }
 }

@@ -5,10 +5,11 @@
 // After each shift the forces of the new last interval handed to the others follow the next
 // contact schedule (AdmmDriver::shift(next)); without that, stale tail forces made local solves
 // infeasible within ~10 cycles.
-// NOT MET yet (hidden, tag [.goal]: the default run holds no case that
-// cannot fail; `splitmpc_test_admm "[goal]"` runs and measures them): the residual sits at ~2e-2..4e-2 (quadruped mean 4.3e-2, arm 5.7e-2)
-// with spikes of 0.2..0.5 when a foot changes contact at the start of the horizon; no local
-// solve is rejected. The mismatch concentrates at the last nodes of the horizon.
+// NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
+// `splitmpc_test_admm "[goal]"` runs and measures them): with the coupling prices, rho 50, the
+// residual sits at mean 6.1e-2, worst 0.11 (quadruped) and 7.4e-2, 0.12 (arm), spread over the
+// horizon (per node 2e-3..2e-2, largest at the last two nodes); no local solve is rejected. (Before
+// the prices, rho 200: quadruped mean 4.3e-2 with spikes of 0.2..0.5 at contact changes.)
 #include <catch2/catch.hpp>
 
 #include <fstream>

@@ -37,7 +37,7 @@ TEST_CASE("the shared-memory transport allocates nothing per job", "[processes][
   const long n = splitmpc::testing::allocationsDuring([&] {
     for (std::uint64_t k = 1; k <= 20; ++k) {
       t->setTick(q, v, ref, k);
-      for (int i = 0; i < 2; ++i) t->start(i, admm::Job::Warm, par[static_cast<std::size_t>(i)], 1, k);
+      for (int i = 0; i < 2; ++i) t->start(i, admm::Job::Warm, par[static_cast<std::size_t>(i)], 3, k);
       for (int i = 0; i < 2; ++i) accepted += t->finish(i).accepted ? 1 : 0;
       for (int i = 0; i < 2; ++i) t->start(i, admm::Job::Shift, par[static_cast<std::size_t>(i)], -1, k);
       for (int i = 0; i < 2; ++i) t->finish(i);
