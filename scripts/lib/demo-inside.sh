@@ -27,8 +27,14 @@ if [ -n "$lcmlog" ]; then
   echo $! >> "$logs/pids"
 fi
 rm -f "$logs/simulator.json" "$logs/coordinator.json" "$logs/summary.json"
+# The run's shared-memory segment is /dev/shm/splitmpc_RUN-ID: an explicit id (unless the caller
+# gives one) so that a segment left by a killed coordinator can be found and removed below.
+run_id=demo_$$
+for ((i = 0; i < ${#coordinator_args[@]}; i++)); do
+  [ "${coordinator_args[$i]}" = --run-id ] && run_id=${coordinator_args[$((i + 1))]:-$run_id}
+done
 "$bin/coordinator/splitmpc_coordinator" --robot "$robot" --log-dir "$logs" --summary "$logs/coordinator.json" \
-  "${coordinator_args[@]}" \
+  --run-id "$run_id" "${coordinator_args[@]}" \
   > "$logs/coordinator.log" 2>&1 &
 coordinator=$!
 children+=($coordinator)
@@ -52,10 +58,29 @@ echo $simulator >> "$logs/pids"
 wait $simulator
 sim_rc=$?
 
-coordinator_alive=1
-kill -0 $coordinator 2>/dev/null || coordinator_alive=0
+coordinator_alive=1 coordinator_rc=0
+if ! kill -0 $coordinator 2>/dev/null; then
+  coordinator_alive=0
+  wait $coordinator
+  coordinator_rc=$?
+fi
 cleanup
 children=()
+# What a killed process could not clean up: its solver processes end by themselves
+# (PR_SET_PDEATHSIG), a coordinator's segment stays; remove it and say so.
+for _ in $(seq 50); do
+  pgrep -f "splitmpc_subsystem_solver.*--run-id $run_id( |$)" >/dev/null || break
+  sleep 0.1
+done
+if pgrep -f "splitmpc_subsystem_solver.*--run-id $run_id( |$)" >/dev/null; then
+  echo "demo: solver processes of run $run_id outlived their coordinator; killing them"
+  pkill -KILL -f "splitmpc_subsystem_solver.*--run-id $run_id( |$)" || true
+fi
+if [ -e "/dev/shm/splitmpc_$run_id" ]; then
+  rm -f "/dev/shm/splitmpc_$run_id"
+  echo "demo: removed the shared-memory segment /dev/shm/splitmpc_$run_id left by the coordinator"
+fi
+signal_name() { kill -l "$1" 2>/dev/null || echo "$1"; }
 
 # The simulator's closing summary, then the coordinator's.
 grep -v '^$' "$logs/simulator.log" | tail -n 12
@@ -88,13 +113,21 @@ echo "demo summary: fell $(value "$sim_json" fell); mean velocity $(value "$sim_
   "$logs/summary.json"
 
 if [ $coordinator_alive = 0 ]; then
-  echo "demo: the coordinator ended before the simulator; see $logs/coordinator.log"
+  if [ $coordinator_rc -gt 128 ]; then
+    echo "demo: the coordinator was killed by signal $((coordinator_rc - 128)) (SIG$(signal_name $((coordinator_rc - 128)))) before the simulator ended; see $logs/coordinator.log"
+  else
+    echo "demo: the coordinator ended (exit code $coordinator_rc) before the simulator; see $logs/coordinator.log"
+  fi
   exit 1
 fi
 case $sim_rc in
   0) ;;
   2) echo "demo: the simulator stopped: no command answered its state (see $logs/simulator.log)" ;;
   3) echo "demo: the simulator stopped: MuJoCo reported an unstable simulation (see $logs/simulator.log)" ;;
-  *) echo "demo: the simulator exited with code $sim_rc (see $logs/simulator.log)" ;;
+  *) if [ $sim_rc -gt 128 ]; then
+       echo "demo: the simulator was killed by signal $((sim_rc - 128)) (SIG$(signal_name $((sim_rc - 128)))); the coordinator and its solvers were stopped (see $logs/simulator.log)"
+     else
+       echo "demo: the simulator exited with code $sim_rc (see $logs/simulator.log)"
+     fi ;;
 esac
 exit $sim_rc
