@@ -17,6 +17,10 @@ StateCheck checkState(const model::RobotDescription& robot, const lcmt_robot_sta
              std::to_string(7 + nj) + ", nv " + std::to_string(6 + nj) + ")";
     return StateCheck::kWrongSize;
   }
+  if (!std::isfinite(s.sim_time)) {  // the MPC's references and horizon shifts are computed from it
+    if (why) *why = "non-finite sim_time";
+    return StateCheck::kNonFinite;
+  }
   for (double x : s.q)
     if (!std::isfinite(x)) {
       if (why) *why = "non-finite value in q";

@@ -33,7 +33,8 @@ inline constexpr double kDefaultPhysicsDt = 0.001;
 enum class StateCheck { kOk, kWrongSize, kNonFinite, kBadQuaternion };
 
 /// Checks an lcmt_robot_state against the robot: sizes (nq = 7 + nj, nv = 6 + nj, num_joints = nj),
-/// finite q and v, unit base quaternion (|norm - 1| <= 1e-3). `why` (if given) says what is wrong.
+/// finite q, v and sim_time, unit base quaternion (|norm - 1| <= 1e-3). `why` (if given) says what
+/// is wrong.
 StateCheck checkState(const model::RobotDescription& robot, const lcmt_robot_state& state, std::string* why = nullptr);
 
 class StandController {

@@ -21,7 +21,10 @@ inline void onlyKeys(const std::string& file, const YAML::Node& map, const std::
   if (!map.IsMap())
     throw configError(file, prefix.empty() ? "document" : at(map, prefix), "is not a mapping (expected keys " + joinNames(known) + ")");
   for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())  // e.g. `[]: 1` or `{a: 1}: 1`; as<std::string>() would throw YAML::BadConversion
+      throw configError(file, at(kv.first, prefix.empty() ? "key" : prefix + ".<key>"),
+                        "is not a name (expected one of: " + joinNames(known) + ")");
+    const std::string k = kv.first.Scalar();
     bool ok = false;
     for (const auto& n : known) ok = ok || n == k;
     if (!ok) throw configError(file, at(kv.first, prefix.empty() ? k : prefix + "." + k), "unknown key (expected one of: " + joinNames(known) + ")");

@@ -133,6 +133,21 @@ bool finitePose(const urdf::Pose& p) {
          std::isfinite(p.rotation.w);
 }
 
+// Bounds far beyond any robot that keep the model's arithmetic finite: with finite but huge values
+// (an origin at 1e308 m, a mass of 1e308 kg) folding fixed links and the mass matrix overflow to
+// inf. Within them the largest mass-matrix entry is below ~1e6 kg * (bodies * 1e3 m)^2.
+constexpr double kMaxOffset = 1e3;   // m, |x|, |y|, |z| of an <origin>
+constexpr double kMaxMass = 1e6;     // kg
+constexpr double kMaxInertia = 1e6;  // kg m^2, |entry| of an <inertia>
+
+/// "" if the origin's offsets are within kMaxOffset, else "xyz=(...) m (expected ...)".
+std::string offsetProblem(const urdf::Pose& p) {
+  const urdf::Vector3& x = p.position;
+  if (std::abs(x.x) <= kMaxOffset && std::abs(x.y) <= kMaxOffset && std::abs(x.z) <= kMaxOffset) return "";
+  return "xyz=(" + formatNumber(x.x) + ", " + formatNumber(x.y) + ", " + formatNumber(x.z) +
+         ") m (expected |x|, |y|, |z| <= " + formatNumber(kMaxOffset) + " m)";
+}
+
 std::string fileName(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 urdf::ModelInterfaceSharedPtr parseUrdf(const YamlFile& yaml, const YAML::Node& urdf_node,
@@ -176,9 +191,14 @@ void checkInertial(const std::string& urdf_path, const urdf::Link& link, bool is
   const urdf::Inertial& in = *link.inertial;
   if (!finitePose(in.origin))
     throw configError(urdf_path, element + "<origin>", "is not finite (expected finite xyz/rpy)");
+  if (const std::string problem = offsetProblem(in.origin); !problem.empty())
+    throw configError(urdf_path, element + "<origin>", problem);
   if (!std::isfinite(in.mass) || in.mass <= 0.0)
     throw configError(urdf_path, element + "<mass>",
                       "value " + formatNumber(in.mass) + " (expected a finite mass > 0 kg)");
+  if (in.mass > kMaxMass)
+    throw configError(urdf_path, element + "<mass>",
+                      "value " + formatNumber(in.mass) + " (expected a mass <= " + formatNumber(kMaxMass) + " kg)");
   const double c[6] = {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz};
   std::ostringstream values;
   values.precision(10);
@@ -188,6 +208,10 @@ void checkInertial(const std::string& urdf_path, const urdf::Link& link, bool is
     if (!std::isfinite(v))
       throw configError(urdf_path, element + "<inertia>",
                         values.str() + " (expected finite values in kg m^2)");
+  for (double v : c)
+    if (std::abs(v) > kMaxInertia)
+      throw configError(urdf_path, element + "<inertia>",
+                        values.str() + " (expected values of magnitude <= " + formatNumber(kMaxInertia) + " kg m^2)");
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
@@ -258,12 +282,32 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
     yaml.fail(base_node, "base_link",
               "'" + d.base_link + "' is not the root link of " + urdf_name + " (expected the root link '" +
                   root_name + "', which becomes the floating base)");
+  // urdfdom takes the link without a parent joint as the root but does not check that every other
+  // link hangs below it: joints that form a loop (e.g. a joint whose <parent> is its own child's
+  // descendant) leave links that no walk from the root reaches, and the model would lack them.
+  {
+    std::set<std::string> reached;
+    std::vector<const urdf::Link*> stack = {urdf.getRoot().get()};
+    while (!stack.empty()) {
+      const urdf::Link* link = stack.back();
+      stack.pop_back();
+      if (!reached.insert(link->name).second) continue;
+      for (const auto& child : link->child_links) stack.push_back(child.get());
+    }
+    for (const auto& kv : urdf.links_)
+      if (!reached.count(kv.first))
+        throw configError(d.urdf_path, "link '" + kv.first + "'",
+                          "is not below the root link '" + root_name +
+                              "' (its joints form a loop; expected a tree of joints from the root)");
+  }
 
   // ---- URDF joints and links -----------------------------------------------------------------
   for (const auto& kv : urdf.joints_) {
     const urdf::Joint& j = *kv.second;
     if (!finitePose(j.parent_to_joint_origin_transform))
       throw configError(d.urdf_path, "joint '" + j.name + "' <origin>", "is not finite (expected finite xyz/rpy)");
+    if (const std::string problem = offsetProblem(j.parent_to_joint_origin_transform); !problem.empty())
+      throw configError(d.urdf_path, "joint '" + j.name + "' <origin>", problem);
     if (j.type == urdf::Joint::FIXED) continue;
     if (j.type != urdf::Joint::REVOLUTE)
       throw configError(d.urdf_path, "joint '" + j.name + "'",

@@ -58,7 +58,9 @@ struct RobotDescription {
 /// Throws splitmpc::ConfigError naming file, element, value and expectation on any problem:
 /// unreadable/unparsable files, missing keys, unknown or duplicate names, non-revolute or unlisted
 /// moving joints, non-positive masses, inertias that are not positive definite or violate the
-/// triangle inequality, bad limits, postures outside the limits, non-finite numbers.
+/// triangle inequality, links not below the root (joint loops), bad limits, postures outside the
+/// limits, non-finite numbers, <origin> offsets beyond 1e3 m, masses beyond 1e6 kg, inertia
+/// entries beyond 1e6 kg m^2.
 RobotDescription loadRobotDescription(const std::string& yaml_path);
 
 /// Path of the YAML of the robot `name` in the source tree's config/robots/ folder (set at build

@@ -1,6 +1,7 @@
 #include "simulator/simulator_config.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include <yaml-cpp/yaml.h>
@@ -10,11 +11,13 @@
 namespace splitmpc::sim {
 namespace {
 
-// Whole number of physics steps in `seconds` (to 1e-9 of a step), or -1.
+// Whole number of physics steps in `seconds` (to 1e-9 of a step), or -1 (also above INT_MAX steps,
+// e.g. physics_rate 1e308, which static_cast<int> could not represent).
 int wholeSteps(double seconds, double rate) {
   const double n = seconds * rate;
   const double r = std::round(n);
-  return (r >= 1.0 && std::abs(n - r) < 1e-9 * std::max(1.0, r)) ? static_cast<int>(r) : -1;
+  const bool representable = r >= 1.0 && r <= static_cast<double>(std::numeric_limits<int>::max());
+  return (representable && std::abs(n - r) < 1e-9 * std::max(1.0, r)) ? static_cast<int>(r) : -1;
 }
 
 class Reader {
@@ -24,7 +27,10 @@ class Reader {
   void checkKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed) {
     if (!node.IsMap()) throw configError(file_, where.empty() ? "(top level)" : where, "expected a mapping");
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())  // e.g. `[]: 1`; as<std::string>() would throw YAML::BadConversion
+        throw configError(file_, where.empty() ? "key" : where + ".<key>",
+                          "is not a name (expected one of: " + joinNames(std::vector<std::string>(allowed.begin(), allowed.end())) + ")");
+      const std::string key = kv.first.Scalar();
       if (!allowed.count(key)) {
         std::vector<std::string> names(allowed.begin(), allowed.end());
         throw configError(file_, where.empty() ? key : where + "." + key,

@@ -32,7 +32,10 @@ std::vector<std::string> names(const std::string& file, const YAML::Node& node, 
 
 void onlyKeys(const std::string& file, const YAML::Node& map, const std::string& key, const std::vector<std::string>& known) {
   for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())  // e.g. `[]: 1`; as<std::string>() would throw YAML::BadConversion
+      throw configError(file, where(kv.first, key.empty() ? "key" : key + ".<key>"),
+                        "is not a name (expected one of: " + joinNames(known) + ")");
+    const std::string k = kv.first.Scalar();
     if (std::find(known.begin(), known.end(), k) == known.end())
       throw configError(file, where(kv.first, key.empty() ? k : key + "." + k), "unknown key (expected one of: " + joinNames(known) + ")");
   }

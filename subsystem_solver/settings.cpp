@@ -27,7 +27,9 @@ class Reader {
   void onlyKeys(const YAML::Node& map, const std::string& key, const std::set<std::string>& known) const {
     if (!map.IsMap()) fail(map, key, "is not a mapping (expected keys " + list(known) + ")");
     for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())  // e.g. `[]: 1`; as<std::string>() would throw YAML::BadConversion
+        fail(kv.first, key.empty() ? "key" : key + ".<key>", "is not a name (expected one of: " + list(known) + ")");
+      const std::string k = kv.first.Scalar();
       if (!known.count(k))
         fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (expected one of: " + list(known) + ")");
     }
@@ -186,7 +188,7 @@ OcpSettings loadOcpSettings(const std::string& path) {
     if (const YAML::Node o = w["joint_position_overrides"]) {
       if (!o.IsMap()) r.fail(o, "weights.joint_position_overrides", "is not a mapping (expected {JOINT: weight})");
       for (const auto& kv : o) {
-        const std::string joint = kv.first.as<std::string>();
+        const std::string joint = r.string(kv.first, "weights.joint_position_overrides.<key>");
         cw.joint_position_overrides[joint] = r.number(kv.second, "weights.joint_position_overrides." + joint, "1/rad^2");
       }
     }

@@ -12,3 +12,9 @@ splitmpc_catch_tests(splitmpc_test_faults faults)
 add_test(NAME faults.bad_config_stops_startup
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_config.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(faults.bad_config_stops_startup PROPERTIES LABELS faults TIMEOUT 120)
+
+# Bounded, seeded fuzzing of the YAML/URDF loaders, --cores and the LCM decoders (test_fuzz.cpp).
+add_executable(splitmpc_test_fuzz test_fuzz.cpp)
+target_link_libraries(splitmpc_test_fuzz PRIVATE splitmpc_runtime splitmpc_simulator splitmpc_lcm yaml-cpp Catch2::Catch2)
+target_compile_definitions(splitmpc_test_fuzz PRIVATE SPLITMPC_TEST_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
+catch_discover_tests(splitmpc_test_fuzz EXTRA_ARGS --warn NoTests PROPERTIES LABELS faults TIMEOUT 120)
