@@ -1,12 +1,15 @@
-// Faults of the solver processes in the middle of an MPC run (real splitmpc_subsystem_solver
-// processes, front/hind, N = 10, the coordinator's MpcController with ProcessRuntime's restart as
-// its recovery): a solver killed with SIGKILL, or stopped with SIGSTOP (hung), is detected, the
-// cycle is commanded from the remaining plans, the process is replaced and re-attached, its
-// subsystem re-solved cold, and the next cycles are normal again, within 1 s of the fault.
+// Faults of the solver processes in the middle of an MPC trot (real splitmpc_subsystem_solver
+// processes, front/hind, N = 10, trot reference at 0.3 m/s, the coordinator's MpcController with
+// ProcessRuntime's restart as its recovery): a solver killed with SIGKILL, or stopped with SIGSTOP
+// (hung), is detected, the cycle is commanded from the remaining plans, the process is replaced
+// and re-attached, its subsystem re-solved cold, and the next cycles are normal again, within 1 s
+// of the fault. A solver stopped for less than the timeout and continued (SIGCONT) only delays
+// its answer: no restart, consensus goes on.
 #define CATCH_CONFIG_MAIN
 #include <catch2/catch.hpp>
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -26,6 +29,13 @@ lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, doub
   return testing::robotStateMessage(robot, robot.nominalConfiguration(), seq, t);
 }
 
+coordinator::MpcSettings trotSettings() {
+  coordinator::MpcSettings ms;
+  ms.gait.gait = "trot";
+  ms.gait.velocity[0] = 0.3;
+  return ms;
+}
+
 void faultAndRecover(int signal_number) {
   runtime::RunConfig config;
   config.robot_yaml = model::robotYamlPath("quadruped");
@@ -38,9 +48,7 @@ void faultAndRecover(int signal_number) {
   opt.run_id = "test_faults_" + std::to_string(::getpid()) + "_" + std::to_string(signal_number);
   runtime::ProcessRuntime rt(run, opt);
   admm::AdmmDriver driver(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
-  coordinator::MpcSettings ms;
-  ms.gait.gait = "stand";
-  coordinator::MpcController mpc(driver, run.robot, ms);
+  coordinator::MpcController mpc(driver, run.robot, trotSettings());
   mpc.setRecovery([&rt](int i) { rt.restartSolver(i); });
   mpc.start(run.robot.nominalConfiguration(), Eigen::VectorXd::Zero(run.robot.nv()), 0.0);
   // A hung solver is noticed after this long (a warm cycle here takes a few ms to ~50 ms).
@@ -80,10 +88,58 @@ void faultAndRecover(int signal_number) {
 
 }  // namespace
 
-TEST_CASE("a solver killed with SIGKILL mid-run is replaced and the MPC resumes within 1 s", "[faults]") {
+TEST_CASE("a solver stopped briefly (SIGSTOP then SIGCONT within the timeout) delays one cycle and is not restarted", "[faults]") {
+  runtime::RunConfig config;
+  config.robot_yaml = model::robotYamlPath("quadruped");
+  config.partition_yaml = ocp::partitionPath("quadruped_front_hind");
+  config.ocp_yaml = ocp::defaultOcpSettingsPath();
+  config.admm_yaml = admm::defaultAdmmSettingsPath();
+  config.nodes = 10;
+  const runtime::Run run = runtime::loadRun(config);
+  runtime::RuntimeOptions opt;
+  opt.run_id = "test_faults_cont_" + std::to_string(::getpid());
+  runtime::ProcessRuntime rt(run, opt);
+  admm::AdmmDriver driver(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
+  coordinator::MpcController mpc(driver, run.robot, trotSettings());
+  mpc.setRecovery([&rt](int i) { rt.restartSolver(i); });
+  mpc.start(run.robot.nominalConfiguration(), Eigen::VectorXd::Zero(run.robot.nv()), 0.0);
+  rt.transport().setTimeout(std::chrono::milliseconds(1000));
+  int seq = 0;
+  auto cycle = [&] {
+    ++seq;
+    REQUIRE(mpc.answer(stateAt(run.robot, seq, 0.02 * seq), 0) == coordinator::StateCheck::kOk);
+    return mpc.telemetry().mode;
+  };
+  for (int k = 0; k < 3; ++k) CHECK(cycle() == "distributed");
+  const pid_t victim = rt.processes().pids()[0];
+  ::kill(victim, SIGSTOP);
+  // Continued 150 ms later by another process, while the coordinator waits for its answer.
+  const pid_t waker = ::fork();
+  REQUIRE(waker >= 0);
+  if (waker == 0) {
+    ::usleep(150000);
+    ::kill(victim, SIGCONT);
+    ::_exit(0);
+  }
+  const std::string during = cycle();
+  int st = 0;
+  ::waitpid(waker, &st, 0);
+  std::string after;
+  for (int k = 0; k < 3; ++k) after = cycle();
+  INFO("cycle with the stopped solver: mode " << during << "; failure text: '" << mpc.lastSolverFailure() << "'");
+  CHECK(during == "distributed");  // its answer came late, within the timeout
+  CHECK(after == "distributed");
+  CHECK(mpc.solverRestarts() == 0);
+  CHECK(rt.restarts() == 0);
+  CHECK(rt.processes().pids()[0] == victim);
+  CHECK(ipc::processAlive(victim, 0));
+  rt.shutdown();
+}
+
+TEST_CASE("a solver killed with SIGKILL mid-trot is replaced and the MPC resumes within 1 s", "[faults]") {
   faultAndRecover(SIGKILL);
 }
 
-TEST_CASE("a solver stopped with SIGSTOP (hung) is detected, replaced and the MPC resumes within 1 s", "[faults]") {
+TEST_CASE("a solver stopped with SIGSTOP (hung) mid-trot is detected, replaced and the MPC resumes within 1 s", "[faults]") {
   faultAndRecover(SIGSTOP);
 }
