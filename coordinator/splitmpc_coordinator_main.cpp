@@ -25,6 +25,7 @@
 #include "splitmpc/lcmt_user_command.hpp"
 #include "coordinator/stand_controller.hpp"
 #include "ipc/segment.hpp"
+#include "lcmtypes/decode_checked.hpp"
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
 #include "runtime/process_runtime.hpp"
@@ -107,14 +108,14 @@ struct Loop {
   splitmpc::lcmt_user_command user_msg;
   /// Raw handlers: a packet that does not decode is counted and dropped, never handed on.
   void onStateRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    if (state_msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), state_msg) < 0) {
       if (++garbage <= 10) std::cerr << "splitmpc_coordinator: undecodable packet on " << channel << " dropped\n";
       return;
     }
     onState(rbuf, channel, &state_msg);
   }
   void onUserCommandRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    if (user_msg.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), user_msg) < 0) {
       if (++garbage <= 10) std::cerr << "splitmpc_coordinator: undecodable packet on " << channel << " dropped\n";
       return;
     }

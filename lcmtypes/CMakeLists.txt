@@ -54,7 +54,7 @@ target_include_directories(splitmpc_lcmtypes INTERFACE ${cpp_dir})
 target_link_libraries(splitmpc_lcmtypes INTERFACE PkgConfig::LCM)
 
 # Small helpers for every LCM user: the default URL and the isolation guard.
-add_library(splitmpc_lcm lcm_network.cpp sample_messages.cpp)
+add_library(splitmpc_lcm lcm_network.cpp sample_messages.cpp decode_checked.cpp)
 target_include_directories(splitmpc_lcm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(splitmpc_lcm PUBLIC splitmpc_lcmtypes)
 

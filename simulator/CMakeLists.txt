@@ -18,7 +18,7 @@ add_library(splitmpc_simulator
   simulator.cpp
 )
 target_include_directories(splitmpc_simulator PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(splitmpc_simulator PUBLIC splitmpc_model splitmpc_lcmtypes mujoco::mujoco Eigen3::Eigen yaml-cpp)
+target_link_libraries(splitmpc_simulator PUBLIC splitmpc_model splitmpc_lcm mujoco::mujoco Eigen3::Eigen yaml-cpp)
 
 # Viewer and PNG recorder: only the executable links GLFW and libpng (Debian libglfw3-dev, libpng-dev).
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)

@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "lcmtypes/decode_checked.hpp"
 #include "model/config_error.hpp"
 
 namespace splitmpc::sim {
@@ -150,7 +151,7 @@ bool Simulator::refuse(const char* reason) {
 
 void Simulator::onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   ++stats_.commands_received;
-  if (cmd_msg_.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) < 0) {
+  if (lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), cmd_msg_) < 0) {
     refuse("undecodable lcmt_joint_command");
     return;
   }

@@ -18,3 +18,7 @@ add_executable(splitmpc_test_fuzz test_fuzz.cpp)
 target_link_libraries(splitmpc_test_fuzz PRIVATE splitmpc_runtime splitmpc_simulator splitmpc_lcm yaml-cpp Catch2::Catch2)
 target_compile_definitions(splitmpc_test_fuzz PRIVATE SPLITMPC_TEST_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
 catch_discover_tests(splitmpc_test_fuzz EXTRA_ARGS --warn NoTests PROPERTIES LABELS faults TIMEOUT 120)
+
+add_test(NAME faults.launcher_process_dies
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launcher_faults.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(faults.launcher_process_dies PROPERTIES LABELS faults TIMEOUT 180)

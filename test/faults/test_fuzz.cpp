@@ -5,7 +5,7 @@
 //                 YAML pointing to the mutant);
 //   fuzz.cores    random --cores lists through runtime::parseCores;
 //   fuzz.lcm_*    random, truncated and corrupted packets of every LCM type through
-//                 coordinator::decodeChecked, then robot states through checkState and user
+//                 lcmio::decodeChecked, then robot states through checkState and user
 //                 commands through MpcController::applyUserCommand.
 // A loader either returns a result that passes its module's validator (and, for a robot, the
 // sanity checks below) or throws splitmpc::ConfigError whose message names the file; any other
@@ -42,7 +42,7 @@
 
 #include "coordinator/admm.hpp"
 #include "coordinator/gait.hpp"
-#include "coordinator/input_check.hpp"
+#include "lcmtypes/decode_checked.hpp"
 #include "coordinator/mpc_controller.hpp"
 #include "coordinator/stand_controller.hpp"
 #include "lcmtypes/sample_messages.hpp"
@@ -613,7 +613,7 @@ void decodeCase(PacketTally& t, const Bytes& packet, Message& msg, bool exact_ro
   ++t.cases;
   int used = -1;
   try {
-    used = coordinator::decodeChecked(packet.data(), static_cast<int>(packet.size()), msg);
+    used = lcmio::decodeChecked(packet.data(), static_cast<int>(packet.size()), msg);
   } catch (const std::exception& e) {
     t.fail("decodeChecked threw " + typeName(e) + ": " + e.what(), packet);
     return;
@@ -649,7 +649,7 @@ PacketTally fuzzType(const std::string& name, std::uint32_t seed, bool exact_rou
   for (int i = 0; i < 200; ++i) {
     const Bytes b = encode(valid(rng));
     Message out;
-    REQUIRE(coordinator::decodeChecked(b.data(), static_cast<int>(b.size()), out) == static_cast<int>(b.size()));
+    REQUIRE(lcmio::decodeChecked(b.data(), static_cast<int>(b.size()), out) == static_cast<int>(b.size()));
     REQUIRE(encode(out) == b);
   }
   // (a) random buffers of 0..4096 bytes (almost all fail the hash).
@@ -977,18 +977,18 @@ TEST_CASE("fuzz.lcm_generated_decoders: counts that the lcm-gen decoders do not 
   putInt32(b, 32, -1);  // nq
   lcmt_robot_state out;
   WARN("generated lcmt_robot_state decoder, nq = -1: " << generated(out, b));
-  CHECK(coordinator::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
+  CHECK(lcmio::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
   putInt32(b, 32, std::numeric_limits<std::int32_t>::max());  // 16 GiB of q if resized first
-  CHECK(coordinator::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
+  CHECK(lcmio::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
   lcmt_user_command u{};
   u.gait = "trot";
   Bytes c = encode(u);
   putInt32(c, 48, 0);  // gait length (with its terminating 0): at least 1
   lcmt_user_command uout;
   WARN("generated lcmt_user_command decoder, gait length 0: " << generated(uout, c));
-  CHECK(coordinator::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
+  CHECK(lcmio::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
   putInt32(c, 48, -7);
-  CHECK(coordinator::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
+  CHECK(lcmio::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
 }
 
 TEST_CASE("fuzz.lcm_robot_state: random and corrupted ROBOT_STATE packets never throw, and checkState refuses every bad state", "[fuzz]") {

@@ -1,8 +1,8 @@
-#include "coordinator/input_check.hpp"
+#include "lcmtypes/decode_checked.hpp"
 
 #include <cstdint>
 
-namespace splitmpc::coordinator {
+namespace splitmpc::lcmio {
 
 namespace {
 
@@ -122,4 +122,4 @@ int decodeChecked(const void* data, int size, lcmt_mpc_telemetry& out) {
   return decodeIfFits(l, data, size, out);
 }
 
-}  // namespace splitmpc::coordinator
+}  // namespace splitmpc::lcmio
