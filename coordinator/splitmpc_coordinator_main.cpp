@@ -42,7 +42,7 @@ void onSignal(int) {
 
 const char* kUsage =
     "usage: splitmpc_coordinator [options]\n"
-    "  --robot NAME          robot config/robots/NAME.yaml (default quadruped)\n"
+    "  --robot NAME|PATH     robot config/robots/NAME.yaml, or a robot YAML path (default quadruped)\n"
     "  --mode MODE           distributed (default), centralized or stand\n"
     "  --partition NAME      config/partitions/NAME.yaml or a YAML path (distributed; default\n"
     "                        <robot>_front_hind, or <robot>_front_hind_arm if that exists)\n"
@@ -239,7 +239,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<splitmpc::runtime::ProcessRuntime> rt;
   int code = 0;
   try {
-    config.robot_yaml = splitmpc::model::robotYamlPath(robot_name);
+    // A name from config/robots/, or a path to a robot YAML (anything with a '/').
+    config.robot_yaml = robot_name.find('/') == std::string::npos ? splitmpc::model::robotYamlPath(robot_name) : robot_name;
     const auto robot = splitmpc::model::loadRobotDescription(config.robot_yaml);
     std::unique_ptr<splitmpc::coordinator::StandController> stand_controller;
     std::unique_ptr<splitmpc::admm::AdmmDriver> driver;
