@@ -9,7 +9,8 @@ coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
 split_base_cost: true     # true: base weights divided by the subsystem count (the local costs sum to the centralized one); false: full in each
 free_contactless_base: true  # a subsystem without contacts (arm) leaves its base dynamics rows free (its base copy follows the consensus)
-coupling_prices: true     # each local cost prices its joints and forces by the others' base-row multipliers (fixed point = centralized optimum)
+coupling_prices: false    # true: each local cost prices its joints and forces by the others' base-row multipliers (fixed point = centralized
+                          # optimum; needs converged local solves: with 1 Ipopt iteration at N = 50 the ADMM does not converge, see admm.hpp)
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
   enabled: false

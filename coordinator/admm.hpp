@@ -19,9 +19,10 @@
 // base rows, g = 4 S_b / (1 + S_b)^2, and charges subsystem i the linear cost (M - pi_i) on its
 // joints and forces (M for one without base rows), plus (M / S_b - pi_i) on its base coordinates
 // (these add up to zero over the subsystems and balance the consensus duals). At a fixed point the
-// local optimality conditions add up to the centralized ones. Measured (test_centralized.cpp):
-// without prices the converged quadruped plan is 9 mm / 0.025 rad / 5.2 % of the torque limit
-// away from the centralized one, with them 4.8 mm / 0.011 rad / 3.3 %.
+// local optimality conditions add up to the centralized ones. Measured (test_centralized.cpp, N =
+// 20, 3 Ipopt iterations per ADMM iteration): without prices the converged quadruped plan is
+// 6.6 mm / 0.019 rad / 5.7 % of the torque limit away from the centralized one, with them 4.8 mm /
+// 0.011 rad / 3.3 %. They are an option (off by default, see AdmmSettings::coupling_prices).
 //   2. update(iterates): for i = 0..S-1 in order, w_i = alpha v_i + (1 - alpha) z^{n-1}; then
 //      z^n = (1/S) sum_i (w_i + y_i) (summed in subsystem order); y_i += w_i - z^n;
 //      primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual s = rho sqrt(S) ||z^n - z^{n-1}||_F,
@@ -85,8 +86,12 @@ struct AdmmSettings {
   // Coupling prices (ocp::CouplingPrices): each local cost gets the other subsystems' base-row
   // multipliers times the derivatives of their base rows with respect to its joints and forces, so
   // that the fixed point is the centralized optimum rather than a Nash equilibrium of the local
-  // problems (with split_base_cost). See AdmmCore::parameters.
-  bool coupling_prices = true;
+  // problems (with split_base_cost). See AdmmCore::parameters. Off by default: the prices come
+  // from the local multipliers, which one Ipopt iteration per ADMM iteration leaves far from
+  // converged; at N = 50 with one Ipopt iteration the ADMM then does not converge (bench admm:
+  // ||r|| 0.14 after 40 iterations against 1e-3 in 14 without prices). With 3 Ipopt iterations
+  // at N = 20 they take the fixed point to the centralized optimum (test_centralized.cpp).
+  bool coupling_prices = false;
   std::string source = "<defaults>";  // file or "<defaults>", for error messages
 };
 

@@ -1,12 +1,14 @@
 // Fig. 5: the converged distributed solution matches the centralized solution of the same problem
 // (same initial state, reference and OCP settings): base trajectory, joint trajectories and the
 // first-node torques.
-// The fixed point is the centralized optimum only with the coupling prices (admm.hpp): without
-// them a subsystem ignores how its joints and forces enter the others' copies of the base rows and
-// the ADMM converges to a Nash equilibrium of the local problems (measured before the prices, rho
-// 200, full base weights in each local cost: quadruped base 9 mm, joints 0.025 rad, torques 5.2 %
-// of the limit; with the arm's base rows imposed its joints swung to their velocity limits, 0.65
-// rad off).
+// The fixed point is the centralized optimum only with the coupling prices (admm.hpp), an option
+// that is off in config/admm.yaml (not robust with one Ipopt iteration per ADMM iteration at N =
+// 50); the checked cases turn it on, and the default settings' distance is reported beside them.
+// Without prices a subsystem ignores how its joints and forces enter the others' copies of the
+// base rows and the ADMM converges to a Nash equilibrium of the local problems: default settings
+// (rho 50, split base cost) quadruped 6.6 mm, 0.019 rad, torques 5.7 % of the limit; with arm 6.6
+// mm, 0.023 rad, 7.4 % (with the arm's base rows imposed its joints swung to their velocity
+// limits, 0.65 rad off).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -32,9 +34,10 @@ struct Match {
   int iterations = 0;
 };
 
-Match compare(const std::string& robot_name, const std::string& partition) {
+Match compare(const std::string& robot_name, const std::string& partition, bool prices) {
   const model::RobotDescription robot = test::loadRobot(robot_name);
   admm::AdmmSettings as = test::admmSettings();
+  as.coupling_prices = prices;
   as.ipopt_iterations = 3;  // converge the local problems at each iteration
   as.max_iterations = 80;
   as.epsilon = 1e-7;
@@ -81,9 +84,10 @@ void report(const std::string& name, const Match& m) {
 
 }  // namespace
 
-TEST_CASE("centralized: the converged front/hind solution matches the centralized one", "[centralized]") {
-  const Match m = compare("quadruped", "quadruped_front_hind");
-  report("quadruped", m);
+TEST_CASE("centralized: with coupling prices the converged front/hind solution matches the centralized one", "[centralized]") {
+  report("quadruped, default settings (no coupling prices)", compare("quadruped", "quadruped_front_hind", false));
+  const Match m = compare("quadruped", "quadruped_front_hind", true);
+  report("quadruped, coupling prices", m);
   // Bounds of issue 5: 1 cm, 0.02 rad, 0.02 rad, 5 % of the torque limit.
   CHECK(m.residual < 1e-3);
   CHECK(m.base_position <= 0.01);
@@ -92,9 +96,10 @@ TEST_CASE("centralized: the converged front/hind solution matches the centralize
   CHECK(m.torque_share <= 0.05);
 }
 
-TEST_CASE("centralized: the converged front/hind/arm solution matches the centralized one", "[centralized]") {
-  const Match m = compare("quadruped_arm", "quadruped_arm_front_hind_arm");
-  report("quadruped_arm", m);
+TEST_CASE("centralized: with coupling prices the converged front/hind/arm solution matches the centralized one", "[centralized]") {
+  report("quadruped_arm, default settings (no coupling prices)", compare("quadruped_arm", "quadruped_arm_front_hind_arm", false));
+  const Match m = compare("quadruped_arm", "quadruped_arm_front_hind_arm", true);
+  report("quadruped_arm, coupling prices", m);
   CHECK(m.residual < 1e-3);
   CHECK(m.base_position <= 0.01);
   CHECK(m.base_orientation <= 0.02);

@@ -6,10 +6,11 @@
 // contact schedule (AdmmDriver::shift(next)); without that, stale tail forces made local solves
 // infeasible within ~10 cycles.
 // NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
-// `splitmpc_test_admm "[goal]"` runs and measures them): with the coupling prices, rho 50, the
-// residual sits at mean 6.1e-2, worst 0.11 (quadruped) and 7.4e-2, 0.12 (arm), spread over the
-// horizon (per node 2e-3..2e-2, largest at the last two nodes); no local solve is rejected. (Before
-// the prices, rho 200: quadruped mean 4.3e-2 with spikes of 0.2..0.5 at contact changes.)
+// `splitmpc_test_admm "[goal]"` runs and measures them): with the default settings (rho 50, split
+// base cost, free arm base rows) the residual sits at mean 5.6e-2, worst 9.8e-2 (quadruped) and
+// 8.9e-2, 0.14 (arm), spread over the horizon (per node 2e-3..2e-2, largest at the last two
+// nodes); no local solve is rejected. (Before, rho 200: quadruped mean 4.3e-2 with spikes of
+// 0.2..0.5 at contact changes.)
 #include <catch2/catch.hpp>
 
 #include <fstream>
