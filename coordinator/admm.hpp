@@ -56,7 +56,7 @@ namespace splitmpc::admm {
 
 /// Settings of the ADMM (config/admm.yaml; every key optional, unknown keys refused).
 struct AdmmSettings {
-  double rho = 200.0;        // consensus weight (cost 0.5 rho |v_base - (z - y_i)|^2), > 0
+  double rho = 50.0;         // consensus weight (cost 0.5 rho |v_base - (z - y_i)|^2), > 0
   double sigma = 1.0;        // proximal weight (cost 0.5 sigma |x_i - x_i^prev|^2), >= 0
   double epsilon = 1e-3;     // stopping threshold on ||r||_2 (m/s and rad/s mixed), > 0
   int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
@@ -77,7 +77,7 @@ struct AdmmSettings {
   // false = the full weights in each (every subsystem carries the whole base dynamics, so the
   // centralized optimum is a fixed point with zero duals up to the rows a subsystem does not
   // have); true = divided by the number of subsystems (the local costs sum to the centralized one).
-  bool split_base_cost = false;
+  bool split_base_cost = true;
   // A subsystem without contacts (an arm) leaves its base dynamics rows free: its coupling wrench
   // (eq. 7a) is whatever makes its copy of the base follow the consensus, and its effect on the
   // base reaches the others through its joint trajectories (and the coupling prices). With the
