@@ -36,29 +36,52 @@ coordinator::MpcSettings trotSettings() {
   return ms;
 }
 
-void faultAndRecover(int signal_number) {
+runtime::Run frontHindRun() {
   runtime::RunConfig config;
   config.robot_yaml = model::robotYamlPath("quadruped");
   config.partition_yaml = ocp::partitionPath("quadruped_front_hind");
   config.ocp_yaml = ocp::defaultOcpSettingsPath();
   config.admm_yaml = admm::defaultAdmmSettingsPath();
   config.nodes = 10;
-  const runtime::Run run = runtime::loadRun(config);
-  runtime::RuntimeOptions opt;
-  opt.run_id = "test_faults_" + std::to_string(::getpid()) + "_" + std::to_string(signal_number);
-  runtime::ProcessRuntime rt(run, opt);
-  admm::AdmmDriver driver(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
-  coordinator::MpcController mpc(driver, run.robot, trotSettings());
-  mpc.setRecovery([&rt](int i) { rt.restartSolver(i); });
-  mpc.start(run.robot.nominalConfiguration(), Eigen::VectorXd::Zero(run.robot.nv()), 0.0);
-  // A hung solver is noticed after this long (a warm cycle here takes a few ms to ~50 ms).
-  rt.transport().setTimeout(std::chrono::milliseconds(300));
+  return runtime::loadRun(config);
+}
+
+/// The distributed MPC on a trot reference through real solver processes, the process restart as
+/// its recovery, answering a standing state every 20 ms; `timeout` is the hung-solver bound.
+struct TrotRun {
+  runtime::Run run;
+  runtime::ProcessRuntime rt;
+  admm::AdmmDriver driver;
+  coordinator::MpcController mpc;
   int seq = 0;
-  auto cycle = [&] {
+  TrotRun(const std::string& run_id, std::chrono::milliseconds timeout)
+      : run(frontHindRun()),
+        rt(run, options(run_id)),
+        driver(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory()),
+        mpc(driver, run.robot, trotSettings()) {
+    mpc.setRecovery([this](int i) { rt.restartSolver(i); });
+    mpc.start(run.robot.nominalConfiguration(), Eigen::VectorXd::Zero(run.robot.nv()), 0.0);
+    rt.transport().setTimeout(timeout);
+  }
+  static runtime::RuntimeOptions options(const std::string& run_id) {
+    runtime::RuntimeOptions opt;
+    opt.run_id = run_id;
+    return opt;
+  }
+  /// One MPC cycle; returns the telemetry mode.
+  std::string cycle() {
     ++seq;
     REQUIRE(mpc.answer(stateAt(run.robot, seq, 0.02 * seq), 0) == coordinator::StateCheck::kOk);
     return mpc.telemetry().mode;
-  };
+  }
+};
+
+void faultAndRecover(int signal_number) {
+  // A hung solver is noticed after 300 ms (a warm cycle here takes a few ms to ~50 ms).
+  TrotRun t("test_faults_" + std::to_string(::getpid()) + "_" + std::to_string(signal_number), std::chrono::milliseconds(300));
+  runtime::ProcessRuntime& rt = t.rt;
+  coordinator::MpcController& mpc = t.mpc;
+  auto cycle = [&t] { return t.cycle(); };
   for (int k = 0; k < 3; ++k) CHECK(cycle() == "distributed");
   const pid_t victim = rt.processes().pids()[1];
   ::kill(victim, signal_number);
@@ -89,27 +112,10 @@ void faultAndRecover(int signal_number) {
 }  // namespace
 
 TEST_CASE("a solver stopped briefly (SIGSTOP then SIGCONT within the timeout) delays one cycle and is not restarted", "[faults]") {
-  runtime::RunConfig config;
-  config.robot_yaml = model::robotYamlPath("quadruped");
-  config.partition_yaml = ocp::partitionPath("quadruped_front_hind");
-  config.ocp_yaml = ocp::defaultOcpSettingsPath();
-  config.admm_yaml = admm::defaultAdmmSettingsPath();
-  config.nodes = 10;
-  const runtime::Run run = runtime::loadRun(config);
-  runtime::RuntimeOptions opt;
-  opt.run_id = "test_faults_cont_" + std::to_string(::getpid());
-  runtime::ProcessRuntime rt(run, opt);
-  admm::AdmmDriver driver(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
-  coordinator::MpcController mpc(driver, run.robot, trotSettings());
-  mpc.setRecovery([&rt](int i) { rt.restartSolver(i); });
-  mpc.start(run.robot.nominalConfiguration(), Eigen::VectorXd::Zero(run.robot.nv()), 0.0);
-  rt.transport().setTimeout(std::chrono::milliseconds(1000));
-  int seq = 0;
-  auto cycle = [&] {
-    ++seq;
-    REQUIRE(mpc.answer(stateAt(run.robot, seq, 0.02 * seq), 0) == coordinator::StateCheck::kOk);
-    return mpc.telemetry().mode;
-  };
+  TrotRun t("test_faults_cont_" + std::to_string(::getpid()), std::chrono::milliseconds(1000));
+  runtime::ProcessRuntime& rt = t.rt;
+  coordinator::MpcController& mpc = t.mpc;
+  auto cycle = [&t] { return t.cycle(); };
   for (int k = 0; k < 3; ++k) CHECK(cycle() == "distributed");
   const pid_t victim = rt.processes().pids()[0];
   ::kill(victim, SIGSTOP);
