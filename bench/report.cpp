@@ -131,4 +131,16 @@ std::string outputDir(int argc, char** argv) {
   return "bench";
 }
 
+double summaryValue(const std::string& text, const std::string& key) {
+  const std::string s = "\n" + text, needle = "\n  \"" + key + "\": ";
+  const auto at = s.find(needle);
+  if (at == std::string::npos) return std::nan("");
+  const std::string rest = s.substr(at + needle.size(), 32);
+  if (rest.rfind("true", 0) == 0) return 1.0;
+  if (rest.rfind("false", 0) == 0) return 0.0;
+  char* end = nullptr;
+  const double v = std::strtod(rest.c_str(), &end);
+  return end == rest.c_str() ? std::nan("") : v;
+}
+
 }  // namespace splitmpc::bench

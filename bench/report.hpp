@@ -53,4 +53,9 @@ class Report {
 /// The output folder for suites: the value of `--out DIR` in argv, else "bench".
 std::string outputDir(int argc, char** argv);
 
+/// The value of "key" at the top level of one of the project's flat JSON summaries (two-space
+/// indent, as the simulator, coordinator and demo write them): a number, true = 1, false = 0; NaN
+/// if absent or null.
+double summaryValue(const std::string& text, const std::string& key);
+
 }  // namespace splitmpc::bench

@@ -64,20 +64,6 @@ std::string readFile(const std::string& path) {
   return text.str();
 }
 
-/// The value of "key" at the top level of one of the project's flat JSON files (two-space indent):
-/// a number, true = 1, false = 0; NaN if absent or null.
-double jsonValue(const std::string& text, const std::string& key) {
-  const std::string s = "\n" + text, needle = "\n  \"" + key + "\": ";
-  const auto at = s.find(needle);
-  if (at == std::string::npos) return std::nan("");
-  const std::string rest = s.substr(at + needle.size(), 32);
-  if (rest.rfind("true", 0) == 0) return 1.0;
-  if (rest.rfind("false", 0) == 0) return 0.0;
-  char* end = nullptr;
-  const double v = std::strtod(rest.c_str(), &end);
-  return end == rest.c_str() ? std::nan("") : v;
-}
-
 /// The string value of top-level "key" ("" if absent or not a string).
 std::string jsonString(const std::string& text, const std::string& key) {
   const std::string s = "\n" + text, needle = "\n  \"" + key + "\": \"";
@@ -402,10 +388,10 @@ int main(int argc, char** argv) {
 
   const std::string summary = readFile(dir + "/summary.json");
   const std::string sim_json = readFile(dir + "/simulator.json"), coord_json = readFile(dir + "/coordinator.json");
-  const double fell = jsonValue(summary, "fell"), velocity = jsonValue(summary, "mean_velocity");
-  const double p50 = jsonValue(summary, "cycle_p50_ms"), p99 = jsonValue(summary, "cycle_p99_ms");
-  const double sim_time = jsonValue(sim_json, "sim_time_s"), restarts = jsonValue(coord_json, "solver_restarts");
-  const double misses = jsonValue(coord_json, "deadline_misses"), cycles = jsonValue(coord_json, "cycles");
+  const double fell = splitmpc::bench::summaryValue(summary, "fell"), velocity = splitmpc::bench::summaryValue(summary, "mean_velocity");
+  const double p50 = splitmpc::bench::summaryValue(summary, "cycle_p50_ms"), p99 = splitmpc::bench::summaryValue(summary, "cycle_p99_ms");
+  const double sim_time = splitmpc::bench::summaryValue(sim_json, "sim_time_s"), restarts = splitmpc::bench::summaryValue(coord_json, "solver_restarts");
+  const double misses = splitmpc::bench::summaryValue(coord_json, "deadline_misses"), cycles = splitmpc::bench::summaryValue(coord_json, "cycles");
   const std::string sim_ended = jsonString(sim_json, "ended");
   int warnings = countWarnings(dir + "/simulator.log");
   if (warnings == 0 && sim_ended == "unstable simulation") warnings = 1;  // e.g. a non-finite state
@@ -465,10 +451,10 @@ int main(int argc, char** argv) {
   report.add("soak.cycle_p99_ms", p99, "ms",
              "MPC cycle; " + fmt("%.0f", misses) + " of " + fmt("%.0f", cycles) + " cycles over the 20 ms period");
   report.add("soak.solver_restarts", restarts, "restarts", "solver processes replaced by the coordinator");
-  report.add("soak.rejected_solves", jsonValue(coord_json, "rejected_solves"), "solves", "local solves the MPC rejected");
-  report.add("soak.fallback_cycles", jsonValue(coord_json, "fallback_cycles"), "cycles",
+  report.add("soak.rejected_solves", splitmpc::bench::summaryValue(coord_json, "rejected_solves"), "solves", "local solves the MPC rejected");
+  report.add("soak.fallback_cycles", splitmpc::bench::summaryValue(coord_json, "fallback_cycles"), "cycles",
              "cycles commanded from the shifted previous plan");
-  report.add("soak.safe_stand_cycles", jsonValue(coord_json, "safe_stand_cycles"), "cycles", "cycles in the safe stand");
+  report.add("soak.safe_stand_cycles", splitmpc::bench::summaryValue(coord_json, "safe_stand_cycles"), "cycles", "cycles in the safe stand");
   report.write(out_dir);
   std::printf("wrote %s/soak.csv (%zu samples)\n", out_dir.c_str(), samples.size());
 

@@ -25,19 +25,6 @@
 
 namespace {
 
-/// The value of "key" in one of the project's flat summary JSON files (NaN if absent or null).
-double jsonValue(const std::string& text, const std::string& key) {
-  const std::string needle = "\n  \"" + key + "\": ";
-  const auto at = text.find(needle);
-  if (at == std::string::npos) return std::nan("");
-  const std::string rest = text.substr(at + needle.size(), 32);
-  if (rest.rfind("true", 0) == 0) return 1.0;
-  if (rest.rfind("false", 0) == 0) return 0.0;
-  char* end = nullptr;
-  const double v = std::strtod(rest.c_str(), &end);
-  return end == rest.c_str() ? std::nan("") : v;
-}
-
 std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (argv[i] == flag) return argv[i + 1];
@@ -74,7 +61,7 @@ int main(int argc, char** argv) {
       std::stringstream text;
       text << f.rdbuf();
       const std::string s = "\n" + text.str();
-      const double fell = jsonValue(s, "fell"), v = jsonValue(s, "mean_velocity"), e = jsonValue(s, "ee_rms_error_m");
+      const double fell = splitmpc::bench::summaryValue(s, "fell"), v = splitmpc::bench::summaryValue(s, "mean_velocity"), e = splitmpc::bench::summaryValue(s, "ee_rms_error_m");
       const bool ok = rc == 0 && std::isfinite(fell) && std::isfinite(v);
       if (!ok) {
         std::fprintf(stderr, "trials: %s seed %d did not complete (exit %d); see %s/out.txt\n", robot.c_str(), seed,
