@@ -37,7 +37,7 @@ check gait_value "$tmp/gait.yaml: duty_factor: 1.5" --gait-config "$tmp/gait.yam
 check cores "--cores: '0,7'" --cores 0,7
 check robot "nosuchrobot" --robot nosuchrobot
 # A robot YAML pointing to a URDF whose trunk mass is negative (the URDF loader's check).
-sed 's|<mass value="9"/>|<mass value="-9"/>|' config/robots/quadruped.urdf > "$tmp/bad_mass.urdf"
-sed 's|^urdf: .*|urdf: bad_mass.urdf|' config/robots/quadruped.yaml > "$tmp/bad_mass.yaml"
+sed 's|<mass value="9"/>|<mass value="-9"/>|' "$src/config/robots/quadruped.urdf" > "$tmp/bad_mass.urdf"
+sed 's|^urdf: .*|urdf: bad_mass.urdf|' "$src/config/robots/quadruped.yaml" > "$tmp/bad_mass.yaml"
 check urdf_mass "$tmp/bad_mass.urdf" --robot "$tmp/bad_mass.yaml" --mode centralized
 echo "bad configs: passed"
