@@ -170,7 +170,16 @@ urdf::ModelInterfaceSharedPtr parseUrdf(const YamlFile& yaml, const YAML::Node& 
                       "urdfdom could not parse the file (" +
                           (handler.text().empty() ? std::string("no detail") : handler.text()) +
                           "; expected a valid URDF)");
-  return model;
+  // Joints that form a loop (refused below) make urdfdom's links own each other through
+  // child_links; the returned pointer's deleter breaks those cycles so the model is freed.
+  urdf::ModelInterface* raw = model.get();
+  return urdf::ModelInterfaceSharedPtr(raw, [model](urdf::ModelInterface* m) mutable {
+    for (auto& kv : m->links_) {
+      kv.second->child_links.clear();
+      kv.second->child_joints.clear();
+    }
+    model.reset();
+  });
 }
 
 void checkInertial(const std::string& urdf_path, const urdf::Link& link, bool is_root) {

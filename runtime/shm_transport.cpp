@@ -33,7 +33,7 @@ ipc::Command commandOf(admm::Job job) {
 
 ShmTransport::ShmTransport(const std::vector<const ocp::OcpProblem*>& problems, ipc::CoordinatorLink& link,
                            std::chrono::microseconds timeout)
-    : problems_(problems), link_(link), timeout_(timeout) {
+    : problems_(problems), link_(link), timeout_(timeout), cold_timeout_(timeout) {
   if (link_.numSubsystems() != size())
     throw std::invalid_argument("ShmTransport: the segment has " + std::to_string(link_.numSubsystems()) +
                                 " subsystem slots for " + std::to_string(size()) + " problems");
@@ -105,7 +105,10 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
   pending_[ui] = false;
   // Waits in slices so that an ending run (mode EXIT, set by a signal handler) or a solver that
   // died is noticed at once rather than after the whole timeout.
-  const auto deadline = started_[ui] + timeout_;
+  // Cold jobs (start-up, the re-solve after a restart) take as long as the first solves may;
+  // the hung-solver timeout applies to warm and shift jobs.
+  const std::chrono::microseconds limit = jobs_[ui] == admm::Job::Cold ? cold_timeout_ : timeout_;
+  const auto deadline = started_[ui] + limit;
   for (;;) {
     const auto now = std::chrono::steady_clock::now();
     const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
@@ -122,7 +125,7 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
                                  i);
     if (std::chrono::steady_clock::now() >= deadline)
       throw admm::TransportError("subsystem " + slot.name() + ": no answer to its " + toString(jobs_[ui]) +
-                                     " job within " + std::to_string(timeout_.count() / 1000) + " ms (solver pid " +
+                                     " job within " + std::to_string(limit.count() / 1000) + " ms (solver pid " +
                                      std::to_string(pid) + ")",
                                  i);
   }

@@ -35,14 +35,15 @@ class ShmTransport : public admm::SubsystemTransport {
   const ocp::CouplingPrices& prices(int i) const override { return prices_[static_cast<std::size_t>(i)]; }
 
   void abandonPending() override;
-  /// Longest wait for one answer from now on (e.g. shorter once the cold start-up is done, so that
-  /// a hung solver is noticed within an MPC cycle or two).
+  /// Longest wait for the answer to a warm or shift job from now on (shorter once the cold
+  /// start-up is done, so that a hung solver is noticed within an MPC cycle or two). Cold jobs
+  /// (start-up, the re-solve after a solver was replaced) keep the construction's timeout.
   void setTimeout(std::chrono::microseconds timeout) { timeout_ = timeout; }
 
  private:
   std::vector<const ocp::OcpProblem*> problems_;
   ipc::CoordinatorLink& link_;
-  std::chrono::microseconds timeout_;
+  std::chrono::microseconds timeout_, cold_timeout_;
   std::uint64_t tick_ = 0;
   std::vector<Eigen::VectorXd> plans_;
   // Coupling prices (when the OCP settings ask for them) are evaluated here, from the plan and the
