@@ -159,6 +159,29 @@ WholeBodyGuess planGuess(const ocp::OcpProblem& p, const Eigen::VectorXd& soluti
 // Core
 // ---------------------------------------------------------------------------------------------
 
+namespace {
+/// f(m) for every matrix of a CouplingPrices.
+template <typename F>
+void forEachMatrix(ocp::CouplingPrices& p, F&& f) {
+  for (Eigen::MatrixXd* m : {&p.q, &p.v, &p.a, &p.forces, &p.base_q, &p.base_v, &p.base_a}) f(*m);
+}
+/// f(a_m, b_m) for the matching matrices of two CouplingPrices.
+template <typename F>
+void forEachPair(ocp::CouplingPrices& a, const ocp::CouplingPrices& b, F&& f) {
+  f(a.q, b.q);
+  f(a.v, b.v);
+  f(a.a, b.a);
+  f(a.forces, b.forces);
+  f(a.base_q, b.base_q);
+  f(a.base_v, b.base_v);
+  f(a.base_a, b.base_a);
+}
+/// Columns k <- k + 1 for k < cols - 1; the last column kept.
+void shiftColumns(Eigen::Ref<Eigen::MatrixXd> m) {
+  for (Eigen::Index k = 0; k + 1 < m.cols(); ++k) m.col(k) = m.col(k + 1);
+}
+}  // namespace
+
 AdmmCore::AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings settings)
     : problems_(std::move(problems)), settings_(std::move(settings)) {
   validateAdmmSettings(settings_);
@@ -179,20 +202,8 @@ AdmmCore::AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings se
   joint_v_ = Eigen::MatrixXd::Zero(md.nj, N_ + 1);
   joint_a_ = Eigen::MatrixXd::Zero(md.nj, N_);
   forces_ = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(md.contact_frames.size()), N_);
-  price_q_ = joint_q_;
-  price_v_ = joint_v_;
-  price_a_ = joint_a_;
-  price_f_ = forces_;
-  price_sum_q_ = joint_q_;
-  price_sum_v_ = joint_v_;
-  price_sum_a_ = joint_a_;
-  price_sum_f_ = forces_;
-  price_bq_ = Eigen::MatrixXd::Zero(7, N_ + 1);
-  price_bv_ = Eigen::MatrixXd::Zero(6, N_ + 1);
-  price_ba_ = Eigen::MatrixXd::Zero(6, N_);
-  price_sum_bq_ = price_bq_;
-  price_sum_bv_ = price_bv_;
-  price_sum_ba_ = price_ba_;
+  prices_ = ocp::makeCouplingPrices(*problems_[0]);  // sizes from the robot and N only
+  price_sum_ = prices_;
   for (int i = 0; i < size(); ++i) base_row_subsystems_ += hasBaseRows(i) ? 1 : 0;
   rho_ = settings_.rho;
 }
@@ -220,34 +231,15 @@ void AdmmCore::assemble(double beta) {
   // (M = the last sum) does not converge: the sum of the multipliers oscillates with factor -1
   // when every local problem fixes its own total; with g the linearized iteration has a double
   // eigenvalue (1 - S_b) / (1 + S_b) (-1/3 for two subsystems with base rows).
-  price_sum_q_.setZero();
-  price_sum_v_.setZero();
-  price_sum_a_.setZero();
-  price_sum_f_.setZero();
-  price_sum_bq_.setZero();
-  price_sum_bv_.setZero();
-  price_sum_ba_.setZero();
+  forEachMatrix(price_sum_, [](Eigen::MatrixXd& m) { m.setZero(); });
   for (std::size_t i = 0; i < problems_.size(); ++i) {
     const ocp::CouplingPrices& pr = iterates_[i].prices;
-    if (!hasBaseRows(static_cast<int>(i)) || pr.q.rows() != price_q_.rows() || pr.q.cols() != price_q_.cols()) continue;
-    price_sum_q_ += pr.q;
-    price_sum_v_ += pr.v;
-    price_sum_a_ += pr.a;
-    price_sum_f_ += pr.forces;
-    price_sum_bq_ += pr.base_q;
-    price_sum_bv_ += pr.base_v;
-    price_sum_ba_ += pr.base_a;
+    if (!hasBaseRows(static_cast<int>(i)) || pr.q.rows() != prices_.q.rows() || pr.q.cols() != prices_.q.cols()) continue;
+    forEachPair(price_sum_, pr, [](Eigen::MatrixXd& sum, const Eigen::MatrixXd& m) { sum += m; });
   }
   const double sb = std::max(1, base_row_subsystems_);
   const double g = prices_started_ ? 4.0 * sb / ((1.0 + sb) * (1.0 + sb)) : 1.0;
-  const double h = 1.0 - g;
-  price_q_ = h * price_q_ + g * price_sum_q_;
-  price_v_ = h * price_v_ + g * price_sum_v_;
-  price_a_ = h * price_a_ + g * price_sum_a_;
-  price_f_ = h * price_f_ + g * price_sum_f_;
-  price_bq_ = h * price_bq_ + g * price_sum_bq_;
-  price_bv_ = h * price_bv_ + g * price_sum_bv_;
-  price_ba_ = h * price_ba_ + g * price_sum_ba_;
+  forEachPair(prices_, price_sum_, [g](Eigen::MatrixXd& m, const Eigen::MatrixXd& sum) { m = (1.0 - g) * m + g * sum; });
   prices_started_ = true;
 }
 
@@ -294,15 +286,18 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   auto own_price = [&](const Eigen::MatrixXd& m, int r, int k) {
     return own && m.rows() > r && m.cols() > k ? m(r, k) : 0.0;
   };
-  auto jp = [&](const Eigen::MatrixXd& M, const Eigen::MatrixXd& m, int r, int k) { return M(r, k) - own_price(m, r, k); };
+  const ocp::CouplingPrices& M = prices_;
+  auto jp = [&](const Eigen::MatrixXd& total, const Eigen::MatrixXd& m, int r, int k) {
+    return total(r, k) - own_price(m, r, k);
+  };
   out.linear_cost.setZero();
   for (int a = 0; a < L.nj; ++a) {
     const int j = p.subsystem.joints[static_cast<std::size_t>(a)];
     for (int k = 0; k <= N_; ++k) {
-      out.linear_cost[L.jointPosition(k, a)] += jp(price_q_, mine.q, j, k);
-      out.linear_cost[L.jointVelocity(k, a)] += jp(price_v_, mine.v, j, k);
+      out.linear_cost[L.jointPosition(k, a)] += jp(M.q, mine.q, j, k);
+      out.linear_cost[L.jointVelocity(k, a)] += jp(M.v, mine.v, j, k);
       if (k == N_) break;
-      const double pa = jp(price_a_, mine.a, j, k) * inv_dt;
+      const double pa = jp(M.a, mine.a, j, k) * inv_dt;
       out.linear_cost[L.jointVelocity(k + 1, a)] += pa;
       out.linear_cost[L.jointVelocity(k, a)] -= pa;
     }
@@ -313,11 +308,11 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   if (own) {
     const double share = 1.0 / std::max(1, base_row_subsystems_);
     for (int k = 0; k <= N_; ++k) {
-      for (int d = 0; d < 7; ++d) out.linear_cost[L.q(k) + d] += share * price_bq_(d, k) - own_price(mine.base_q, d, k);
-      for (int d = 0; d < 6; ++d) out.linear_cost[L.v(k) + d] += share * price_bv_(d, k) - own_price(mine.base_v, d, k);
+      for (int d = 0; d < 7; ++d) out.linear_cost[L.q(k) + d] += share * M.base_q(d, k) - own_price(mine.base_q, d, k);
+      for (int d = 0; d < 6; ++d) out.linear_cost[L.v(k) + d] += share * M.base_v(d, k) - own_price(mine.base_v, d, k);
       if (k == N_) break;
       for (int d = 0; d < 6; ++d) {
-        const double pa = (share * price_ba_(d, k) - own_price(mine.base_a, d, k)) * inv_dt;
+        const double pa = (share * M.base_a(d, k) - own_price(mine.base_a, d, k)) * inv_dt;
         out.linear_cost[L.v(k + 1) + d] += pa;
         out.linear_cost[L.v(k) + d] -= pa;
       }
@@ -327,7 +322,7 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
     const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
     for (int k = 0; k < N_; ++k)
       for (int d = 0; d < 3; ++d)
-        out.linear_cost[L.lambda(k, c) + d] += jp(price_f_, mine.forces, 3 * cg + d, k);
+        out.linear_cost[L.lambda(k, c) + d] += jp(M.forces, mine.forces, 3 * cg + d, k);
   }
 }
 
@@ -373,12 +368,6 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
   return r;
 }
 
-namespace {
-/// Columns k <- k + 1 for k < cols - 1; the last column kept.
-void shiftColumns(Eigen::Ref<Eigen::MatrixXd> m) {
-  for (Eigen::Index k = 0; k + 1 < m.cols(); ++k) m.col(k) = m.col(k + 1);
-}
-}  // namespace
 
 void AdmmCore::shift() {
   shiftColumns(z_);
@@ -391,25 +380,13 @@ void AdmmCore::shift() {
     shiftColumns(it.forces);
     shiftColumns(it.twist);
     shiftColumns(it.x);
-    shiftColumns(it.prices.q);
-    shiftColumns(it.prices.v);
-    shiftColumns(it.prices.a);
-    shiftColumns(it.prices.forces);
-    shiftColumns(it.prices.base_q);
-    shiftColumns(it.prices.base_v);
-    shiftColumns(it.prices.base_a);
+    forEachMatrix(it.prices, [](Eigen::MatrixXd& m) { shiftColumns(m); });
   }
   shiftColumns(joint_q_);
   shiftColumns(joint_v_);
   shiftColumns(joint_a_);
   shiftColumns(forces_);
-  shiftColumns(price_q_);
-  shiftColumns(price_v_);
-  shiftColumns(price_a_);
-  shiftColumns(price_f_);
-  shiftColumns(price_bq_);
-  shiftColumns(price_bv_);
-  shiftColumns(price_ba_);
+  forEachMatrix(prices_, [](Eigen::MatrixXd& m) { shiftColumns(m); });
 }
 
 void AdmmCore::shift(const ocp::Reference& next) {
@@ -527,10 +504,8 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
   }
   bool ok = true;
   for (int i = 0; i < size(); ++i) {
-    const auto ui = static_cast<std::size_t>(i);
     ok = transport_->finish(i).accepted && ok;
-    extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
-    iterates_[ui].prices = transport_->prices(i);
+    takeIterate(i);
   }
   core_->initialize(iterates_);
   return ok;
@@ -548,7 +523,6 @@ IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::Vect
   // after, and then the core is not updated with that iteration.
   std::exception_ptr failure;
   for (int i = 0; i < size(); ++i) {
-    const auto ui = static_cast<std::size_t>(i);
     try {
       rec.solves.push_back(transport_->finish(i));
     } catch (const TransportError&) {
@@ -556,8 +530,7 @@ IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::Vect
       rec.solves.emplace_back();
       continue;
     }
-    extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
-    iterates_[ui].prices = transport_->prices(i);
+    takeIterate(i);
   }
   last_solves_ = rec.solves;
   if (failure) std::rethrow_exception(failure);
@@ -575,6 +548,12 @@ std::vector<IterationRecord> AdmmDriver::run(const Eigen::VectorXd& q0, const Ei
   return out;
 }
 
+void AdmmDriver::takeIterate(int i) {
+  const auto ui = static_cast<std::size_t>(i);
+  extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
+  iterates_[ui].prices = transport_->prices(i);
+}
+
 ocp::SolveResult AdmmDriver::restartSubsystem(int i, const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
                                               const ocp::Reference& reference) {
   const auto ui = static_cast<std::size_t>(i);
@@ -583,8 +562,7 @@ ocp::SolveResult AdmmDriver::restartSubsystem(int i, const Eigen::VectorXd& q0, 
   core_->parameters(i, parameters_[ui]);
   transport_->start(i, Job::Cold, parameters_[ui], -1, iteration_);
   const ocp::SolveResult r = transport_->finish(i);
-  extractIterate(*problems_[ui], transport_->plan(i), iterates_[ui]);
-  iterates_[ui].prices = transport_->prices(i);
+  takeIterate(i);
   return r;
 }
 

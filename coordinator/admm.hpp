@@ -189,11 +189,8 @@ class AdmmCore {
   Eigen::Matrix<double, 6, Eigen::Dynamic> z_, z_prev_, w_sum_;
   std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> y_, w_;
   Eigen::MatrixXd joint_q_, joint_v_, joint_a_, forces_;
-  // Coupling prices summed over the subsystems, per joint (nj x (N+1), nj x (N+1), nj x N) and
-  // contact force (3 nc x N), global (YAML) order.
-  Eigen::MatrixXd price_q_, price_v_, price_a_, price_f_, price_bq_, price_bv_, price_ba_;
-  Eigen::MatrixXd price_sum_q_, price_sum_v_, price_sum_a_, price_sum_f_, price_sum_bq_, price_sum_bv_,
-      price_sum_ba_;  // scratch
+  // Coupling prices: M, averaged over the iterations (see assemble), and the scratch sum.
+  ocp::CouplingPrices prices_, price_sum_;
   int base_row_subsystems_ = 0;  // S_b
   bool prices_started_ = false;
 };
@@ -260,6 +257,7 @@ class AdmmDriver {
 
  private:
   std::exception_ptr shiftSolvers();  // every Shift job finished; the first failure returned
+  void takeIterate(int i);            // subsystem i's plan and prices into iterates_[i]
 
   std::vector<std::unique_ptr<ocp::OcpProblem>> problems_;
   std::unique_ptr<SubsystemTransport> transport_;

@@ -47,7 +47,6 @@ ShmTransport::ShmTransport(const std::vector<const ocp::OcpProblem*>& problems, 
     prices_.push_back(ocp::makeCouplingPrices(p));
     price_nlps_.push_back(p.settings.coupling_prices ? std::make_unique<ocp::OcpNlp>(p) : nullptr);
     job_parameters_.push_back(ocp::makeParameters(p));
-    duals_.push_back(Eigen::VectorXd::Zero(p.layout.numConstraints()));
   }
   results_.resize(problems_.size());
   jobs_.assign(problems_.size(), admm::Job::Warm);
@@ -145,9 +144,8 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
   r.eval_seconds = st.eval_time_s;
   plans_[ui] = slot.primal;
   if (price_nlps_[ui] && r.accepted && jobs_[ui] != admm::Job::Shift) {
-    duals_[ui] = slot.dual;
     price_nlps_[ui]->setParameters(job_parameters_[ui]);
-    price_nlps_[ui]->couplingPrices(plans_[ui], duals_[ui], prices_[ui]);
+    price_nlps_[ui]->couplingPrices(plans_[ui], slot.dual, prices_[ui]);
   }
   return r;
 }

@@ -52,7 +52,6 @@ class ShmTransport : public admm::SubsystemTransport {
   std::vector<ocp::CouplingPrices> prices_;
   std::vector<std::unique_ptr<ocp::OcpNlp>> price_nlps_;
   std::vector<ocp::OcpParameters> job_parameters_;
-  std::vector<Eigen::VectorXd> duals_;
   std::vector<ocp::SolveResult> results_;
   std::vector<admm::Job> jobs_;
   std::vector<bool> pending_;

@@ -578,7 +578,7 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
   return f;
 }
 
-void OcpNlp::couplingPrices(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, CouplingPrices& out) {
+void OcpNlp::couplingPrices(const Eigen::VectorXd& x, const Eigen::Ref<const Eigen::VectorXd>& lambda, CouplingPrices& out) {
   const model::Model& md = p_.model;
   const double dt = p_.settings.dt;
   out.q.setZero();

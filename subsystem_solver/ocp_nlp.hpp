@@ -69,7 +69,7 @@ class OcpNlp : public Ipopt::TNLP {
 
   /// The coupling prices of the plan x with constraint multipliers lambda (m), for the parameters
   /// last set (see CouplingPrices). Allocates nothing once `out` has makeCouplingPrices' sizes.
-  void couplingPrices(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, CouplingPrices& out);
+  void couplingPrices(const Eigen::VectorXd& x, const Eigen::Ref<const Eigen::VectorXd>& lambda, CouplingPrices& out);
 
   /// Full robot configuration (nq, normalized quaternion) and velocity (nv) at node k of the NLP
   /// vector x, joints not owned taken from the parameters.
