@@ -11,6 +11,8 @@ split_base_cost: true     # true: base weights divided by the subsystem count (t
 free_contactless_base: true  # a subsystem without contacts (arm) leaves its base dynamics rows free (its base copy follows the consensus)
 coupling_prices: false    # true: each local cost prices its joints and forces by the others' base-row multipliers (fixed point = centralized
                           # optimum; needs converged local solves: with 1 Ipopt iteration at N = 50 the ADMM does not converge, see admm.hpp)
+share_base_correction: false # true: each of the S_b subsystems with base rows closes 1 / S_b of the base-wrench gap of the last iterate
+                             # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm.hpp
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
   enabled: false

@@ -61,7 +61,7 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root.IsNull()) return s;
   onlyKeys(path, root, "", {"rho", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
                            "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
-                           "coupling_prices"});
+                           "coupling_prices", "share_base_correction"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
   if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
@@ -73,6 +73,8 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["free_contactless_base"])
     s.free_contactless_base = boolean(path, root["free_contactless_base"], "free_contactless_base");
   if (root["coupling_prices"]) s.coupling_prices = boolean(path, root["coupling_prices"], "coupling_prices");
+  if (root["share_base_correction"])
+    s.share_base_correction = boolean(path, root["share_base_correction"], "share_base_correction");
   if (root["coupling_relaxation"]) s.coupling_relaxation = number(path, root["coupling_relaxation"], "coupling_relaxation");
   if (const YAML::Node a = root["adaptive_rho"]) {
     onlyKeys(path, a, "adaptive_rho", {"enabled", "mu", "tau"});
@@ -278,6 +280,9 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   out.rho = rho_;
   out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
   out.sigma = settings_.sigma;
+  out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
+  if (out.own_forces.size() == iterates_[static_cast<std::size_t>(i)].forces.size())
+    out.own_forces = iterates_[static_cast<std::size_t>(i)].forces;
   // Linear cost of the prices on the own joints and forces (a_k = (v_{k+1} - v_k) / dt).
   const ocp::Layout& L = p.layout;
   const double inv_dt = 1.0 / p.settings.dt;
@@ -318,11 +323,14 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
       }
     }
   }
+  // Forces: with the shared correction the own base rows weigh the own forces force_share times,
+  // so their multipliers are 1 / force_share of an unshared solve's; the own share taken off M is
+  // scaled back (at a fixed point the forces then see exactly the sum of the multipliers, M).
   for (int c = 0; c < L.nc; ++c) {
     const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
     for (int k = 0; k < N_; ++k)
       for (int d = 0; d < 3; ++d)
-        out.linear_cost[L.lambda(k, c) + d] += jp(M.forces, mine.forces, 3 * cg + d, k);
+        out.linear_cost[L.lambda(k, c) + d] += M.forces(3 * cg + d, k) - out.force_share * own_price(mine.forces, 3 * cg + d, k);
   }
 }
 

@@ -92,6 +92,14 @@ struct AdmmSettings {
   // ||r|| 0.14 after 40 iterations against 1e-3 in 14 without prices). With 3 Ipopt iterations
   // at N = 20 they take the fixed point to the centralized optimum (test_centralized.cpp).
   bool coupling_prices = false;
+  // Shared correction of the base wrench (ocp::OcpParameters::force_share): each of the S_b
+  // subsystems with base rows counts its own contact forces S_b times their change from its last
+  // iterate in its base rows, so that it closes 1 / S_b of the base-wrench gap and the S_b
+  // corrections add up to one. Without it every subsystem corrects an error of the measured state
+  // in full with its own forces, as if the others' forces stayed fixed, and in closed loop with one
+  // ADMM iteration per cycle the correction is applied S_b times (the front/hind force split
+  // oscillates with period two cycles). Exact at a fixed point.
+  bool share_base_correction = false;
   std::string source = "<defaults>";  // file or "<defaults>", for error messages
 };
 

@@ -67,6 +67,7 @@ OcpNlp::OcpNlp(const OcpProblem& problem) : p_(problem), L_(problem.layout), dat
   afull_ = Eigen::VectorXd::Zero(nv);
   tau_ = Eigen::VectorXd::Zero(nv);
   Dq_ = Eigen::MatrixXd::Zero(nv, nv);
+  DqShare_ = Dq_;
   Dv_ = Eigen::MatrixXd::Zero(nv, nv);
   Mn_ = Eigen::MatrixXd::Zero(nv, nv);
   DqBase_ = Eigen::MatrixXd::Zero(nv, 7);
@@ -258,6 +259,12 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
       model::frameJacobian(md, data_, md.contact_frames[static_cast<std::size_t>(c)], ReferenceFrame::LOCAL_WORLD_ALIGNED, J6_);
       const Eigen::Vector3d lam(contactForce(x, k, c, 0), contactForce(x, k, c, 1), contactForce(x, k, c, 2));
       tau_.noalias() -= J6_.topRows<3>().transpose() * lam;
+      const int lc = contact_local_[static_cast<std::size_t>(c)];
+      if (lc >= 0 && par_.force_share != 1.0) {
+        // Shared correction: base rows count (share - 1) (lambda - own_forces) more of the own force.
+        const Eigen::Vector3d extra = (par_.force_share - 1.0) * (lam - par_.own_forces.block<3, 1>(3 * lc, k));
+        tau_.head<6>().noalias() -= J6_.topLeftCorner<3, 6>().transpose() * extra;
+      }
     }
     const int rd = L_.dynamics(k);
     for (int i = 0; i < 6; ++i) g[rd + i] = dt * tau_[i];
@@ -317,6 +324,14 @@ void OcpNlp::computeNodeDynamicsDerivatives(const double* x, int k) {
     const int ci = static_cast<int>(c);
     const Eigen::Vector3d minus_lam(-contactForce(x, k, ci, 0), -contactForce(x, k, ci, 1), -contactForce(x, k, ci, 2));
     model::addJacobianTransposeForceDerivative(md, data_, md.contact_frames[c], minus_lam, Dq_);
+    const int lc = contact_local_[c];
+    if (lc >= 0 && par_.force_share != 1.0) {
+      // d/dq of the shared correction's extra base-row term (rows 0..5 only).
+      const Eigen::Vector3d minus_extra = -(par_.force_share - 1.0) * (-minus_lam - par_.own_forces.block<3, 1>(3 * lc, k));
+      DqShare_.setZero();
+      model::addJacobianTransposeForceDerivative(md, data_, md.contact_frames[c], minus_extra, DqShare_);
+      Dq_.topRows<6>() += DqShare_.topRows<6>();
+    }
     model::frameJacobian(md, data_, md.contact_frames[c], ReferenceFrame::LOCAL_WORLD_ALIGNED, Jc_[c]);
   }
   Dq_ *= dt;
@@ -397,7 +412,8 @@ void OcpNlp::forEachJacobianEntry(const double* x, bool compute, Emit&& emit) {
       for (int c = 0; c < L_.nc; ++c) {
         const auto cf = static_cast<std::size_t>(p_.subsystem.contacts[static_cast<std::size_t>(c)]);
         if (!p_.contact_support[cf][static_cast<std::size_t>(i)]) continue;
-        for (int d = 0; d < 3; ++d) emit(row, L_.lambda(k, c) + d, -dt * Jc_[cf](d, i));
+        const double share = i < 6 ? par_.force_share : 1.0;  // shared correction (OcpParameters::force_share)
+        for (int d = 0; d < 3; ++d) emit(row, L_.lambda(k, c) + d, -dt * share * Jc_[cf](d, i));
       }
       for (int b = 0; b < 6; ++b) emit(row, L_.v(k + 1) + b, Mn_(i, b));
       for (int a = 0; a < nj; ++a) {

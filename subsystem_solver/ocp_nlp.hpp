@@ -35,6 +35,7 @@ class OcpNlp : public Ipopt::TNLP {
   void setInitialState(const Eigen::Ref<const Eigen::VectorXd>& x0);
   void setReference(const Reference& reference);
   void setParameters(const OcpParameters& parameters);
+  const OcpParameters& parameters() const { return par_; }
   /// Starting point (n) and, when `with_duals`, bound multipliers z_L, z_U (n) and constraint
   /// multipliers (m) for Ipopt's warm start.
   void setStartingPoint(const Eigen::VectorXd& x, const Eigen::VectorXd& z_l, const Eigen::VectorXd& z_u,
@@ -136,6 +137,7 @@ class OcpNlp : public Ipopt::TNLP {
   // Scratch (sized once).
   Eigen::VectorXd qfull_, vfull_, afull_, tau_;
   Eigen::MatrixXd Dq_, Dv_, Mn_;        // nv x nv: scaled dynamics derivatives (tangent)
+  Eigen::MatrixXd DqShare_;             // nv x nv: d/dq of the shared correction's term (force_share)
   Eigen::MatrixXd DqBase_;              // nv x 7: raw base columns of Dq_
   std::vector<Eigen::MatrixXd> Jc_;     // per contact (YAML): 6 x nv LWA Jacobian
   Eigen::MatrixXd J6_, dvdq_, dvdv_;    // 6 x nv

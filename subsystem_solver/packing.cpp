@@ -38,6 +38,8 @@ void walkParameters(P& par, Cursor<Pack>& c) {
   c.scalar(par.rho);
   c.matrix(par.proximal_x);
   c.scalar(par.sigma);
+  c.matrix(par.own_forces);
+  c.scalar(par.force_share);
   c.matrix(par.linear_cost);
 }
 
@@ -61,7 +63,7 @@ void requireReferenceSizes(const model::Model& md, int N, const Reference& r, co
 std::int64_t packedParameterSize(const OcpProblem& problem) {
   const OcpParameters p = makeParameters(problem);
   return p.other_q.size() + p.other_v.size() + p.other_a.size() + p.other_forces.size() + p.twist_target.size() + 1 +
-         p.proximal_x.size() + 1 + p.linear_cost.size();
+         p.proximal_x.size() + 1 + p.own_forces.size() + 1 + p.linear_cost.size();
 }
 
 void packParameters(const OcpProblem& problem, const OcpParameters& parameters, double* out) {

@@ -1,6 +1,7 @@
 #include "subsystem_solver/problem.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "model/config_error.hpp"
@@ -67,6 +68,7 @@ OcpParameters makeParameters(const OcpProblem& p) {
   r.other_forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.other_contacts.size()), N);
   r.twist_target = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, N + 1);
   r.proximal_x = Eigen::MatrixXd::Zero(p.layout.nx(), N + 1);
+  r.own_forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.layout.nc), N);
   r.linear_cost = Eigen::VectorXd::Zero(p.layout.numVariables());
   return r;
 }
@@ -100,8 +102,11 @@ void checkParameters(const OcpProblem& p, const OcpParameters& r) {
   same(r.other_forces, nf, N, "other_forces");
   same(r.twist_target, 6, N + 1, "twist_target");
   same(r.proximal_x, p.layout.nx(), N + 1, "proximal_x");
+  same(r.own_forces, 3 * static_cast<Eigen::Index>(p.layout.nc), N, "own_forces");
   same(r.linear_cost, p.layout.numVariables(), 1, "linear_cost");
   if (!(r.rho >= 0.0) || !(r.sigma >= 0.0)) throw std::invalid_argument("OcpParameters: rho and sigma must be >= 0");
+  if (!(r.force_share >= 1.0) || !std::isfinite(r.force_share))
+    throw std::invalid_argument("OcpParameters: force_share must be finite and >= 1");
 }
 
 }  // namespace splitmpc::ocp

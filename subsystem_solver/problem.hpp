@@ -52,6 +52,14 @@ struct OcpParameters {
   double rho = 0.0;              // weight of 0.5 rho |v_base_k - twist_target_k|^2
   Eigen::MatrixXd proximal_x;    // nx x (N+1): proximal target of x_k (layout order)
   double sigma = 0.0;            // weight of 0.5 sigma |x_k - proximal_x_k|^2
+  /// Shared correction of the base wrench (ADMM option share_base_correction): the base rows count
+  /// the own contact forces as force_share * lambda - (force_share - 1) * own_forces, i.e. they
+  /// assume that each of the force_share subsystems with base rows changes its part of the base
+  /// wrench as this one does, so each closes 1 / force_share of the gap left by the last iterate
+  /// (plain Jacobi: every subsystem closes all of it, and a correction of the measured state is
+  /// applied force_share times). 1: off. Exact at a fixed point (lambda = own_forces).
+  Eigen::MatrixXd own_forces;    // 3 nc x N, N, world: this subsystem's forces of the last iterate
+  double force_share = 1.0;      // >= 1
   /// n (layout.numVariables()): linear cost term linear_cost . x, the coupling prices of the ADMM
   /// (the other subsystems' base-row multipliers times the derivatives of their base rows with
   /// respect to this subsystem's joints and forces; see CouplingPrices).

@@ -68,7 +68,7 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
         "rhoo (line 1): unknown key (expected one of: rho, sigma, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
-        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices)");
+        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction)");
   CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
@@ -202,6 +202,44 @@ TEST_CASE("core: free_contactless_base frees the base rows of the arm only, and 
       // The joint rows are always imposed.
       CHECK(gl[p.layout.dynamics(0) + 6] == 0.0);
       CHECK(gu[p.layout.dynamics(0) + 6] == 0.0);
+    }
+  }
+}
+
+TEST_CASE("core: share_base_correction hands each subsystem with base rows force_share S_b and its last forces", "[core]") {
+  const model::RobotDescription robot = test::loadRobot("quadruped_arm");
+  const auto parts = ocp::loadPartition(ocp::partitionPath("quadruped_arm_front_hind_arm"), robot);
+  for (const bool share : {true, false}) {
+    admm::AdmmSettings as = test::admmSettings();
+    as.share_base_correction = share;
+    as.free_contactless_base = true;  // the arm has no base rows: S_b = 2 of the 3 subsystems
+    const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), static_cast<int>(parts.size()), as);
+    std::vector<std::unique_ptr<ocp::OcpProblem>> owned;
+    std::vector<const ocp::OcpProblem*> ptrs;
+    for (const auto& s : parts) {
+      owned.push_back(std::make_unique<ocp::OcpProblem>(robot, s, local));
+      ptrs.push_back(owned.back().get());
+    }
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::vector<admm::SubsystemIterate> its;
+    for (const auto* pr : ptrs) {
+      Eigen::VectorXd x(pr->layout.numVariables());
+      for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = n(rng);
+      admm::SubsystemIterate it;
+      admm::extractIterate(*pr, x, it);
+      its.push_back(it);
+    }
+    admm::AdmmCore core(ptrs, as);
+    core.initialize(its);
+    for (int i = 0; i < core.size(); ++i) {
+      ocp::OcpParameters par;
+      core.parameters(i, par);
+      INFO(parts[static_cast<std::size_t>(i)].name << " share " << share);
+      const double expected = share && parts[static_cast<std::size_t>(i)].nc() > 0 ? 2.0 : 1.0;
+      CHECK(par.force_share == expected);
+      CHECK(par.own_forces.rows() == 3 * parts[static_cast<std::size_t>(i)].nc());
+      CHECK((par.own_forces - its[static_cast<std::size_t>(i)].forces).norm() == 0.0);
     }
   }
 }

@@ -30,6 +30,7 @@ constexpr double kT0 = 0.98 / 1.35;
 struct Case {
   std::string robot;
   bool half = false;  // front-legs subsystem with non-zero parameters
+  bool share = false;  // with it, the shared correction (force_share 2, random own_forces)
 };
 
 struct Fixture {
@@ -68,17 +69,24 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.linear_cost.size(); ++i) par.linear_cost[i] = n(rng);  // coupling prices
+  if (c.share) {
+    par.force_share = 2.0;
+    for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
+  }
   f.nlp->setParameters(par);
   f.nlp->setInitialState(f.x.head(f.problem->layout.nx()));
   return f;
 }
 
-std::string caseName(const Case& c) { return c.robot + (c.half ? " (front subsystem)" : " (centralized)"); }
+std::string caseName(const Case& c) {
+  return c.robot + (c.half ? (c.share ? " (front subsystem, shared correction)" : " (front subsystem)") : " (centralized)");
+}
 
 }  // namespace
 
 TEST_CASE("constraint Jacobian matches central differences", "[derivatives]") {
-  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true}}) {
+  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true},
+                        Case{"quadruped", true, true}}) {
     Fixture f = makeFixture(c, 7);
     const Eigen::VectorXd& x = f.x;
     const Eigen::MatrixXd J = f.nlp->denseJacobian(x);
@@ -115,6 +123,49 @@ TEST_CASE("constraint Jacobian matches central differences", "[derivatives]") {
         if (!declared(r, col)) outside = std::max(outside, std::abs(Jfd(r, col)));
     CHECK(outside <= 1e-6 * scale);
   }
+}
+
+TEST_CASE("shared correction: exact at a fixed point, the base rows count force_share times the own force change",
+          "[derivatives]") {
+  Fixture f = makeFixture(Case{"quadruped", true}, 11);
+  const ocp::Layout& L = f.problem->layout;
+  ocp::OcpParameters par = f.nlp->parameters();
+  Eigen::VectorXd g1, g2, g3;
+  f.nlp->evaluateConstraints(f.x, g1);  // force_share 1
+  // own_forces = the point's own forces: the shared rows are the plain ones (a fixed point).
+  for (int k = 0; k < L.N; ++k)
+    for (int c = 0; c < L.nc; ++c) par.own_forces.block<3, 1>(3 * c, k) = f.x.segment<3>(L.lambda(k, c));
+  par.force_share = 2.0;
+  f.nlp->setParameters(par);
+  f.nlp->evaluateConstraints(f.x, g2);
+  CHECK((g2 - g1).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, g1.cwiseAbs().maxCoeff()));
+  // own_forces 1 N below in z at every node: each base row moves by -(share - 1) dt J_base^T
+  // (0, 0, 1) per own contact, i.e. as much as the plain row moves when the own forces rise by
+  // 1 N; the joint rows do not move.
+  for (int k = 0; k < L.N; ++k)
+    for (int c = 0; c < L.nc; ++c) par.own_forces(3 * c + 2, k) -= 1.0;
+  f.nlp->setParameters(par);
+  f.nlp->evaluateConstraints(f.x, g3);
+  Eigen::VectorXd xr = f.x;
+  for (int k = 0; k < L.N; ++k)
+    for (int c = 0; c < L.nc; ++c) xr[L.lambda(k, c) + 2] += 1.0;
+  par.force_share = 1.0;
+  f.nlp->setParameters(par);
+  Eigen::VectorXd g4;
+  f.nlp->evaluateConstraints(xr, g4);  // plain rows with the own forces raised by 1 N
+  double base_err = 0.0, joint_moved = 0.0, base_moved = 0.0;
+  for (int k = 0; k < L.N; ++k) {
+    for (int r = 0; r < 6; ++r) {
+      const int row = L.dynamics(k) + r;
+      base_err = std::max(base_err, std::abs((g3[row] - g1[row]) - (g4[row] - g1[row])));
+      base_moved = std::max(base_moved, std::abs(g3[row] - g1[row]));
+    }
+    for (int r = 6; r < L.dynamicsRows(); ++r) joint_moved = std::max(joint_moved, std::abs(g3[L.dynamics(k) + r] - g1[L.dynamics(k) + r]));
+  }
+  INFO("base rows moved by up to " << base_moved << ", error " << base_err << ", joint rows moved " << joint_moved);
+  CHECK(base_moved > 1e-3);        // dt * |J^T e_z| ~ 0.01: the test sees the term
+  CHECK(base_err <= 1e-10);        // linear in the force: equal up to round-off
+  CHECK(joint_moved <= 1e-12);
 }
 
 TEST_CASE("cost gradient matches central differences and the GN Hessian is exact for linear residuals", "[derivatives]") {

@@ -77,6 +77,9 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
     par.sigma = 0.5;
     for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
     for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
+    // Shared correction on (ADMM share_base_correction with two subsystems with base rows).
+    par.force_share = 2.0;
+    for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
     f.nlp->setParameters(par);
   }
   f.nlp->setInitialState(f.x.head(f.problem->layout.nx()));
