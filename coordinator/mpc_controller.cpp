@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ostream>
 
 #include "model/kinematics.hpp"
 
@@ -177,6 +178,20 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
   telemetry_.cycle_wall_ms = 1e3 * wall;
   cycle_s_.push_back(wall);
   residual_.push_back(telemetry_.residual_norm.empty() ? 0.0 : telemetry_.residual_norm.back());
+  if (rec_sim_time_.size() < rec_capacity_) {  // within the reserved capacity: no allocation
+    rec_sim_time_.push_back(state.sim_time);
+    rec_mode_.push_back(safe ? 2 : all_fresh ? 0 : 1);
+    for (int i = 0; i < S; ++i) {
+      rec_solve_s_.push_back(1e-3 * telemetry_.solve_time_ms[static_cast<std::size_t>(i)]);
+      rec_iterations_.push_back(telemetry_.ipopt_iterations[static_cast<std::size_t>(i)]);
+    }
+    for (int j = 0; j < robot_.nj(); ++j) {
+      rec_q_.push_back(q_[7 + j]);
+      rec_v_.push_back(v_[6 + j]);
+    }
+  } else if (rec_capacity_ > 0) {
+    ++unrecorded_;
+  }
   return StateCheck::kOk;
 }
 
@@ -191,6 +206,52 @@ bool MpcController::applyUserCommand(const lcmt_user_command& c, std::string* wh
     return false;
   }
   return true;
+}
+
+void MpcController::recordCycles(std::size_t max_cycles) {
+  const auto S = static_cast<std::size_t>(driver_.size()), nj = static_cast<std::size_t>(robot_.nj());
+  rec_capacity_ = rec_sim_time_.size() + max_cycles;
+  if (rec_sim_time_.empty()) rec_first_ = cycle_s_.size();
+  rec_sim_time_.reserve(rec_capacity_);
+  rec_mode_.reserve(rec_capacity_);
+  rec_solve_s_.reserve(rec_capacity_ * S);
+  rec_iterations_.reserve(rec_capacity_ * S);
+  rec_q_.reserve(rec_capacity_ * nj);
+  rec_v_.reserve(rec_capacity_ * nj);
+}
+
+void MpcController::writeCycleCsv(std::ostream& os) const {
+  const auto S = static_cast<std::size_t>(driver_.size());
+  os << "cycle,sim_time_s,cycle_s,residual,mode";
+  for (std::size_t i = 0; i < S; ++i) os << ",solve_s_" << driver_.problem(static_cast<int>(i)).subsystem.name;
+  for (std::size_t i = 0; i < S; ++i) os << ",ipopt_iterations_" << driver_.problem(static_cast<int>(i)).subsystem.name;
+  os << '\n';
+  const char* modes[] = {settings_.mode.c_str(), "fallback", "safe_stand"};
+  const auto precision = os.precision(9);
+  for (std::size_t c = 0; c < rec_sim_time_.size(); ++c) {
+    os << rec_first_ + c << ',' << rec_sim_time_[c] << ',' << cycle_s_[rec_first_ + c] << ','
+       << residual_[rec_first_ + c] << ',' << modes[rec_mode_[c]];
+    for (std::size_t i = 0; i < S; ++i) os << ',' << rec_solve_s_[c * S + i];
+    for (std::size_t i = 0; i < S; ++i) os << ',' << rec_iterations_[c * S + i];
+    os << '\n';
+  }
+  os.precision(precision);
+}
+
+void MpcController::writeJointCsv(std::ostream& os) const {
+  const auto nj = static_cast<std::size_t>(robot_.nj());
+  os << "cycle,sim_time_s";
+  for (const std::string& j : robot_.joints) os << ",q_" << j;
+  for (const std::string& j : robot_.joints) os << ",v_" << j;
+  os << '\n';
+  const auto precision = os.precision(9);
+  for (std::size_t c = 0; c < rec_sim_time_.size(); ++c) {
+    os << rec_first_ + c << ',' << rec_sim_time_[c];
+    for (std::size_t j = 0; j < nj; ++j) os << ',' << rec_q_[c * nj + j];
+    for (std::size_t j = 0; j < nj; ++j) os << ',' << rec_v_[c * nj + j];
+    os << '\n';
+  }
+  os.precision(precision);
 }
 
 double MpcController::endEffectorRmsError() const {

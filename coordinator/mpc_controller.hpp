@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,21 @@ class MpcController {
   /// kinematics of the state) and its world target at that time; negative without a task.
   double endEffectorRmsError() const;
 
+  /// Per-cycle records for the CSV writers below (bench, figures): reserves room for the first
+  /// `max_cycles` cycles now, so that answer() does not allocate; later cycles are not recorded
+  /// (counted by unrecordedCycles). Off until called.
+  void recordCycles(std::size_t max_cycles);
+  std::size_t recordedCycles() const { return rec_sim_time_.size(); }
+  long unrecordedCycles() const { return unrecorded_; }
+  /// One row per recorded cycle: cycle, sim_time_s, cycle_s (wall clock of answer()), residual
+  /// (||r||_2 after the cycle), mode (the telemetry's: centralized, distributed, fallback or
+  /// safe_stand), then per subsystem solve_s_<name> (wall time of its Ipopt calls in the cycle)
+  /// and ipopt_iterations_<name>.
+  void writeCycleCsv(std::ostream& os) const;
+  /// One row per recorded cycle: cycle, sim_time_s, then q_<joint> (rad) and v_<joint> (rad/s) of
+  /// every joint (YAML order) of the measured state the cycle answered.
+  void writeJointCsv(std::ostream& os) const;
+
  private:
   admm::AdmmDriver& driver_;
   const model::RobotDescription& robot_;
@@ -118,6 +134,13 @@ class MpcController {
   model::Data fk_;          // forward kinematics of the measured state (end-effector error)
   double ee_sq_sum_ = 0.0;  // sum of squared end-effector errors, m^2
   long ee_samples_ = 0;
+  // Per-cycle records (recordCycles): capacity in cycles, sim time, mode (0 settings_.mode,
+  // 1 fallback, 2 safe stand), then flat per cycle: S solve times and iterations, nj q and v.
+  std::size_t rec_capacity_ = 0, rec_first_ = 0;  // rec_first_: index in cycle_s_ of record 0
+  long unrecorded_ = 0;
+  std::vector<double> rec_sim_time_, rec_solve_s_, rec_q_, rec_v_;
+  std::vector<std::uint8_t> rec_mode_;
+  std::vector<int> rec_iterations_;
 };
 
 }  // namespace splitmpc::coordinator

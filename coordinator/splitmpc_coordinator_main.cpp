@@ -63,6 +63,11 @@ const char* kUsage =
     "  --kp X --kd X         joint gains, Nm/rad and Nm s/rad (MPC default 30, 1; stand 80, 2)\n"
     "  --duration S          wall-clock seconds to run (default 0 = until SIGINT/SIGTERM)\n"
     "  --summary FILE        also write the closing summary as JSON (cycle times, residuals, ...)\n"
+    "  --cycle-csv FILE      at the end, one CSV row per MPC cycle: sim time, wall-clock cycle,\n"
+    "                        ADMM residual, mode, per subsystem solve time and Ipopt iterations\n"
+    "  --joint-csv FILE      at the end, one CSV row per MPC cycle: measured q and v of every joint\n"
+    "  --record-cycles N     cycles the CSV records are preallocated for (default 30000 = 10 min\n"
+    "                        at 50 Hz; later cycles are not recorded)\n"
     "  --period S            MPC period for the deadline count, s (default 0.02: 50 Hz)\n"
     "  --solver-timeout MS   a solver silent this long after start-up is hung: it is replaced (500)\n"
     "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n"
@@ -172,7 +177,8 @@ int main(int argc, char** argv) {
   std::optional<double> yaw_rate;
   std::string ee_task;
   double kp = 0, kd = 0, duration = 0.0, period = 0.02, solver_timeout_ms = 500.0;
-  std::string summary_path;
+  std::string summary_path, cycle_csv, joint_csv;
+  std::size_t record_cycles = 30000;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -204,6 +210,9 @@ int main(int argc, char** argv) {
       else if (a == "--kd") kd = number(a, v, 0, 1e3), kd_set = true;
       else if (a == "--duration") duration = number(a, v, 0, 1e7);
       else if (a == "--summary") summary_path = v;
+      else if (a == "--cycle-csv") cycle_csv = v;
+      else if (a == "--joint-csv") joint_csv = v;
+      else if (a == "--record-cycles") record_cycles = static_cast<std::size_t>(number(a, v, 1, 1e7));
       else if (a == "--period") period = number(a, v, 1e-3, 10);
       else if (a == "--solver-timeout") solver_timeout_ms = number(a, v, 10, 1e6);
       else if (a == "--lcm-url") url = v;
@@ -272,6 +281,7 @@ int main(int argc, char** argv) {
         std::cout << "  solver " << driver->problem(i).subsystem.name << ": pid " << rt->processes().pids()[static_cast<std::size_t>(i)]
                   << ", core " << rt->processes().cores()[static_cast<std::size_t>(i)] << "\n";
       mpc = std::make_unique<splitmpc::coordinator::MpcController>(*driver, robot, mpc_settings);
+      if (!cycle_csv.empty() || !joint_csv.empty()) mpc->recordCycles(record_cycles);
       const auto t0 = std::chrono::steady_clock::now();
       mpc->start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
       // From now on a solver that does not answer within solver_timeout is taken for hung; a dead
@@ -322,8 +332,10 @@ int main(int argc, char** argv) {
           << "\",\n  \"gait\": \"" << mpc_settings.gait.gait << "\",\n  \"commanded_velocity\": "
           << mpc_settings.gait.velocity[0] << ",\n  \"commanded_lateral_velocity\": " << mpc_settings.gait.velocity[1]
           << ",\n  \"cycles\": " << mpc->cycleSeconds().size() << ",\n  \"cycle_p50_ms\": "
-          << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << ",\n  \"cycle_p99_ms\": "
-          << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << ",\n  \"deadline_misses\": " << misses
+          << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << ",\n  \"cycle_p90_ms\": "
+          << 1e3 * percentile(mpc->cycleSeconds(), 0.9) << ",\n  \"cycle_p99_ms\": "
+          << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << ",\n  \"cycle_max_ms\": "
+          << 1e3 * percentile(mpc->cycleSeconds(), 1.0) << ",\n  \"deadline_misses\": " << misses
           << ",\n  \"period_s\": " << period << ",\n  \"admm_iterations_per_cycle\": " << mpc_settings.admm_iterations
           << ",\n  \"residual_mean\": " << mean << ",\n  \"residual_worst\": "
           << *std::max_element(mpc->residuals().begin(), mpc->residuals().end()) << ",\n  \"rejected_solves\": "
@@ -336,6 +348,18 @@ int main(int argc, char** argv) {
           << "\n}\n";
         if (!f) std::cerr << "splitmpc_coordinator: cannot write the summary to " << summary_path << "\n";
       }
+      const auto writeCsv = [&](const std::string& path, bool cycles) {
+        if (path.empty()) return;
+        std::ofstream f(path);
+        if (cycles) mpc->writeCycleCsv(f);
+        else mpc->writeJointCsv(f);
+        if (!f) std::cerr << "splitmpc_coordinator: cannot write " << path << "\n";
+        else if (mpc->unrecordedCycles() > 0)
+          std::cerr << "splitmpc_coordinator: " << path << ": the last " << mpc->unrecordedCycles()
+                    << " cycles are not recorded (--record-cycles " << record_cycles << ")\n";
+      };
+      writeCsv(cycle_csv, true);
+      writeCsv(joint_csv, false);
       std::cout << std::setprecision(3) << "splitmpc_coordinator: " << mpc->cycleSeconds().size()
                 << " MPC cycles, cycle p50 " << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << " ms, p99 "
                 << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << " ms, mean ||r|| " << mean << ", worst "

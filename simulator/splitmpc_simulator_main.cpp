@@ -37,6 +37,8 @@ const char* kUsage =
     "  --seed N            push generator seed (default: the config's seed)\n"
     "  --no-push           no disturbance pushes\n"
     "  --clock MODE        lockstep | realtime (default: the config's clock)\n"
+    "  --state-rate HZ     realtime clock: states published per second (default: the config's\n"
+    "                      state_publish_rate; 50 = one state per MPC period)\n"
     "  --viewer            open a MuJoCo window (GLFW; needs a display); paces the run to real time\n"
     "  --record DIR        write rendered frames DIR/frame_NNNNNN.png (headless: xvfb-run -a ...)\n"
     "  --fps F             frames per simulated second for --viewer/--record (default 30)\n"
@@ -54,7 +56,7 @@ int main(int argc, char** argv) {
   bool no_push = false;
   std::string lcm_url, clock, record_dir, summary_path;
   bool viewer = false;
-  double fps = 30.0;
+  double fps = 30.0, state_rate = -1.0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
       else if (a == "--seed") seed = std::stoll(value());
       else if (a == "--no-push") no_push = true;
       else if (a == "--clock") clock = value();
+      else if (a == "--state-rate") state_rate = std::stod(value());
       else if (a == "--lcm-url") lcm_url = value();
       else if (a == "--viewer") viewer = true;
       else if (a == "--record") record_dir = value();
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
     if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
     if (no_push) config.push.enabled = false;
     if (!lcm_url.empty()) config.lcm_url = lcm_url;
+    if (state_rate >= 0.0) config.state_publish_rate = state_rate;
     if (clock == "lockstep") config.clock = splitmpc::sim::ClockMode::Lockstep;
     else if (clock == "realtime") config.clock = splitmpc::sim::ClockMode::Realtime;
     else if (!clock.empty()) throw splitmpc::ConfigError("--clock: '" + clock + "' (expected lockstep or realtime)");

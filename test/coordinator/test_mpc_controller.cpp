@@ -7,6 +7,9 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "common/robot_state.hpp"
 #include "coordinator/mpc_controller.hpp"
@@ -173,4 +176,65 @@ TEST_CASE("rejected solves fall back to the shifted previous plan, then to the s
   CHECK(mpc.fallbackCycles() == 4);
   CHECK(mpc.safeStandCycles() == 1);
   CHECK(mpc.rejectedSolves() >= 4);
+}
+
+namespace {
+
+std::vector<std::vector<std::string>> csvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    rows.emplace_back();
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) rows.back().push_back(cell);
+  }
+  return rows;
+}
+
+}  // namespace
+
+TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, solves, joints", "[mpc]") {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  os.nodes = 5;
+  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  as.accept_infeasibility = 1e-12;  // every capped solve rejected: fallback, then safe stand
+  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, as);
+  coordinator::MpcSettings ms;
+  ms.mode = "centralized";
+  ms.gait.gait = "stand";
+  ms.max_failed_cycles = 1;
+  coordinator::MpcController mpc(driver, robot, ms);
+  mpc.recordCycles(2);
+  mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+  for (int cycle = 1; cycle <= 3; ++cycle)
+    REQUIRE(mpc.answer(stateAt(robot, cycle, 0.02 * cycle), 0) == coordinator::StateCheck::kOk);
+  CHECK(mpc.recordedCycles() == 2u);
+  CHECK(mpc.unrecordedCycles() == 1);
+
+  std::ostringstream cycles, joints;
+  mpc.writeCycleCsv(cycles);
+  mpc.writeJointCsv(joints);
+  const auto c = csvRows(cycles.str());
+  REQUIRE(c.size() == 3u);  // header + the 2 reserved cycles
+  CHECK(c[0] == std::vector<std::string>{"cycle", "sim_time_s", "cycle_s", "residual", "mode",
+                                         "solve_s_" + driver.problem(0).subsystem.name,
+                                         "ipopt_iterations_" + driver.problem(0).subsystem.name});
+  for (std::size_t r = 1; r < c.size(); ++r) REQUIRE(c[r].size() == c[0].size());
+  CHECK(c[1][0] == "0");
+  CHECK(std::stod(c[1][1]) == Approx(0.02));
+  CHECK(std::stod(c[2][1]) == Approx(0.04));
+  CHECK(std::stod(c[1][2]) == Approx(mpc.cycleSeconds()[0]).epsilon(1e-8));
+  CHECK(c[1][4] == "fallback");
+  CHECK(c[2][4] == "safe_stand");
+  CHECK(std::stod(c[1][5]) > 0.0);  // the Ipopt call's wall time
+  CHECK(std::stoi(c[1][6]) == 1);   // one capped Ipopt iteration
+
+  const auto j = csvRows(joints.str());
+  REQUIRE(j.size() == 3u);
+  REQUIRE(j[0].size() == 2u + 2u * static_cast<std::size_t>(robot.nj()));
+  CHECK(j[0][2] == "q_" + robot.joints[0]);
+  CHECK(j[0][2 + static_cast<std::size_t>(robot.nj())] == "v_" + robot.joints[0]);
+  for (int k = 0; k < robot.nj(); ++k)
+    CHECK(std::stod(j[1][2 + static_cast<std::size_t>(k)]) == Approx(robot.nominal_posture[k]));
 }
