@@ -1,12 +1,14 @@
 #include "bench/report.hpp"
 
 #include <sched.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -141,6 +143,29 @@ double summaryValue(const std::string& text, const std::string& key) {
   char* end = nullptr;
   const double v = std::strtod(rest.c_str(), &end);
   return end == rest.c_str() ? std::nan("") : v;
+}
+
+std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback) {
+  for (int i = 1; i + 1 < argc; ++i)
+    if (argv[i] == flag) return argv[i + 1];
+  return fallback;
+}
+
+std::string snapshotDemoExecutables(const std::string& build, const std::string& bin) {
+  namespace fs = std::filesystem;
+  for (const char* e : {"coordinator/splitmpc_coordinator", "simulator/splitmpc_simulator",
+                        "subsystem_solver/splitmpc_subsystem_solver"}) {
+    std::error_code ec;
+    fs::create_directories(fs::path(bin + "/" + e).parent_path(), ec);
+    if (!ec) fs::copy_file(build + "/" + e, bin + "/" + e, fs::copy_options::overwrite_existing, ec);
+    if (ec) return "cannot copy " + build + "/" + e + " to " + bin + " (" + ec.message() + ")";
+  }
+  return "";
+}
+
+void useDemoExecutables(const std::string& bin) {
+  ::setenv("SPLITMPC_BUILD", bin.c_str(), 1);
+  ::setenv("SPLITMPC_SOLVER_EXE", (bin + "/subsystem_solver/splitmpc_subsystem_solver").c_str(), 1);
 }
 
 }  // namespace splitmpc::bench

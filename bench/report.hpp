@@ -53,6 +53,18 @@ class Report {
 /// The output folder for suites: the value of `--out DIR` in argv, else "bench".
 std::string outputDir(int argc, char** argv);
 
+/// The value after `flag` in argv (e.g. "--trials" "10"), else `fallback`.
+std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback);
+
+/// Copies the demo's executables (coordinator, simulator, subsystem solver) from the build folder
+/// `build` to `bin` (same relative paths), so that a run started from `bin` (useDemoExecutables)
+/// does not see a rebuild of `build` meanwhile. Returns an empty string, or what could not be copied.
+std::string snapshotDemoExecutables(const std::string& build, const std::string& bin);
+/// Sets SPLITMPC_BUILD and SPLITMPC_SOLVER_EXE in this process's environment, so that the demo
+/// runs it starts take their executables from `bin`. (Not on the command line: demo-inside.sh
+/// looks for left-over solvers by the solver's path and run id in command lines.)
+void useDemoExecutables(const std::string& bin);
+
 /// The value of "key" at the top level of one of the project's flat JSON summaries (two-space
 /// indent, as the simulator, coordinator and demo write them): a number, true = 1, false = 0; NaN
 /// if absent or null.

@@ -51,12 +51,6 @@ namespace {
 volatile sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
 
-std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback) {
-  for (int i = 1; i + 1 < argc; ++i)
-    if (argv[i] == flag) return argv[i + 1];
-  return fallback;
-}
-
 std::string readFile(const std::string& path) {
   std::ifstream f(path);
   std::stringstream text;
@@ -236,6 +230,7 @@ std::string fmt(const char* format, double v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using splitmpc::bench::argValue;
   const std::string source = SPLITMPC_SOURCE_DIR, build = SPLITMPC_BUILD_DIR;
   const double duration = std::atof(argValue(argc, argv, "--duration", "600").c_str());
   const std::string robot = argValue(argc, argv, "--robot", "quadruped");
@@ -259,17 +254,10 @@ int main(int argc, char** argv) {
   fs::create_directories(dir);
 
   // A snapshot of the executables: the run does not see a rebuild of build/ (others may build).
-  const std::vector<std::string> exes = {"coordinator/splitmpc_coordinator", "simulator/splitmpc_simulator",
-                                         "subsystem_solver/splitmpc_subsystem_solver"};
-  for (const auto& e : exes) {
-    fs::create_directories(fs::path(bin + "/" + e).parent_path());
-    std::error_code ec;
-    fs::copy_file(build + "/" + e, bin + "/" + e, fs::copy_options::overwrite_existing, ec);
-    if (ec) {
-      std::fprintf(stderr, "soak: cannot copy %s/%s (%s); build the demo's executables first\n", build.c_str(),
-                   e.c_str(), ec.message().c_str());
-      return 2;
-    }
+  const std::string copied = splitmpc::bench::snapshotDemoExecutables(build, bin);
+  if (!copied.empty()) {
+    std::fprintf(stderr, "soak: %s; build the demo's executables first\n", copied.c_str());
+    return 2;
   }
   for (const char* f : {"pids", "simulator.json", "coordinator.json", "summary.json", "simulator.log", "coordinator.log"})
     fs::remove(dir + "/" + f);
@@ -307,8 +295,7 @@ int main(int argc, char** argv) {
   }
   if (child == 0) {
     if (::chdir(source.c_str()) != 0) _exit(127);
-    ::setenv("SPLITMPC_BUILD", bin.c_str(), 1);
-    ::setenv("SPLITMPC_SOLVER_EXE", (bin + "/subsystem_solver/splitmpc_subsystem_solver").c_str(), 1);
+    splitmpc::bench::useDemoExecutables(bin);
     ::setenv("OPENBLAS_NUM_THREADS", "1", 0);
     const std::string out_txt = dir + "/out.txt";
     FILE* out = std::fopen(out_txt.c_str(), "w");

@@ -23,17 +23,8 @@
 
 #include "bench/report.hpp"
 
-namespace {
-
-std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback) {
-  for (int i = 1; i + 1 < argc; ++i)
-    if (argv[i] == flag) return argv[i + 1];
-  return fallback;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
+  using splitmpc::bench::argValue;
   const std::string source = SPLITMPC_SOURCE_DIR, build = SPLITMPC_BUILD_DIR;
   const int trials = std::max(1, std::atoi(argValue(argc, argv, "--trials", "100").c_str()));
   const std::string mode = argValue(argc, argv, "--mode", "centralized");
