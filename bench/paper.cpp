@@ -30,6 +30,7 @@
 //
 //   splitmpc_bench_paper [--out DIR] [--quick] [--duration S (5; --quick 2)] [--seeds N (3; --quick 1)]
 //                        [--robots quadruped,quadruped_arm] [--no-scaling] [--no-realtime]
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -63,7 +64,8 @@ struct Run {
   std::string tag, dir;
   // Results
   bool ok = false;
-  double fell = NAN, velocity = NAN, ee = NAN, late = NAN, busy_before = NAN;
+  double fell = NAN, velocity = NAN, ee = NAN, late = NAN;
+  double other_cpu = NAN;  // share of the machine's CPU used by other processes during the run
   double fallback = NAN, safe_stand = NAN, rejected = NAN, misses = NAN;
   std::vector<std::string> subsystems;
   std::vector<int> cores;                    // per subsystem, from the coordinator's log
@@ -86,23 +88,25 @@ std::vector<std::string> split(const std::string& line, char sep) {
   return out;
 }
 
-/// Share of the machine's CPU time that was busy over `seconds` (from /proc/stat), in [0, 1].
-double busyShare(double seconds) {
-  auto sample = [](double& busy, double& total) {
-    std::ifstream f("/proc/stat");
-    std::string cpu;
-    f >> cpu;
-    double v[8] = {0};
-    for (double& x : v) f >> x;
-    total = 0;
-    for (double x : v) total += x;
-    busy = total - v[3] - v[4];  // idle, iowait
-  };
-  double b0, t0, b1, t1;
-  sample(b0, t0);
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
-  sample(b1, t1);
-  return t1 > t0 ? (b1 - b0) / (t1 - t0) : NAN;
+/// The machine's busy and total CPU time so far, s (from /proc/stat).
+void machineCpu(double& busy, double& total) {
+  std::ifstream f("/proc/stat");
+  std::string cpu;
+  f >> cpu;
+  double v[8] = {0};
+  for (double& x : v) f >> x;
+  total = 0;
+  for (double x : v) total += x;
+  busy = total - v[3] - v[4];  // idle, iowait
+  const double hz = static_cast<double>(sysconf(_SC_CLK_TCK));
+  busy /= hz, total /= hz;
+}
+
+/// CPU time (user + system, s) of this process's waited-for descendants so far.
+double childrenCpu() {
+  rusage u {};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 /// Runs `r` (demo-inside.sh in its own namespace) and reads its summaries and CSV files.
@@ -122,10 +126,16 @@ void execute(Run& r, const std::string& source, double duration) {
                           (r.one_core ? "taskset -c 0 " : "") + "scripts/netns-run bash scripts/lib/demo-inside.sh '" +
                           r.dir + "' " + r.robot + " '' " + coordinator + " -- " + sim + " > '" + r.dir +
                           "/out.txt' 2>&1";
-  r.busy_before = busyShare(0.5);
+  double busy0, total0, busy1, total1;
+  const double ours0 = childrenCpu();
+  machineCpu(busy0, total0);
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = std::system(cmd.c_str());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  machineCpu(busy1, total1);
+  // Busy CPU time of the machine minus that of the run's own processes (every one of them is a
+  // waited-for descendant), over the CPU time there was.
+  if (total1 > total0) r.other_cpu = std::max(0.0, (busy1 - busy0) - (childrenCpu() - ours0)) / (total1 - total0);
 
   const std::string sim_json = readText(r.dir + "/simulator.json"), coord_json = readText(r.dir + "/coordinator.json");
   r.fell = summaryValue(sim_json, "fell");
@@ -168,9 +178,9 @@ void execute(Run& r, const std::string& source, double duration) {
   r.ok = rc == 0 && std::isfinite(r.fell) && !r.cycle_s.empty();
   const auto st = splitmpc::bench::summarize(r.cycle_s);
   std::printf("paper: %-32s %s in %.0f s wall: %zu cycles, p50 %.1f ms, p99 %.1f ms; fell %s; fallback %g, "
-              "safe stand %g cycles; machine busy %.0f %% before the run\n",
+              "safe stand %g cycles; other processes used %.0f %% of the CPU meanwhile\n",
               r.tag.c_str(), r.ok ? "done" : "FAILED", wall, st.count, 1e3 * st.p50, 1e3 * st.p99,
-              r.fell > 0.5 ? "yes" : "no", r.fallback, r.safe_stand, 100 * r.busy_before);
+              r.fell > 0.5 ? "yes" : "no", r.fallback, r.safe_stand, 100 * r.other_cpu);
   if (!r.ok) std::fprintf(stderr, "paper: run %s failed (exit %d); see %s/out.txt\n", r.tag.c_str(), rc, r.dir.c_str());
   std::fflush(stdout);
 }
@@ -420,11 +430,11 @@ int main(int argc, char** argv) {
                           : "projection");
     }
   }
-  double busy_max = 0;
+  double other_max = 0;
   for (const Run& r : runs)
-    if (std::isfinite(r.busy_before)) busy_max = std::max(busy_max, r.busy_before);
-  report.add("machine.busy_before_runs_max", busy_max, "-",
-             "largest share of the machine's CPU busy in the 0.5 s before a run (other work sharing the cores)");
+    if (std::isfinite(r.other_cpu)) other_max = std::max(other_max, r.other_cpu);
+  report.add("machine.other_cpu_share_max", other_max, "-",
+             "largest share of the machine's CPU that processes outside a run used during it (others' work on the same cores)");
   report.write(out_dir);
   std::printf("paper: per-run CSV files in %s/<run>/, index %s/runs.csv (plots: scripts/figures)\n", dir.c_str(), dir.c_str());
   return all_ok ? 0 : 1;
