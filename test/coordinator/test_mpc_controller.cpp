@@ -26,6 +26,24 @@ lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, doub
   return testing::robotStateMessage(robot, q, seq, t);
 }
 
+/// ADMM settings under which every capped (1-iteration) solve from a perturbed state is rejected:
+/// a violation below 1e-12 is not reached in one iteration; the converged start-up solves are
+/// accepted.
+admm::AdmmSettings rejectingCappedSolves() {
+  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  as.accept_infeasibility = 1e-12;
+  return as;
+}
+
+/// The centralized MPC standing, to the safe stand after `max_failed_cycles` failed cycles.
+coordinator::MpcSettings centralizedStand(int max_failed_cycles) {
+  coordinator::MpcSettings ms;
+  ms.mode = "centralized";
+  ms.gait.gait = "stand";
+  ms.max_failed_cycles = max_failed_cycles;
+  return ms;
+}
+
 }  // namespace
 
 TEST_CASE("the MPC controller commands the merged plan and shifts by the elapsed node periods", "[mpc]") {
@@ -141,16 +159,8 @@ TEST_CASE("rejected solves fall back to the shifted previous plan, then to the s
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
   ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
   os.nodes = 10;
-  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
-  // Every capped (1-iteration) solve from a perturbed state is rejected: a violation below 1e-12
-  // is not reached in one iteration; the converged start-up solves are accepted.
-  as.accept_infeasibility = 1e-12;
-  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, as);
-  coordinator::MpcSettings ms;
-  ms.mode = "centralized";
-  ms.gait.gait = "stand";
-  ms.max_failed_cycles = 3;
-  coordinator::MpcController mpc(driver, robot, ms);
+  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, rejectingCappedSolves());
+  coordinator::MpcController mpc(driver, robot, centralizedStand(3));
   mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
   const Eigen::VectorXd plan = driver.plan(0);  // the accepted start-up plan
   const ocp::Layout& L = driver.problem(0).layout;
@@ -197,14 +207,9 @@ TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, sol
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
   ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
   os.nodes = 5;
-  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
-  as.accept_infeasibility = 1e-12;  // every capped solve rejected: fallback, then safe stand
-  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, as);
-  coordinator::MpcSettings ms;
-  ms.mode = "centralized";
-  ms.gait.gait = "stand";
-  ms.max_failed_cycles = 1;
-  coordinator::MpcController mpc(driver, robot, ms);
+  // Every capped solve rejected: a fallback cycle, then the safe stand.
+  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, rejectingCappedSolves());
+  coordinator::MpcController mpc(driver, robot, centralizedStand(1));
   mpc.recordCycles(2);
   mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
   for (int cycle = 1; cycle <= 3; ++cycle)
