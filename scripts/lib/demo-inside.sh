@@ -68,13 +68,16 @@ cleanup
 children=()
 # What a killed process could not clean up: its solver processes end by themselves
 # (PR_SET_PDEATHSIG), a coordinator's segment stays; remove it and say so.
+# The pattern is anchored on the solver as the command itself (argv[0]), so that a shell or a tool
+# whose command line merely mentions the solver and the run id is not taken for one.
+solver_pattern="^[^ ]*splitmpc_subsystem_solver .*--run-id $run_id( |$)"
 for _ in $(seq 50); do
-  pgrep -f "splitmpc_subsystem_solver.*--run-id $run_id( |$)" >/dev/null || break
+  pgrep -f "$solver_pattern" >/dev/null || break
   sleep 0.1
 done
-if pgrep -f "splitmpc_subsystem_solver.*--run-id $run_id( |$)" >/dev/null; then
+if pgrep -f "$solver_pattern" >/dev/null; then
   echo "demo: solver processes of run $run_id outlived their coordinator; killing them"
-  pkill -KILL -f "splitmpc_subsystem_solver.*--run-id $run_id( |$)" || true
+  pkill -KILL -f "$solver_pattern" || true
 fi
 if [ -e "/dev/shm/splitmpc_$run_id" ]; then
   rm -f "/dev/shm/splitmpc_$run_id"
