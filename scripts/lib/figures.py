@@ -137,6 +137,22 @@ def fig5(paper, runs, out, machine, written, skipped):
         for k in range(len(joints), rows_n * cols):
             axes[k // cols][k % cols].axis("off")
         axes[0][0].legend(fontsize=6)
+        # Issue 8: the RMS difference per joint, distributed against centralized, over the cycles
+        # both runs have (lockstep, same seed: row k is the same simulated time in both files).
+        n = min(len(data["centralized"]), len(data["distributed"]))
+        rms_path = os.path.join(out, "fig5_rms_%s.csv" % robot)
+        with open(rms_path, "w") as f:
+            f.write("joint,q_rms_rad,qdot_rms_rad_s,cycles\n")
+            for k, joint in enumerate(joints):
+                dq = [a - b for a, b in zip(column(data["centralized"][:n], "q_" + joint),
+                                            column(data["distributed"][:n], "q_" + joint))]
+                dv = [a - b for a, b in zip(column(data["centralized"][:n], "v_" + joint),
+                                            column(data["distributed"][:n], "v_" + joint))]
+                q_rms = (sum(x * x for x in dq) / n) ** 0.5 if n else float("nan")
+                v_rms = (sum(x * x for x in dv) / n) ** 0.5 if n else float("nan")
+                f.write("%s,%.6g,%.6g,%d\n" % (joint, q_rms, v_rms, n))
+                axes[k // cols][k % cols].set_title("%s (RMS %.3f rad, %.2f rad/s)" % (joint, q_rms, v_rms), fontsize=6)
+        written.append(rms_path)
         save(fig, "Fig. 5: joint phase portraits, %s, seed %s, lockstep, centralized against distributed\n%s"
              % (robot, seed, machine), out, name, written)
 
