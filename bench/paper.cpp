@@ -51,6 +51,7 @@
 #include "bench/report.hpp"
 
 namespace fs = std::filesystem;
+using splitmpc::bench::readFile;
 using splitmpc::bench::summaryValue;
 
 namespace {
@@ -73,13 +74,6 @@ struct Run {
   std::vector<std::vector<double>> solve_s;  // [subsystem][cycle]
   int cores_used(long online) const { return one_core ? 1 : static_cast<int>(online); }
 };
-
-std::string readText(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> out;
@@ -137,7 +131,7 @@ void execute(Run& r, const std::string& source, double duration) {
   // waited-for descendant), over the CPU time there was.
   if (total1 > total0) r.other_cpu = std::max(0.0, (busy1 - busy0) - (childrenCpu() - ours0)) / (total1 - total0);
 
-  const std::string sim_json = readText(r.dir + "/simulator.json"), coord_json = readText(r.dir + "/coordinator.json");
+  const std::string sim_json = readFile(r.dir + "/simulator.json"), coord_json = readFile(r.dir + "/coordinator.json");
   r.fell = summaryValue(sim_json, "fell");
   r.velocity = summaryValue(sim_json, "mean_velocity");
   r.late = summaryValue(sim_json, "commands_late");
@@ -149,14 +143,14 @@ void execute(Run& r, const std::string& source, double duration) {
   // "  solver front: pid 123, core 0" lines of the coordinator's log: the core of each subsystem.
   std::map<std::string, int> core_of;
   {
-    std::stringstream log(readText(r.dir + "/coordinator.log"));
+    std::stringstream log(readFile(r.dir + "/coordinator.log"));
     for (std::string line; std::getline(log, line);) {
       const auto colon = line.find(": pid "), core = line.find(", core ");
       if (line.rfind("  solver ", 0) == 0 && colon != std::string::npos && core != std::string::npos)
         core_of[line.substr(9, colon - 9)] = std::atoi(line.c_str() + core + 7);
     }
   }
-  std::stringstream csv(readText(r.dir + "/cycles.csv"));
+  std::stringstream csv(readFile(r.dir + "/cycles.csv"));
   std::string line;
   std::getline(csv, line);
   const std::vector<std::string> header = split(line, ',');

@@ -145,6 +145,13 @@ double summaryValue(const std::string& text, const std::string& key) {
   return end == rest.c_str() ? std::nan("") : v;
 }
 
+std::string readFile(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+
 std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (argv[i] == flag) return argv[i + 1];

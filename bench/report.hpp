@@ -53,6 +53,9 @@ class Report {
 /// The output folder for suites: the value of `--out DIR` in argv, else "bench".
 std::string outputDir(int argc, char** argv);
 
+/// The whole text of a file ("" if it cannot be read).
+std::string readFile(const std::string& path);
+
 /// The value after `flag` in argv (e.g. "--trials" "10"), else `fallback`.
 std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback);
 

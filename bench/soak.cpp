@@ -46,17 +46,12 @@
 
 namespace fs = std::filesystem;
 
+using splitmpc::bench::readFile;
+
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
 void onSignal(int) { g_stop = 1; }
-
-std::string readFile(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream text;
-  text << f.rdbuf();
-  return text.str();
-}
 
 /// The string value of top-level "key" ("" if absent or not a string).
 std::string jsonString(const std::string& text, const std::string& key) {

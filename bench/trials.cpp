@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -48,10 +47,7 @@ int main(int argc, char** argv) {
                               " --run-id trials_" + std::to_string(::getpid()) + " -- --duration 5 --seed " +
                               std::to_string(seed) + " --clock lockstep > '" + dir + "/out.txt' 2>&1";
       const int rc = std::system(cmd.c_str());
-      std::ifstream f(dir + "/summary.json");
-      std::stringstream text;
-      text << f.rdbuf();
-      const std::string s = "\n" + text.str();
+      const std::string s = "\n" + splitmpc::bench::readFile(dir + "/summary.json");
       const double fell = splitmpc::bench::summaryValue(s, "fell"), v = splitmpc::bench::summaryValue(s, "mean_velocity"), e = splitmpc::bench::summaryValue(s, "ee_rms_error_m");
       const bool ok = rc == 0 && std::isfinite(fell) && std::isfinite(v);
       if (!ok) {

@@ -281,8 +281,7 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
   out.sigma = settings_.sigma;
   out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
-  if (out.own_forces.size() == iterates_[static_cast<std::size_t>(i)].forces.size())
-    out.own_forces = iterates_[static_cast<std::size_t>(i)].forces;
+  out.own_forces = iterates_[static_cast<std::size_t>(i)].forces;
   // Linear cost of the prices on the own joints and forces (a_k = (v_{k+1} - v_k) / dt).
   const ocp::Layout& L = p.layout;
   const double inv_dt = 1.0 / p.settings.dt;

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -56,7 +57,8 @@ int main(int argc, char** argv) {
   bool no_push = false;
   std::string lcm_url, clock, record_dir, summary_path;
   bool viewer = false;
-  double fps = 30.0, state_rate = -1.0;
+  double fps = 30.0;
+  std::optional<double> state_rate;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -100,7 +102,7 @@ int main(int argc, char** argv) {
     if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
     if (no_push) config.push.enabled = false;
     if (!lcm_url.empty()) config.lcm_url = lcm_url;
-    if (state_rate >= 0.0) config.state_publish_rate = state_rate;
+    if (state_rate) config.state_publish_rate = *state_rate;
     if (clock == "lockstep") config.clock = splitmpc::sim::ClockMode::Lockstep;
     else if (clock == "realtime") config.clock = splitmpc::sim::ClockMode::Realtime;
     else if (!clock.empty()) throw splitmpc::ConfigError("--clock: '" + clock + "' (expected lockstep or realtime)");

@@ -28,8 +28,16 @@ struct Cursor {
   }
 };
 
-template <bool Pack, typename P>
-void walkParameters(P& par, Cursor<Pack>& c) {
+/// Counts the doubles a Cursor would move (packedParameterSize: the same walk, no buffer).
+struct Counter {
+  std::int64_t n = 0;
+  template <typename M>
+  void matrix(const M& m) { n += m.size(); }
+  void scalar(double) { ++n; }
+};
+
+template <typename P, typename C>
+void walkParameters(P& par, C& c) {
   c.matrix(par.other_q);
   c.matrix(par.other_v);
   c.matrix(par.other_a);
@@ -61,9 +69,10 @@ void requireReferenceSizes(const model::Model& md, int N, const Reference& r, co
 }  // namespace
 
 std::int64_t packedParameterSize(const OcpProblem& problem) {
-  const OcpParameters p = makeParameters(problem);
-  return p.other_q.size() + p.other_v.size() + p.other_a.size() + p.other_forces.size() + p.twist_target.size() + 1 +
-         p.proximal_x.size() + 1 + p.own_forces.size() + 1 + p.linear_cost.size();
+  OcpParameters p = makeParameters(problem);
+  Counter c;
+  walkParameters(p, c);
+  return c.n;
 }
 
 void packParameters(const OcpProblem& problem, const OcpParameters& parameters, double* out) {
