@@ -124,6 +124,7 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = splitmpc::bench::checkArguments(argc, argv, "admm", "Per-iteration time of each ADMM subsystem next to the centralized solve of the same problem; iterations to 1e-3.", {}); rc >= 0) return rc;
   if (!std::getenv("OPENBLAS_NUM_THREADS"))
     std::cerr << "bench admm: OPENBLAS_NUM_THREADS is not set (scripts/bench sets it to 1); figures may use more threads\n";
   const bool pinned = bench::pinToCore(1) || bench::pinToCore(0);

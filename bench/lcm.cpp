@@ -55,6 +55,7 @@ std::vector<double> roundTrips(const std::string& url, int n, int warmup) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = splitmpc::bench::checkArguments(argc, argv, "lcm", "Publish-to-handler latency of one lcmt_robot_state through memq:// and udpm:// on loopback.", {}); rc >= 0) return rc;
   using namespace splitmpc;
   bench::pinToCore(0);
   bench::Report report("lcm", 1);

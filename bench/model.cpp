@@ -143,6 +143,7 @@ void benchRobot(const std::string& name, bench::Report& report) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = splitmpc::bench::checkArguments(argc, argv, "model", "Per-call cost of the dynamics core (RNEA, CRBA, RNEA derivatives) and of MuJoCo for scale, both robots.", {}); rc >= 0) return rc;
   const bool pinned = bench::pinToCore(1) || bench::pinToCore(0);
   if (!pinned) std::cerr << "warning: could not pin to a core\n";
   bench::Report report("model", 1);

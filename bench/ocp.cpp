@@ -152,6 +152,7 @@ void benchRobot(const std::string& name, bench::Report& report) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = splitmpc::bench::checkArguments(argc, argv, "ocp", "The centralized whole-body MPC on Ipopt (N = 50): cold and warm solves, per iteration, both robots.", {}); rc >= 0) return rc;
   if (!std::getenv("OPENBLAS_NUM_THREADS")) {
     std::cerr << "bench ocp: OPENBLAS_NUM_THREADS is not set (scripts/bench sets it to 1); figures may use more threads\n";
   }

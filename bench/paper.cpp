@@ -239,6 +239,18 @@ std::string goal(bool met, const std::string& what) { return std::string(met ? "
 int main(int argc, char** argv) {
   using splitmpc::bench::argValue;
   const std::string source = SPLITMPC_SOURCE_DIR, build = SPLITMPC_BUILD_DIR;
+  if (const int rc = splitmpc::bench::checkArguments(
+          argc, argv, "paper",
+          "The paper's protocol (trot at 0.3 m/s with pushes, N = 50, dt = 0.01 s, MPC at 50 Hz), centralized against\n"
+          "distributed, both robots, lockstep and real time; core scaling and its projection.",
+          {{"--quick", "", "2 s runs, one seed (about 1 minute)"},
+           {"--duration", "S", "simulated seconds per run (default 5, --quick 2)"},
+           {"--seeds", "N", "push seeds per configuration (default 3, --quick 1)"},
+           {"--robots", "LIST", "comma-separated robots (default quadruped,quadruped_arm)"},
+           {"--no-scaling", "", "skip the core-scaling runs"},
+           {"--no-realtime", "", "skip the real-time runs"}});
+      rc >= 0)
+    return rc;
   bool quick = false, scaling = true, realtime = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -246,9 +258,22 @@ int main(int argc, char** argv) {
     scaling = scaling && a != "--no-scaling";
     realtime = realtime && a != "--no-realtime";
   }
-  const double duration = std::atof(argValue(argc, argv, "--duration", quick ? "2" : "5").c_str());
-  const int seeds = std::max(1, std::atoi(argValue(argc, argv, "--seeds", quick ? "1" : "3").c_str()));
+  double duration = 0.0;
+  int seeds = 0;
+  try {
+    duration = splitmpc::bench::numberArgument(argc, argv, "--duration", quick ? 2.0 : 5.0, 0.1, 3600.0);
+    seeds = static_cast<int>(splitmpc::bench::numberArgument(argc, argv, "--seeds", quick ? 1 : 3, 1, 1000, true));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "splitmpc_bench_paper: %s\n", e.what());
+    return 2;
+  }
   const std::vector<std::string> robots = split(argValue(argc, argv, "--robots", "quadruped,quadruped_arm"), ',');
+  for (const std::string& r : robots)
+    if (!fs::exists(source + "/config/robots/" + r + ".yaml")) {
+      std::fprintf(stderr, "splitmpc_bench_paper: --robots: no robot '%s' (expected names of config/robots/*.yaml)\n",
+                   r.c_str());
+      return 2;
+    }
   const std::string dir = build + "/bench/paper", bin = dir + "/bin", out_dir = splitmpc::bench::outputDir(argc, argv);
   fs::create_directories(dir);
   fs::create_directories(out_dir);

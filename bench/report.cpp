@@ -158,6 +158,69 @@ std::string argValue(int argc, char** argv, const std::string& flag, const std::
   return fallback;
 }
 
+namespace {
+
+void printUsage(std::FILE* to, const std::string& suite, const std::string& description, const std::vector<Option>& options) {
+  std::fprintf(to, "usage: splitmpc_bench_%s [OPTION ...]   (or scripts/bench %s -- OPTION ...)\n%s\n", suite.c_str(),
+               suite.c_str(), description.c_str());
+  std::vector<Option> all = options;
+  all.push_back({"--out", "DIR", "folder of " + suite + ".json (scripts/bench: build/bench)"});
+  all.push_back({"--help", "", "this text"});
+  for (const Option& o : all) {
+    const std::string left = o.name + (o.value.empty() ? "" : " " + o.value);
+    std::fprintf(to, "  %-22s %s\n", left.c_str(), o.help.c_str());
+  }
+}
+
+}  // namespace
+
+int checkArguments(int argc, char** argv, const std::string& suite, const std::string& description,
+                   const std::vector<Option>& options) {
+  auto find = [&](const std::string& a) -> const Option* {
+    static const Option out{"--out", "DIR", ""};
+    if (a == "--out") return &out;
+    for (const Option& o : options)
+      if (o.name == a) return &o;
+    return nullptr;
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      printUsage(stdout, suite, description, options);
+      return 0;
+    }
+    const Option* o = find(a);
+    std::string error;
+    if (o == nullptr)
+      error = a.rfind("-", 0) == 0 ? "unknown option '" + a + "'" : "unexpected argument '" + a + "' (options start with --)";
+    else if (!o->value.empty() && (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0))
+      error = "option " + a + " needs a value (" + a + " " + o->value + ")";
+    if (!error.empty()) {
+      std::fprintf(stderr, "splitmpc_bench_%s: %s\n", suite.c_str(), error.c_str());
+      printUsage(stderr, suite, description, options);
+      return 2;
+    }
+    if (!o->value.empty()) ++i;
+  }
+  return -1;
+}
+
+double numberArgument(int argc, char** argv, const std::string& flag, double fallback, double lo, double hi,
+                      bool integer) {
+  const std::string text = argValue(argc, argv, flag, "");
+  if (text.empty()) return fallback;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const bool ok = end != text.c_str() && *end == '\0' && std::isfinite(v) && v >= lo && v <= hi &&
+                  (!integer || v == std::floor(v));
+  if (!ok) {
+    std::ostringstream msg;
+    msg << flag << " " << text << ": expected " << (integer ? "an integer" : "a number") << " in [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(msg.str());
+  }
+  return v;
+}
+
 std::string snapshotDemoExecutables(const std::string& build, const std::string& bin) {
   namespace fs = std::filesystem;
   for (const char* e : {"coordinator/splitmpc_coordinator", "simulator/splitmpc_simulator",

@@ -59,6 +59,24 @@ std::string readFile(const std::string& path);
 /// The value after `flag` in argv (e.g. "--trials" "10"), else `fallback`.
 std::string argValue(int argc, char** argv, const std::string& flag, const std::string& fallback);
 
+/// One command-line option of a suite: `--name VALUE` (value: a placeholder such as "N") or, with
+/// an empty value, a flag `--name`.
+struct Option {
+  std::string name, value, help;
+};
+
+/// Checks argv against a suite's options, plus `--out DIR` (every suite) and `--help`. Returns -1
+/// when the suite should run, else the exit code: 0 after printing the usage for --help (stdout),
+/// 2 after naming an unknown option, a missing value or a stray argument (stderr, with the usage).
+int checkArguments(int argc, char** argv, const std::string& suite, const std::string& description,
+                   const std::vector<Option>& options);
+
+/// The number after `flag` (`fallback` when the flag is absent). Throws std::invalid_argument naming
+/// the flag, the value and the expected range when it is not a number in [lo, hi] (an integer when
+/// `integer`).
+double numberArgument(int argc, char** argv, const std::string& flag, double fallback, double lo, double hi,
+                      bool integer = false);
+
 /// Copies the demo's executables (coordinator, simulator, subsystem solver) from the build folder
 /// `build` to `bin` (same relative paths), so that a run started from `bin` (useDemoExecutables)
 /// does not see a rebuild of `build` meanwhile. Returns an empty string, or what could not be copied.

@@ -141,6 +141,7 @@ Cycles cycles(const splitmpc::runtime::Run& run, const std::vector<int>& cores, 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = splitmpc::bench::checkArguments(argc, argv, "runtime", "The multi-process runtime: shared-memory handoff latency and MPC cycles through the solver processes.", {}); rc >= 0) return rc;
   namespace sm = splitmpc;
   sm::runtime::RunConfig config;
   config.robot_yaml = sm::model::robotYamlPath("quadruped");

@@ -50,6 +50,7 @@ struct Controller {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const int rc = splitmpc::bench::checkArguments(argc, argv, "simulator", "The simulator: physics step and one lockstep control period over LCM memq://, both robots.", {}); rc >= 0) return rc;
   splitmpc::bench::pinToCore(0);
   splitmpc::bench::Report report("simulator", 1);
   for (const std::string name : {"quadruped", "quadruped_arm"}) {

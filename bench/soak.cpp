@@ -227,21 +227,42 @@ std::string fmt(const char* format, double v) {
 int main(int argc, char** argv) {
   using splitmpc::bench::argValue;
   const std::string source = SPLITMPC_SOURCE_DIR, build = SPLITMPC_BUILD_DIR;
-  const double duration = std::atof(argValue(argc, argv, "--duration", "600").c_str());
-  const std::string robot = argValue(argc, argv, "--robot", "quadruped");
-  const int seed = std::atoi(argValue(argc, argv, "--seed", "1").c_str());
-  const double sample_s = std::max(0.5, std::atof(argValue(argc, argv, "--sample", "5").c_str()));
-  const double rss_bound_mb = std::atof(argValue(argc, argv, "--rss-bound", "5").c_str());
-  const double progress_s = 30.0;
-  if (!(duration > 0)) {
-    std::fprintf(stderr, "soak: --duration must be a positive number of simulated seconds\n");
+  if (const int rc = splitmpc::bench::checkArguments(
+          argc, argv, "soak",
+          "One long centralized trot with random pushes through the demo's processes; samples memory, open files\n"
+          "and shared-memory segments of every process.",
+          {{"--duration", "S", "simulated seconds (default 600)"},
+           {"--robot", "NAME", "robot of config/robots (default quadruped)"},
+           {"--seed", "N", "push seed (default 1)"},
+           {"--sample", "S", "wall seconds between samples (default 5, at least 0.5)"},
+           {"--rss-bound", "MB", "allowed RSS growth per process after the warm-up (default 5)"},
+           {"--warmup", "S", "simulated seconds before the RSS reference (default min(60, duration / 2))"}});
+      rc >= 0)
+    return rc;
+  double duration = 0.0, sample_s = 0.0, rss_bound_mb = 0.0;
+  int seed = 0;
+  try {
+    duration = splitmpc::bench::numberArgument(argc, argv, "--duration", 600.0, 1e-3, 1e7);
+    seed = static_cast<int>(splitmpc::bench::numberArgument(argc, argv, "--seed", 1, 0, 2147483647, true));
+    sample_s = splitmpc::bench::numberArgument(argc, argv, "--sample", 5.0, 0.5, 3600.0);
+    rss_bound_mb = splitmpc::bench::numberArgument(argc, argv, "--rss-bound", 5.0, 0.0, 1e6);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "splitmpc_bench_soak: %s\n", e.what());
     return 2;
   }
+  const std::string robot = argValue(argc, argv, "--robot", "quadruped");
+  const double progress_s = 30.0;
   if (!fs::exists(source + "/config/robots/" + robot + ".yaml")) {
     std::fprintf(stderr, "soak: no config/robots/%s.yaml\n", robot.c_str());
     return 2;
   }
-  const double warmup_s = std::atof(argValue(argc, argv, "--warmup", fmt("%g", std::min(60.0, 0.5 * duration))).c_str());
+  double warmup_s = 0.0;
+  try {
+    warmup_s = splitmpc::bench::numberArgument(argc, argv, "--warmup", std::min(60.0, 0.5 * duration), 0.0, duration);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "splitmpc_bench_soak: %s\n", e.what());
+    return 2;
+  }
   const std::string out_dir = splitmpc::bench::outputDir(argc, argv);
   const std::string dir = build + "/bench/soak", bin = dir + "/bin";
   const std::string run_id = "soak_" + std::to_string(::getpid()), segment = "splitmpc_" + run_id;

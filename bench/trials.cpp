@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -25,7 +26,20 @@
 int main(int argc, char** argv) {
   using splitmpc::bench::argValue;
   const std::string source = SPLITMPC_SOURCE_DIR, build = SPLITMPC_BUILD_DIR;
-  const int trials = std::max(1, std::atoi(argValue(argc, argv, "--trials", "100").c_str()));
+  if (const int rc = splitmpc::bench::checkArguments(
+          argc, argv, "trials", "Seeded 5 s trot trials with random pushes through the demo's processes, per robot.",
+          {{"--trials", "N", "seeds 1..N per robot (default 100)"},
+           {"--mode", "MODE", "centralized (default) or distributed"},
+           {"--robots", "LIST", "comma-separated robots (default quadruped,quadruped_arm)"}});
+      rc >= 0)
+    return rc;
+  int trials = 0;
+  try {
+    trials = static_cast<int>(splitmpc::bench::numberArgument(argc, argv, "--trials", 100, 1, 100000, true));
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "splitmpc_bench_trials: %s\n", e.what());
+    return 2;
+  }
   const std::string mode = argValue(argc, argv, "--mode", "centralized");
   std::vector<std::string> robots;
   {
@@ -33,6 +47,16 @@ int main(int argc, char** argv) {
     std::string r;
     while (std::getline(ss, r, ',')) robots.push_back(r);
   }
+  if (mode != "centralized" && mode != "distributed") {
+    std::fprintf(stderr, "splitmpc_bench_trials: --mode %s: expected centralized or distributed\n", mode.c_str());
+    return 2;
+  }
+  for (const std::string& r : robots)
+    if (!std::filesystem::exists(source + "/config/robots/" + r + ".yaml")) {
+      std::fprintf(stderr, "splitmpc_bench_trials: --robots: no robot '%s' (expected names of config/robots/*.yaml)\n",
+                   r.c_str());
+      return 2;
+    }
   const double commanded = 0.3;
   splitmpc::bench::Report report("trials", 2);
   for (const std::string& robot : robots) {
