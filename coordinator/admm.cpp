@@ -43,6 +43,10 @@ void validateAdmmSettings(const AdmmSettings& s) {
         formatNumber(s.accept_infeasibility) + " is outside (0, 1) (expected a violation bound in (0, 1))");
   check(s.coupling_relaxation > 0.0 && s.coupling_relaxation <= 1.0, f, "coupling_relaxation",
         formatNumber(s.coupling_relaxation) + " is outside (0, 1] (expected beta in (0, 1])");
+  check(s.share_weight > 0.0 && std::isfinite(s.share_weight), f, "share_weight",
+        formatNumber(s.share_weight) + " is not a positive number (expected w > 0, 1 / row unit^2)");
+  check(!(s.wrench_sharing && (s.coupling_prices || s.share_base_correction)), f, "wrench_sharing",
+        "true together with coupling_prices or share_base_correction (expected at most one of the three)");
   check(s.adaptive_mu > 1.0, f, "adaptive_rho.mu", formatNumber(s.adaptive_mu) + " is not above 1 (expected mu > 1)");
   check(s.adaptive_tau > 1.0, f, "adaptive_rho.tau", formatNumber(s.adaptive_tau) + " is not above 1 (expected tau > 1)");
 }
@@ -61,7 +65,7 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root.IsNull()) return s;
   onlyKeys(path, root, "", {"rho", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
                            "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
-                           "coupling_prices", "share_base_correction"});
+                           "coupling_prices", "share_base_correction", "wrench_sharing", "share_weight"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
   if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
@@ -75,6 +79,8 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["coupling_prices"]) s.coupling_prices = boolean(path, root["coupling_prices"], "coupling_prices");
   if (root["share_base_correction"])
     s.share_base_correction = boolean(path, root["share_base_correction"], "share_base_correction");
+  if (root["wrench_sharing"]) s.wrench_sharing = boolean(path, root["wrench_sharing"], "wrench_sharing");
+  if (root["share_weight"]) s.share_weight = number(path, root["share_weight"], "share_weight");
   if (root["coupling_relaxation"]) s.coupling_relaxation = number(path, root["coupling_relaxation"], "coupling_relaxation");
   if (const YAML::Node a = root["adaptive_rho"]) {
     onlyKeys(path, a, "adaptive_rho", {"enabled", "mu", "tau"});
@@ -98,7 +104,8 @@ ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_sub
   s.weights.base_angular_velocity *= share;
   s.accept_infeasibility = admm.accept_infeasibility;
   s.free_base_dynamics = admm.free_contactless_base;
-  s.coupling_prices = admm.coupling_prices;
+  s.coupling_prices = admm.coupling_prices || admm.wrench_sharing;  // sharing uses the own base prices
+  s.base_share = admm.wrench_sharing;  // (subsystems with base rows only, see OcpProblem)
   return s;
 }
 
@@ -118,6 +125,7 @@ void extractIterate(const ocp::OcpProblem& p, const Eigen::VectorXd& x, Subsyste
   out.forces.resize(3 * L.nc, N);
   out.twist.resize(6, N + 1);
   out.x.resize(L.nx(), N + 1);
+  out.share.resize(L.ns, N);
   const double inv_dt = 1.0 / p.settings.dt;
   for (int k = 0; k <= N; ++k) {
     out.x.col(k) = x.segment(L.x(k), L.nx());
@@ -129,6 +137,7 @@ void extractIterate(const ocp::OcpProblem& p, const Eigen::VectorXd& x, Subsyste
     if (k == N) break;
     for (int a = 0; a < L.nj; ++a) out.a(a, k) = (x[L.jointVelocity(k + 1, a)] - x[L.jointVelocity(k, a)]) * inv_dt;
     for (int c = 0; c < L.nc; ++c) out.forces.block<3, 1>(3 * c, k) = x.segment<3>(L.lambda(k, c));
+    for (int r = 0; r < L.ns; ++r) out.share(r, k) = x[L.share(k, r)];
   }
 }
 
@@ -204,6 +213,8 @@ AdmmCore::AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings se
   joint_v_ = Eigen::MatrixXd::Zero(md.nj, N_ + 1);
   joint_a_ = Eigen::MatrixXd::Zero(md.nj, N_);
   forces_ = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(md.contact_frames.size()), N_);
+  share_dual_ = Eigen::MatrixXd::Zero(6, N_);
+  share_sum_ = share_dual_;
   prices_ = ocp::makeCouplingPrices(*problems_[0]);  // sizes from the robot and N only
   price_sum_ = prices_;
   for (int i = 0; i < size(); ++i) base_row_subsystems_ += hasBaseRows(i) ? 1 : 0;
@@ -212,9 +223,12 @@ AdmmCore::AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings se
 
 void AdmmCore::assemble(double beta) {
   const double keep = 1.0 - beta;
+  shares_.resize(problems_.size());
   for (std::size_t i = 0; i < problems_.size(); ++i) {
     const ocp::Subsystem& s = problems_[i]->subsystem;
     const SubsystemIterate& it = iterates_[i];
+    if (shares_[i].rows() != it.share.rows() || shares_[i].cols() != it.share.cols()) shares_[i] = it.share;
+    else shares_[i] = beta * it.share + keep * shares_[i];
     for (int a = 0; a < s.nj(); ++a) {
       const int j = s.joints[static_cast<std::size_t>(a)];
       joint_q_.row(j) = beta * it.q.row(a) + keep * joint_q_.row(j);
@@ -240,7 +254,8 @@ void AdmmCore::assemble(double beta) {
     forEachPair(price_sum_, pr, [](Eigen::MatrixXd& sum, const Eigen::MatrixXd& m) { sum += m; });
   }
   const double sb = std::max(1, base_row_subsystems_);
-  const double g = prices_started_ ? 4.0 * sb / ((1.0 + sb) * (1.0 + sb)) : 1.0;
+  // (With wrench sharing every local multiplier is pinned by its share's price: no averaging.)
+  const double g = prices_started_ && !settings_.wrench_sharing ? 4.0 * sb / ((1.0 + sb) * (1.0 + sb)) : 1.0;
   forEachPair(prices_, price_sum_, [g](Eigen::MatrixXd& m, const Eigen::MatrixXd& sum) { m = (1.0 - g) * m + g * sum; });
   prices_started_ = true;
 }
@@ -260,6 +275,8 @@ void AdmmCore::initialize(const std::vector<SubsystemIterate>& iterates) {
   z_ /= static_cast<double>(size());
   z_prev_ = z_;
   for (auto& y : y_) y.setZero();
+  share_dual_.setZero();
+  sumShares();
   rho_ = settings_.rho;
 }
 
@@ -282,6 +299,10 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   out.sigma = settings_.sigma;
   out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
   out.own_forces = iterates_[static_cast<std::size_t>(i)].forces;
+  if (settings_.wrench_sharing) {
+    sharingParameters(i, out);
+    return;
+  }
   // Linear cost of the prices on the own joints and forces (a_k = (v_{k+1} - v_k) / dt).
   const ocp::Layout& L = p.layout;
   const double inv_dt = 1.0 / p.settings.dt;
@@ -333,6 +354,58 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   }
 }
 
+void AdmmCore::sumShares() {
+  share_sum_.setZero();
+  for (const auto& s : shares_)
+    if (s.rows() == 6 && s.cols() == N_) share_sum_ += s;
+}
+
+void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
+  // Shares: rows_i = s_i + (sum_j s_j - s_i)^prev; target s_i^prev - mean_j s_j^prev - u.
+  const ocp::OcpProblem& p = *problems_[static_cast<std::size_t>(i)];
+  const ocp::Layout& L = p.layout;
+  const SubsystemIterate& it = iterates_[static_cast<std::size_t>(i)];
+  const double S = std::max(1, base_row_subsystems_), inv_dt = 1.0 / p.settings.dt;
+  out.share_weight = settings_.share_weight;
+  out.linear_cost.setZero();
+  if (!hasBaseRows(i)) {
+    // No base rows (the arm): its joints pay the mean of the others' prices, w u d(rows)/d(joint)
+    // at a fixed point (M: their sum, not averaged over iterations with wrench_sharing).
+    const ocp::CouplingPrices& M = prices_;
+    for (int a = 0; a < L.nj; ++a) {
+      const int j = p.subsystem.joints[static_cast<std::size_t>(a)];
+      for (int k = 0; k <= N_; ++k) {
+        out.linear_cost[L.jointPosition(k, a)] += M.q(j, k) / S;
+        out.linear_cost[L.jointVelocity(k, a)] += M.v(j, k) / S;
+        if (k == N_) break;
+        const double pa = M.a(j, k) / S * inv_dt;
+        out.linear_cost[L.jointVelocity(k + 1, a)] += pa;
+        out.linear_cost[L.jointVelocity(k, a)] -= pa;
+      }
+    }
+    return;
+  }
+  const Eigen::MatrixXd& mine_share = shares_[static_cast<std::size_t>(i)];
+  if (L.ns != 6 || mine_share.cols() != N_) return;
+  out.others_share = share_sum_ - mine_share;
+  out.share_target = mine_share - share_sum_ / S - share_dual_;
+  // Base: the S copies of the rows add S w u d(rows)/d(base) to the summed base conditions;
+  // each copy takes back (S - 1) / S of its own last base prices.
+  const ocp::CouplingPrices& mine = it.prices;
+  if (mine.base_q.cols() != N_ + 1) return;
+  const double back = -(S - 1.0) / S;
+  for (int k = 0; k <= N_; ++k) {
+    for (int d = 0; d < 7; ++d) out.linear_cost[L.q(k) + d] += back * mine.base_q(d, k);
+    for (int d = 0; d < 6; ++d) out.linear_cost[L.v(k) + d] += back * mine.base_v(d, k);
+    if (k == N_) break;
+    for (int d = 0; d < 6; ++d) {
+      const double pa = back * mine.base_a(d, k) * inv_dt;
+      out.linear_cost[L.v(k + 1) + d] += pa;
+      out.linear_cost[L.v(k) + d] -= pa;
+    }
+  }
+}
+
 Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
   if (static_cast<int>(iterates.size()) != size()) throw std::invalid_argument("AdmmCore::update: wrong number of iterates");
   iterates_ = iterates;
@@ -352,6 +425,11 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
     y_[ui] += w_[ui] - z_;
   }
   Residuals r;
+  if (settings_.wrench_sharing) {
+    sumShares();
+    share_dual_ += share_sum_ / static_cast<double>(std::max(1, base_row_subsystems_));  // u += mean_j s_j
+    r.base_rows = share_sum_.norm();
+  }
   double primal2 = 0.0, pair2 = 0.0;
   for (int i = 0; i < S; ++i) {
     primal2 += (iterates_[static_cast<std::size_t>(i)].twist - z_).squaredNorm();
@@ -387,6 +465,7 @@ void AdmmCore::shift() {
     shiftColumns(it.forces);
     shiftColumns(it.twist);
     shiftColumns(it.x);
+    shiftColumns(it.share);
     forEachMatrix(it.prices, [](Eigen::MatrixXd& m) { shiftColumns(m); });
   }
   shiftColumns(joint_q_);
@@ -394,6 +473,9 @@ void AdmmCore::shift() {
   shiftColumns(joint_a_);
   shiftColumns(forces_);
   forEachMatrix(prices_, [](Eigen::MatrixXd& m) { shiftColumns(m); });
+  shiftColumns(share_dual_);
+  shiftColumns(share_sum_);
+  for (auto& s : shares_) shiftColumns(s);
 }
 
 void AdmmCore::shift(const ocp::Reference& next) {
@@ -426,6 +508,10 @@ void printVariables(std::ostream& os, const std::vector<const ocp::OcpProblem*>&
 // ---------------------------------------------------------------------------------------------
 // Driver
 // ---------------------------------------------------------------------------------------------
+
+namespace {
+constexpr double kColdShareWeight = 1e6;  // 1 / (row unit)^2: a share of 1e-3 (0.1 N dt) costs 0.5
+}  // namespace
 
 InProcessTransport::InProcessTransport(const std::vector<const ocp::OcpProblem*>& problems) {
   for (const ocp::OcpProblem* p : problems) solvers_.push_back(std::make_unique<ocp::SubsystemSolver>(*p));
@@ -507,6 +593,10 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
     }
     for (std::size_t b = 0; b < p.other_contacts.size(); ++b)
       par.other_forces.middleRows(3 * static_cast<Eigen::Index>(b), 3) = guess.forces.middleRows(3 * p.other_contacts[b], 3);
+    // Wrench sharing: the cold plans keep their shares at 0 (others' shares 0 too), i.e. each
+    // satisfies the whole robot's base rows with the guess of the others; the shares then start
+    // consistent (their sum is 0). With a zero weight the rows would be free in the cold solve.
+    par.share_weight = kColdShareWeight;
     transport_->start(i, Job::Cold, par, -1, iteration_);
   }
   bool ok = true;

@@ -100,6 +100,18 @@ struct AdmmSettings {
   // ADMM iteration per cycle the correction is applied S_b times (the front/hind force split
   // oscillates with period two cycles). Exact at a fixed point.
   bool share_base_correction = false;
+  // Wrench sharing (sharing ADMM on the base dynamics): every subsystem's base rows carry a share
+  // s_i (6 per interval, row units): rows_i = s_i + sum_{j != i} s_j^prev, and the coupling
+  // sum_i s_i = 0 (the whole robot's base rows) is enforced by one scaled dual u for all: the
+  // local cost adds 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2 (w = share_weight) and
+  // u += mean_j s_j after each iteration. At a fixed point every local multiplier of the base
+  // rows is the common w u, so the local joint and force conditions are the centralized ones
+  // without coupling prices; each base copy pays -(S - 1) / S of its rows' multipliers times
+  // their base derivatives (the rows count S times on the base). With replicated hard rows
+  // (the default) the split of the rows' multiplier between the copies is free and the fixed
+  // point is not unique (docs/distributed.md). Every subsystem (the arm too) keeps its base rows.
+  bool wrench_sharing = false;
+  double share_weight = 1e3;  // w, 1 / (row unit)^2 (rows are dt times a wrench: dt N, dt N m), > 0
   std::string source = "<defaults>";  // file or "<defaults>", for error messages
 };
 
@@ -138,6 +150,7 @@ struct SubsystemIterate {
   Eigen::MatrixXd forces;  // own contacts, 3 nc_i x N, N, world
   Eigen::Matrix<double, 6, Eigen::Dynamic> twist;  // base twist, 6 x (N+1), base frame
   Eigen::MatrixXd x;       // states x_k, nx_i x (N+1), layout order (proximal target)
+  Eigen::MatrixXd share;   // wrench_sharing: its share of the base rows, 6 x N (else 0 x N), row units
   ocp::CouplingPrices prices;  // what its base rows charge the others' joints and forces
 };
 
@@ -150,6 +163,7 @@ struct Residuals {
   double dual = 0.0;      // rho sqrt(S) ||z^n - z^{n-1}||_F
   double pairwise = 0.0;  // eq. 11: sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2)
   double rho = 0.0;       // rho used in the NEXT iteration (after adaptation)
+  double base_rows = 0.0; // wrench_sharing: ||sum_i s_i||_F, the whole robot's base rows (row units)
 };
 
 /// The transport-free ADMM state and updates (see the file comment for the order of operations).
@@ -183,11 +197,16 @@ class AdmmCore {
   const Eigen::MatrixXd& jointVelocities() const { return joint_v_; }
   const Eigen::MatrixXd& jointAccelerations() const { return joint_a_; }
   const Eigen::MatrixXd& contactForces() const { return forces_; }
+  /// wrench_sharing: the scaled dual u of sum_i s_i = 0 (6 x N, row units; else zero).
+  const Eigen::MatrixXd& shareDual() const { return share_dual_; }
 
  private:
   void assemble(double beta);
   /// False for a subsystem without contacts whose base rows are free (free_base_dynamics).
   bool hasBaseRows(int i) const;
+  /// parameters() with wrench_sharing: the shares and the linear cost of the base copies.
+  void sharingParameters(int i, ocp::OcpParameters& out) const;
+  void sumShares();  // share_sum_ from the iterates
 
   std::vector<const ocp::OcpProblem*> problems_;
   AdmmSettings settings_;
@@ -197,6 +216,8 @@ class AdmmCore {
   Eigen::Matrix<double, 6, Eigen::Dynamic> z_, z_prev_, w_sum_;
   std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> y_, w_;
   Eigen::MatrixXd joint_q_, joint_v_, joint_a_, forces_;
+  Eigen::MatrixXd share_dual_, share_sum_;  // wrench_sharing: u and sum_i s_i (6 x N)
+  std::vector<Eigen::MatrixXd> shares_;     // the shares handed on (coupling_relaxation like the joints)
   // Coupling prices: M, averaged over the iterations (see assemble), and the scratch sum.
   ocp::CouplingPrices prices_, price_sum_;
   int base_row_subsystems_ = 0;  // S_b

@@ -268,6 +268,7 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
     }
     const int rd = L_.dynamics(k);
     for (int i = 0; i < 6; ++i) g[rd + i] = dt * tau_[i];
+    for (int i = 0; i < L_.ns; ++i) g[rd + i] -= x[L_.share(k, i)] + par_.others_share(i, k);
     for (int a = 0; a < L_.nj; ++a)
       g[rd + 6 + a] = dt * (tau_[6 + p_.subsystem.joints[static_cast<std::size_t>(a)]] - x[L_.tau(k, a)]);
 
@@ -409,6 +410,7 @@ void OcpNlp::forEachJacobianEntry(const double* x, bool compute, Emit&& emit) {
         if (p_.related(i, ja)) emit(row, L_.jointVelocity(k, a), Dv_(i, ja));
       }
       if (r >= 6) emit(row, L_.tau(k, r - 6), -dt);
+      else if (L_.ns > 0) emit(row, L_.share(k, r), -1.0);
       for (int c = 0; c < L_.nc; ++c) {
         const auto cf = static_cast<std::size_t>(p_.subsystem.contacts[static_cast<std::size_t>(c)]);
         if (!p_.contact_support[cf][static_cast<std::size_t>(i)]) continue;
@@ -546,6 +548,8 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
         term(L_.x(k) + i, i < L_.nq() ? i : -1, x[L_.x(k) + i] - par_.proximal_x(i, k), par_.sigma);
     if (k < L_.N) {
       for (int a = 0; a < L_.nj; ++a) term(L_.tau(k, a), -1, x[L_.tau(k, a)], W.joint_torque);
+      for (int r = 0; r < L_.ns; ++r)
+        term(L_.share(k, r), -1, x[L_.share(k, r)] - par_.share_target(r, k), par_.share_weight);
       for (int c = 0; c < L_.nc; ++c) {
         const int cf = p_.subsystem.contacts[static_cast<std::size_t>(c)];
         const bool stance = ref_.stance(cf, k);

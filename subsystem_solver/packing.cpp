@@ -49,6 +49,9 @@ void walkParameters(P& par, C& c) {
   c.matrix(par.own_forces);
   c.scalar(par.force_share);
   c.matrix(par.linear_cost);
+  c.matrix(par.others_share);
+  c.matrix(par.share_target);
+  c.scalar(par.share_weight);
 }
 
 void requireReferenceSizes(const model::Model& md, int N, const Reference& r, const char* who) {

@@ -11,7 +11,8 @@ namespace splitmpc::ocp {
 OcpProblem::OcpProblem(const model::RobotDescription& robot, Subsystem sub, OcpSettings s)
     : robot_name(robot.name), model(model::buildModel(robot)), subsystem(std::move(sub)), settings(std::move(s)) {
   validateOcpSettings(settings);
-  layout = Layout(settings.nodes, subsystem.nj(), subsystem.nc());
+  const bool base_rows = !(settings.free_base_dynamics && subsystem.nc() == 0);
+  layout = Layout(settings.nodes, subsystem.nj(), subsystem.nc(), settings.base_share && base_rows ? 6 : 0);
   local_joint.assign(static_cast<std::size_t>(model.nj), -1);
   for (int a = 0; a < subsystem.nj(); ++a) local_joint[static_cast<std::size_t>(subsystem.joints[static_cast<std::size_t>(a)])] = a;
   for (int j = 0; j < model.nj; ++j)
@@ -70,6 +71,8 @@ OcpParameters makeParameters(const OcpProblem& p) {
   r.proximal_x = Eigen::MatrixXd::Zero(p.layout.nx(), N + 1);
   r.own_forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.layout.nc), N);
   r.linear_cost = Eigen::VectorXd::Zero(p.layout.numVariables());
+  r.others_share = Eigen::MatrixXd::Zero(p.layout.ns, N);
+  r.share_target = Eigen::MatrixXd::Zero(p.layout.ns, N);
   return r;
 }
 
@@ -104,6 +107,10 @@ void checkParameters(const OcpProblem& p, const OcpParameters& r) {
   same(r.proximal_x, p.layout.nx(), N + 1, "proximal_x");
   same(r.own_forces, 3 * static_cast<Eigen::Index>(p.layout.nc), N, "own_forces");
   same(r.linear_cost, p.layout.numVariables(), 1, "linear_cost");
+  same(r.others_share, p.layout.ns, N, "others_share");
+  same(r.share_target, p.layout.ns, N, "share_target");
+  if (!(r.share_weight >= 0.0) || !std::isfinite(r.share_weight))
+    throw std::invalid_argument("OcpParameters: share_weight must be finite and >= 0");
   if (!(r.rho >= 0.0) || !(r.sigma >= 0.0)) throw std::invalid_argument("OcpParameters: rho and sigma must be >= 0");
   if (!(r.force_share >= 1.0) || !std::isfinite(r.force_share))
     throw std::invalid_argument("OcpParameters: force_share must be finite and >= 1");

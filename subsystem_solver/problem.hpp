@@ -64,6 +64,12 @@ struct OcpParameters {
   /// (the other subsystems' base-row multipliers times the derivatives of their base rows with
   /// respect to this subsystem's joints and forces; see CouplingPrices).
   Eigen::VectorXd linear_cost;
+  /// Wrench sharing (ADMM option wrench_sharing; layout.ns = 6, else 0 x N): the base rows of
+  /// interval k equal s_k + others_share_k, s_k (this subsystem's share of the base wrench
+  /// balance) priced by 0.5 share_weight |s_k - share_target_k|^2. Row units (dt N, dt N m).
+  Eigen::MatrixXd others_share;  // 6 x N: the sum of the other subsystems' last shares
+  Eigen::MatrixXd share_target;  // 6 x N: s_k^prev - mean_j s_j,k^prev - u_k (sharing ADMM)
+  double share_weight = 0.0;     // 1 / row unit^2
 };
 
 /// What a solved subsystem reports about its base dynamics rows: mu_k^T d(base rows_k)/d(quantity)

@@ -63,8 +63,12 @@ struct OcpSettings {
   // from ocp.yaml): a subsystem without contacts leaves its 6 base dynamics rows free (its coupling
   // wrench F_i of eq. 7a is whatever makes its copy of the base follow the consensus) ...
   bool free_base_dynamics = false;
-  // ... and every accepted solve computes the coupling prices of its plan (CouplingPrices).
+  // ... and every accepted solve computes the coupling prices of its plan (CouplingPrices) ...
   bool coupling_prices = false;
+  // ... and (ADMM option wrench_sharing) the base rows carry a share variable s_k per row:
+  // base rows = s_k + the others' shares (OcpParameters::others_share), s_k priced by
+  // 0.5 w |s_k - share_target_k|^2 (OcpParameters::share_target, share_weight).
+  bool base_share = false;
 
   /// Where these settings came from (file path or "<defaults>"), for error messages.
   std::string source = "<defaults>";

@@ -34,10 +34,14 @@ struct Match {
   int iterations = 0;
 };
 
-Match compare(const std::string& robot_name, const std::string& partition, bool prices) {
+enum class Coupling { Plain, Prices, Sharing };
+
+Match compare(const std::string& robot_name, const std::string& partition, Coupling coupling) {
   const model::RobotDescription robot = test::loadRobot(robot_name);
   admm::AdmmSettings as = test::admmSettings();
-  as.coupling_prices = prices;
+  as.coupling_prices = coupling == Coupling::Prices;
+  as.share_base_correction = false;
+  as.wrench_sharing = coupling == Coupling::Sharing;
   as.ipopt_iterations = 3;  // converge the local problems at each iteration
   as.max_iterations = 80;
   as.epsilon = 1e-7;
@@ -85,8 +89,8 @@ void report(const std::string& name, const Match& m) {
 }  // namespace
 
 TEST_CASE("centralized: with coupling prices the converged front/hind solution matches the centralized one", "[centralized]") {
-  report("quadruped, default settings (no coupling prices)", compare("quadruped", "quadruped_front_hind", false));
-  const Match m = compare("quadruped", "quadruped_front_hind", true);
+  report("quadruped, default settings (no coupling prices)", compare("quadruped", "quadruped_front_hind", Coupling::Plain));
+  const Match m = compare("quadruped", "quadruped_front_hind", Coupling::Prices);
   report("quadruped, coupling prices", m);
   // Bounds of issue 5: 1 cm, 0.02 rad, 0.02 rad, 5 % of the torque limit.
   CHECK(m.residual < 1e-3);
@@ -97,12 +101,30 @@ TEST_CASE("centralized: with coupling prices the converged front/hind solution m
 }
 
 TEST_CASE("centralized: with coupling prices the converged front/hind/arm solution matches the centralized one", "[centralized]") {
-  report("quadruped_arm, default settings (no coupling prices)", compare("quadruped_arm", "quadruped_arm_front_hind_arm", false));
-  const Match m = compare("quadruped_arm", "quadruped_arm_front_hind_arm", true);
+  report("quadruped_arm, default settings (no coupling prices)", compare("quadruped_arm", "quadruped_arm_front_hind_arm", Coupling::Plain));
+  const Match m = compare("quadruped_arm", "quadruped_arm_front_hind_arm", Coupling::Prices);
   report("quadruped_arm, coupling prices", m);
   CHECK(m.residual < 1e-3);
   CHECK(m.base_position <= 0.01);
   CHECK(m.base_orientation <= 0.02);
   CHECK(m.joints <= 0.02);
   CHECK(m.torque_share <= 0.05);
+}
+
+// Wrench sharing (admm.hpp): the fixed point is the centralized optimum itself, so the bounds are
+// ten times tighter than issue 5's (measured while this was written, 80 iterations: quadruped
+// 0.0 mm, 0.1 mrad, torques 0.04 % of the limit; with arm 0.0 mm, 0.1 mrad, 0.10 %). With the
+// replicated rows (prices or not) the distance stays at millimetres and 1 to 2 centiradians
+// whatever the iteration count (the fixed point is not unique; docs/distributed.md).
+TEST_CASE("centralized: with wrench sharing the converged solutions are the centralized ones", "[centralized]") {
+  for (const auto& [robot, partition] : {std::pair<std::string, std::string>{"quadruped", "quadruped_front_hind"},
+                                         {"quadruped_arm", "quadruped_arm_front_hind_arm"}}) {
+    const Match m = compare(robot, partition, Coupling::Sharing);
+    report(robot + ", wrench sharing", m);
+    CHECK(m.residual < 1e-3);
+    CHECK(m.base_position <= 0.001);
+    CHECK(m.base_orientation <= 0.002);
+    CHECK(m.joints <= 0.002);
+    CHECK(m.torque_share <= 0.005);
+  }
 }

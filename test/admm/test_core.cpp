@@ -44,10 +44,10 @@ struct Problems {
 };
 
 /// Random iterates of the right sizes (seeded).
-std::vector<admm::SubsystemIterate> randomIterates(const Problems& p, std::mt19937& rng) {
+std::vector<admm::SubsystemIterate> randomIterates(const std::vector<const ocp::OcpProblem*>& problems, std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   std::vector<admm::SubsystemIterate> out;
-  for (const auto* pr : p.ptrs) {
+  for (const auto* pr : problems) {
     Eigen::VectorXd x(pr->layout.numVariables());
     for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = n(rng);
     admm::SubsystemIterate it;
@@ -56,6 +56,7 @@ std::vector<admm::SubsystemIterate> randomIterates(const Problems& p, std::mt199
   }
   return out;
 }
+std::vector<admm::SubsystemIterate> randomIterates(const Problems& p, std::mt19937& rng) { return randomIterates(p.ptrs, rng); }
 
 }  // namespace
 
@@ -68,7 +69,7 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
         "rhoo (line 1): unknown key (expected one of: rho, sigma, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
-        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction)");
+        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, wrench_sharing, share_weight)");
   CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
@@ -221,15 +222,7 @@ TEST_CASE("core: share_base_correction hands each subsystem with base rows force
       ptrs.push_back(owned.back().get());
     }
     std::mt19937 rng(5);
-    std::normal_distribution<double> n(0.0, 1.0);
-    std::vector<admm::SubsystemIterate> its;
-    for (const auto* pr : ptrs) {
-      Eigen::VectorXd x(pr->layout.numVariables());
-      for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = n(rng);
-      admm::SubsystemIterate it;
-      admm::extractIterate(*pr, x, it);
-      its.push_back(it);
-    }
+    const std::vector<admm::SubsystemIterate> its = randomIterates(ptrs, rng);
     admm::AdmmCore core(ptrs, as);
     core.initialize(its);
     for (int i = 0; i < core.size(); ++i) {
@@ -242,4 +235,96 @@ TEST_CASE("core: share_base_correction hands each subsystem with base rows force
       CHECK((par.own_forces - its[static_cast<std::size_t>(i)].forces).norm() == 0.0);
     }
   }
+}
+
+TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and one dual, and the arm pays the mean price",
+          "[core]") {
+  // Quadruped with arm, front/hind/arm, the arm without base rows (S_b = 2): random iterates with
+  // random shares and prices. Checked exactly (the same arithmetic in another order: 1e-12):
+  // others_share_i = sum_{j != i} s_j, share_target_i = s_i - mean_j s_j - u, u = 0 after
+  // initialize and u = mean_j s_j after one update (with coupling_relaxation 1: the new shares);
+  // the linear cost of a subsystem with base rows is -(S_b - 1) / S_b of its own base prices on
+  // its base copy and zero on its joints and forces; the arm's joints pay the mean of the two
+  // others' joint prices.
+  const model::RobotDescription robot = test::loadRobot("quadruped_arm");
+  const auto parts = ocp::loadPartition(ocp::partitionPath("quadruped_arm_front_hind_arm"), robot);
+  admm::AdmmSettings as = test::admmSettings();
+  as.wrench_sharing = true;
+  as.coupling_prices = false;
+  as.share_base_correction = false;
+  as.free_contactless_base = true;
+  as.coupling_relaxation = 1.0;
+  const int N = 4;
+  const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(N), static_cast<int>(parts.size()), as);
+  REQUIRE(local.base_share);
+  REQUIRE(local.coupling_prices);
+  std::vector<std::unique_ptr<ocp::OcpProblem>> owned;
+  std::vector<const ocp::OcpProblem*> ptrs;
+  for (const auto& s : parts) {
+    owned.push_back(std::make_unique<ocp::OcpProblem>(robot, s, local));
+    ptrs.push_back(owned.back().get());
+  }
+  CHECK(ptrs[0]->layout.ns == 6);
+  CHECK(ptrs[1]->layout.ns == 6);
+  CHECK(ptrs[2]->layout.ns == 0);  // the arm: free base rows, no share
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto randomIts = [&] {
+    std::vector<admm::SubsystemIterate> its = randomIterates(ptrs, rng);
+    for (std::size_t i = 0; i < its.size(); ++i) {
+      ocp::CouplingPrices& pr = its[i].prices;
+      pr = ocp::makeCouplingPrices(*ptrs[i]);
+      for (Eigen::MatrixXd* m : {&pr.q, &pr.v, &pr.a, &pr.forces, &pr.base_q, &pr.base_v, &pr.base_a})
+        for (Eigen::Index e = 0; e < m->size(); ++e) m->data()[e] = n(rng);
+    }
+    return its;
+  };
+  std::vector<admm::SubsystemIterate> its = randomIts();
+  REQUIRE(its[0].share.rows() == 6);
+  REQUIRE(its[2].share.rows() == 0);
+  admm::AdmmCore core(ptrs, as);
+  core.initialize(its);
+  CHECK(core.shareDual().norm() == 0.0);
+  auto check = [&](const std::vector<admm::SubsystemIterate>& cur, const Eigen::MatrixXd& u) {
+    const Eigen::MatrixXd sum = cur[0].share + cur[1].share;
+    for (int i = 0; i < 3; ++i) {
+      ocp::OcpParameters par;
+      core.parameters(i, par);
+      const ocp::Layout& L = ptrs[static_cast<std::size_t>(i)]->layout;
+      INFO(parts[static_cast<std::size_t>(i)].name);
+      CHECK(par.share_weight == as.share_weight);
+      if (i < 2) {
+        CHECK((par.others_share - (sum - cur[static_cast<std::size_t>(i)].share)).cwiseAbs().maxCoeff() <= 1e-12);
+        CHECK((par.share_target - (cur[static_cast<std::size_t>(i)].share - 0.5 * sum - u)).cwiseAbs().maxCoeff() <= 1e-12);
+        const ocp::CouplingPrices& mine = cur[static_cast<std::size_t>(i)].prices;
+        // Base position of node 1 and base twist of node 0 (the latter with -pa of interval 0).
+        for (int d = 0; d < 7; ++d) CHECK(std::abs(par.linear_cost[L.q(1) + d] + 0.5 * mine.base_q(d, 1)) <= 1e-12);
+        for (int d = 0; d < 6; ++d)
+          CHECK(std::abs(par.linear_cost[L.v(0) + d] - (-0.5 * mine.base_v(d, 0) + 0.5 * mine.base_a(d, 0) / local.dt)) <= 1e-9);
+        for (int a = 0; a < L.nj; ++a) CHECK(par.linear_cost[L.jointPosition(1, a)] == 0.0);
+        for (int c = 0; c < L.nc; ++c) CHECK(par.linear_cost[L.lambda(1, c)] == 0.0);
+      } else {
+        CHECK(par.others_share.size() == 0);
+        for (int a = 0; a < L.nj; ++a) {
+          const int j = parts[2].joints[static_cast<std::size_t>(a)];
+          const double mean = 0.5 * (cur[0].prices.q(j, 1) + cur[1].prices.q(j, 1));
+          CHECK(std::abs(par.linear_cost[L.jointPosition(1, a)] - mean) <= 1e-12);
+        }
+      }
+    }
+  };
+  check(its, Eigen::MatrixXd::Zero(6, N));
+  const std::vector<admm::SubsystemIterate> next = randomIts();
+  const admm::Residuals r = core.update(next);
+  const Eigen::MatrixXd u = 0.5 * (next[0].share + next[1].share);
+  CHECK((core.shareDual() - u).cwiseAbs().maxCoeff() <= 1e-12);
+  CHECK(std::abs(r.base_rows - (next[0].share + next[1].share).norm()) <= 1e-12);
+  check(next, u);
+  // Validation: sharing excludes the other two coupling options.
+  admm::AdmmSettings bad = as;
+  bad.coupling_prices = true;
+  CHECK_THROWS_AS(admm::validateAdmmSettings(bad), ConfigError);
+  bad = as;
+  bad.share_weight = 0.0;
+  CHECK_THROWS_AS(admm::validateAdmmSettings(bad), ConfigError);
 }

@@ -31,6 +31,7 @@ struct Case {
   std::string robot;
   bool half = false;  // front-legs subsystem with non-zero parameters
   bool share = false;  // with it, the shared correction (force_share 2, random own_forces)
+  bool sharing = false;  // wrench sharing: base-row share variables, random others' shares and targets
 };
 
 struct Fixture {
@@ -47,7 +48,9 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   ocp::Subsystem sub = c.half ? ocp::makeSubsystem(f.robot, "front", {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE"},
                                                    {"LF", "RF"}, "test")
                               : ocp::centralized(model);
-  f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, test::settingsWithNodes(kNodes));
+  ocp::OcpSettings settings = test::settingsWithNodes(kNodes);
+  settings.base_share = c.sharing;
+  f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, settings);
   f.nlp = std::make_unique<ocp::OcpNlp>(*f.problem);
   ocp::Reference ref = ocp::trotReference(f.robot, f.problem->model, kNodes, 0.01, kT0);
   for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) {
@@ -58,6 +61,8 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   std::mt19937 rng(seed);
   const Eigen::VectorXd qn = f.robot.nominalConfiguration();
   f.x = test::randomPoint(*f.problem, qn, rng);
+  for (int k = 0; k < f.problem->layout.N; ++k)
+    for (int r = 0; r < f.problem->layout.ns; ++r) f.x[f.problem->layout.share(k, r)] = 0.1 * std::normal_distribution<double>(0.0, 1.0)(rng);
   ocp::OcpParameters par = ocp::makeParameters(*f.problem);
   std::normal_distribution<double> n(0.0, 1.0);
   for (Eigen::Index i = 0; i < par.other_q.size(); ++i) par.other_q.data()[i] = 0.3 * n(rng);
@@ -69,6 +74,9 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.linear_cost.size(); ++i) par.linear_cost[i] = n(rng);  // coupling prices
+  for (Eigen::Index i = 0; i < par.others_share.size(); ++i) par.others_share.data()[i] = 0.1 * n(rng);
+  for (Eigen::Index i = 0; i < par.share_target.size(); ++i) par.share_target.data()[i] = 0.1 * n(rng);
+  par.share_weight = c.sharing ? 30.0 : 0.0;
   if (c.share) {
     par.force_share = 2.0;
     for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
@@ -79,14 +87,15 @@ Fixture makeFixture(const Case& c, unsigned seed) {
 }
 
 std::string caseName(const Case& c) {
-  return c.robot + (c.half ? (c.share ? " (front subsystem, shared correction)" : " (front subsystem)") : " (centralized)");
+  return c.robot + (c.half ? (c.share ? " (front subsystem, shared correction)" : c.sharing ? " (front subsystem, wrench sharing)" : " (front subsystem)")
+                           : " (centralized)");
 }
 
 }  // namespace
 
 TEST_CASE("constraint Jacobian matches central differences", "[derivatives]") {
   for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true},
-                        Case{"quadruped", true, true}}) {
+                        Case{"quadruped", true, true}, Case{"quadruped", true, false, true}}) {
     Fixture f = makeFixture(c, 7);
     const Eigen::VectorXd& x = f.x;
     const Eigen::MatrixXd J = f.nlp->denseJacobian(x);
@@ -169,7 +178,8 @@ TEST_CASE("shared correction: exact at a fixed point, the base rows count force_
 }
 
 TEST_CASE("cost gradient matches central differences and the GN Hessian is exact for linear residuals", "[derivatives]") {
-  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true}}) {
+  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}, Case{"quadruped", true},
+                        Case{"quadruped", true, false, true}}) {
     Fixture f = makeFixture(c, 11);
     const Eigen::VectorXd& x = f.x;
     const Eigen::Index n = x.size();

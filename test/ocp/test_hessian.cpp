@@ -31,9 +31,13 @@ constexpr double kT0 = 0.98 / 1.35;
 struct Case {
   std::string robot;
   bool half = false;  // the "front" subsystem of config/partitions/quadruped_front_hind.yaml
+  bool sharing = false;  // with base-row share variables (ADMM wrench_sharing)
 };
 
-std::string caseName(const Case& c) { return c.robot + (c.half ? " (front of quadruped_front_hind)" : " (centralized)"); }
+std::string caseName(const Case& c) {
+  return c.robot + (c.half ? (c.sharing ? " (front of quadruped_front_hind, wrench sharing)" : " (front of quadruped_front_hind)")
+                           : " (centralized)");
+}
 
 struct Fixture {
   model::RobotDescription robot;
@@ -56,6 +60,7 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
   }
   ocp::OcpSettings settings = test::settingsWithNodes(nodes);
   settings.hessian = ocp::HessianMode::Exact;
+  settings.base_share = c.sharing;
   f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, settings);
   f.nlp = new ocp::OcpNlp(*f.problem);
   ocp::Reference ref = ocp::trotReference(f.robot, f.problem->model, nodes, 0.01, kT0);
@@ -80,6 +85,11 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
     // Shared correction on (ADMM share_base_correction with two subsystems with base rows).
     par.force_share = 2.0;
     for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
+    for (Eigen::Index i = 0; i < par.others_share.size(); ++i) par.others_share.data()[i] = 0.1 * n(rng);
+    for (Eigen::Index i = 0; i < par.share_target.size(); ++i) par.share_target.data()[i] = 0.1 * n(rng);
+    par.share_weight = c.sharing ? 30.0 : 0.0;
+    for (int k = 0; k < f.problem->layout.N; ++k)
+      for (int r = 0; r < f.problem->layout.ns; ++r) f.x[f.problem->layout.share(k, r)] = 0.1 * n(rng);
     f.nlp->setParameters(par);
   }
   f.nlp->setInitialState(f.x.head(f.problem->layout.nx()));
@@ -99,7 +109,8 @@ Eigen::VectorXd lagrangianGradient(ocp::OcpNlp& nlp, const Eigen::VectorXd& x, d
 }  // namespace
 
 TEST_CASE("exact Hessian matches central differences of the Lagrangian gradient", "[hessian]") {
-  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped", true}, Case{"quadruped_arm", false}}) {
+  for (const Case& c : {Case{"quadruped", false}, Case{"quadruped", true}, Case{"quadruped", true, true},
+                        Case{"quadruped_arm", false}}) {
     Fixture f = makeFixture(c, kNodes, 23);
     const Eigen::VectorXd& x = f.x;
     const int n = static_cast<int>(x.size()), m = static_cast<int>(f.lambda.size());
