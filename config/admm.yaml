@@ -14,7 +14,7 @@ coupling_prices: false    # true: each local cost prices its joints and forces b
 share_base_correction: false # true: each of the S_b subsystems with base rows closes 1 / S_b of the base-wrench gap of the last iterate
                              # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm.hpp
 wrench_sharing: false     # true: sharing ADMM on the base rows (each subsystem's rows = its share + the others'; one dual u): the
-                          # fixed point is the centralized optimum (docs/distributed.md); excludes coupling_prices and share_base_correction
+                          # fixed point is the centralized optimum (docs/distributed.md); excludes coupling_prices
 share_weight: 30.0        # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)

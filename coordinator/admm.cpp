@@ -45,8 +45,8 @@ void validateAdmmSettings(const AdmmSettings& s) {
         formatNumber(s.coupling_relaxation) + " is outside (0, 1] (expected beta in (0, 1])");
   check(s.share_weight > 0.0 && std::isfinite(s.share_weight), f, "share_weight",
         formatNumber(s.share_weight) + " is not a positive number (expected w > 0, 1 / row unit^2)");
-  check(!(s.wrench_sharing && (s.coupling_prices || s.share_base_correction)), f, "wrench_sharing",
-        "true together with coupling_prices or share_base_correction (expected at most one of the three)");
+  check(!(s.wrench_sharing && s.coupling_prices), f, "wrench_sharing",
+        "true together with coupling_prices (expected one of the two: sharing makes the prices unnecessary)");
   check(s.adaptive_mu > 1.0, f, "adaptive_rho.mu", formatNumber(s.adaptive_mu) + " is not above 1 (expected mu > 1)");
   check(s.adaptive_tau > 1.0, f, "adaptive_rho.tau", formatNumber(s.adaptive_tau) + " is not above 1 (expected tau > 1)");
 }
@@ -393,6 +393,14 @@ void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
   // each copy takes back (S - 1) / S of its own last base prices.
   const ocp::CouplingPrices& mine = it.prices;
   if (mine.base_q.cols() != N_ + 1) return;
+  // With share_base_correction the own forces count force_share times in the own rows: their
+  // conditions take back (force_share - 1) of their own prices (at a fixed point: w u once).
+  if (out.force_share > 1.0)
+    for (int c = 0; c < L.nc; ++c) {
+      const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
+      for (int k = 0; k < N_; ++k)
+        for (int d = 0; d < 3; ++d) out.linear_cost[L.lambda(k, c) + d] -= (out.force_share - 1.0) * mine.forces(3 * cg + d, k);
+    }
   const double back = -(S - 1.0) / S;
   for (int k = 0; k <= N_; ++k) {
     for (int d = 0; d < 7; ++d) out.linear_cost[L.q(k) + d] += back * mine.base_q(d, k);

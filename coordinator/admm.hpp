@@ -100,16 +100,19 @@ struct AdmmSettings {
   // ADMM iteration per cycle the correction is applied S_b times (the front/hind force split
   // oscillates with period two cycles). Exact at a fixed point.
   bool share_base_correction = false;
-  // Wrench sharing (sharing ADMM on the base dynamics): every subsystem's base rows carry a share
-  // s_i (6 per interval, row units): rows_i = s_i + sum_{j != i} s_j^prev, and the coupling
-  // sum_i s_i = 0 (the whole robot's base rows) is enforced by one scaled dual u for all: the
-  // local cost adds 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2 (w = share_weight) and
-  // u += mean_j s_j after each iteration. At a fixed point every local multiplier of the base
-  // rows is the common w u, so the local joint and force conditions are the centralized ones
-  // without coupling prices; each base copy pays -(S - 1) / S of its rows' multipliers times
-  // their base derivatives (the rows count S times on the base). With replicated hard rows
+  // Wrench sharing (sharing ADMM on the base dynamics): the base rows of each of the S_b
+  // subsystems with base rows carry a share s_i (6 per interval, row units): rows_i = s_i +
+  // sum_{j != i} s_j^prev, and the coupling sum_i s_i = 0 (the whole robot's base rows) is
+  // enforced by one scaled dual u for all: the local cost adds 0.5 w |s_i - s_i^prev +
+  // mean_j s_j^prev + u|^2 (w = share_weight) and u += mean_j s_j after each iteration. At a
+  // fixed point every local multiplier of the base rows is the common w u, so the local joint and
+  // force conditions are the centralized ones without coupling prices; each base copy pays
+  // -(S_b - 1) / S_b of its rows' multipliers times their base derivatives (the rows count S_b
+  // times on the base), and a subsystem without base rows (the arm with free_contactless_base)
+  // pays the mean of the others' prices on its joints. With replicated hard rows
   // (the default) the split of the rows' multiplier between the copies is free and the fixed
-  // point is not unique (docs/distributed.md). Every subsystem (the arm too) keeps its base rows.
+  // point is not unique (docs/distributed.md). Combines with share_base_correction (the own forces'
+  // conditions then take back (S_b - 1) of their own prices), not with coupling_prices.
   bool wrench_sharing = false;
   double share_weight = 1e3;  // w, 1 / (row unit)^2 (rows are dt times a wrench: dt N, dt N m), > 0
   std::string source = "<defaults>";  // file or "<defaults>", for error messages

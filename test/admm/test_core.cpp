@@ -302,7 +302,7 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
         for (int d = 0; d < 6; ++d)
           CHECK(std::abs(par.linear_cost[L.v(0) + d] - (-0.5 * mine.base_v(d, 0) + 0.5 * mine.base_a(d, 0) / local.dt)) <= 1e-9);
         for (int a = 0; a < L.nj; ++a) CHECK(par.linear_cost[L.jointPosition(1, a)] == 0.0);
-        for (int c = 0; c < L.nc; ++c) CHECK(par.linear_cost[L.lambda(1, c)] == 0.0);
+        for (int c = 0; c < L.nc; ++c) CHECK(par.linear_cost[L.lambda(1, c)] == 0.0);  // (no shared correction)
       } else {
         CHECK(par.others_share.size() == 0);
         for (int a = 0; a < L.nj; ++a) {
@@ -320,7 +320,23 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
   CHECK((core.shareDual() - u).cwiseAbs().maxCoeff() <= 1e-12);
   CHECK(std::abs(r.base_rows - (next[0].share + next[1].share).norm()) <= 1e-12);
   check(next, u);
-  // Validation: sharing excludes the other two coupling options.
+  // With share_base_correction too, the own forces count force_share = S_b = 2 times in the own
+  // rows, and their conditions take back (2 - 1) of their own prices.
+  admm::AdmmSettings both = as;
+  both.share_base_correction = true;
+  admm::AdmmCore core2(ptrs, both);
+  core2.initialize(its);
+  for (int i = 0; i < 2; ++i) {
+    ocp::OcpParameters par;
+    core2.parameters(i, par);
+    CHECK(par.force_share == 2.0);
+    const ocp::Layout& L = ptrs[static_cast<std::size_t>(i)]->layout;
+    const auto& contacts = parts[static_cast<std::size_t>(i)].contacts;
+    for (int c = 0; c < L.nc; ++c)
+      for (int d = 0; d < 3; ++d)
+        CHECK(std::abs(par.linear_cost[L.lambda(1, c) + d] + its[static_cast<std::size_t>(i)].prices.forces(3 * contacts[static_cast<std::size_t>(c)] + d, 1)) <= 1e-12);
+  }
+  // Validation: sharing excludes the coupling prices.
   admm::AdmmSettings bad = as;
   bad.coupling_prices = true;
   CHECK_THROWS_AS(admm::validateAdmmSettings(bad), ConfigError);
