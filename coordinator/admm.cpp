@@ -104,8 +104,10 @@ ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_sub
   s.weights.base_angular_velocity *= share;
   s.accept_infeasibility = admm.accept_infeasibility;
   s.free_base_dynamics = admm.free_contactless_base;
-  s.coupling_prices = admm.coupling_prices || admm.wrench_sharing;  // sharing uses the own base prices
-  s.base_share = admm.wrench_sharing;  // (subsystems with base rows only, see OcpProblem)
+  // Wrench sharing needs two subsystems at least; one (the centralized problem) keeps its rows.
+  const bool sharing = admm.wrench_sharing && num_subsystems > 1;
+  s.coupling_prices = admm.coupling_prices || sharing;  // sharing uses the own base prices
+  s.base_share = sharing;  // (subsystems with base rows only, see OcpProblem)
   return s;
 }
 

@@ -22,6 +22,22 @@ constexpr int kIterations = 20;
 // label must stay under about 3 minutes on 2 cores).
 constexpr int kNodes = 20;
 
+/// Algorithm 1 as in the paper: replicated base rows with the others' last iterate (eq. 10), base
+/// weights split over the subsystems, rho 50, one Ipopt iteration per ADMM iteration. The shipped
+/// config/admm.yaml holds the closed-loop settings instead (wrench sharing with the shared
+/// correction and the full base weights in every local cost, rho 10, 3 Ipopt iterations), with
+/// which the mean residual of these trials levels off at about 7e-3 (quadruped) and 2e-2 (with
+/// arm) after 20 iterations (docs/distributed.md).
+admm::AdmmSettings algorithmOneSettings() {
+  admm::AdmmSettings as = test::admmSettings();
+  as.wrench_sharing = false;
+  as.share_base_correction = false;
+  as.split_base_cost = true;
+  as.rho = 50.0;
+  as.ipopt_iterations = 1;
+  return as;
+}
+
 /// A random standing state: base lowered by up to 4 cm, rolled by up to 0.1 rad, base twist of
 /// about 0.1 (m/s, rad/s), feet on their nominal ground positions.
 void randomState(const model::RobotDescription& robot, const model::Model& md, std::mt19937& rng, Eigen::VectorXd& q,
@@ -34,7 +50,7 @@ void randomState(const model::RobotDescription& robot, const model::Model& md, s
 void convergence(const std::string& robot_name, const std::string& partition) {
   const model::RobotDescription robot = test::loadRobot(robot_name);
   const std::vector<ocp::Subsystem> parts = ocp::loadPartition(ocp::partitionPath(partition), robot);
-  admm::AdmmDriver driver(robot, parts, test::ocpSettings(kNodes), test::admmSettings());
+  admm::AdmmDriver driver(robot, parts, test::ocpSettings(kNodes), algorithmOneSettings());
   const model::Model& md = driver.problem(0).model;
   const ocp::OcpProblem central(robot, ocp::centralized(md), test::ocpSettings(kNodes));
   ocp::SubsystemSolver central_solver(central);

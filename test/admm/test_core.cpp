@@ -63,7 +63,7 @@ std::vector<admm::SubsystemIterate> randomIterates(const Problems& p, std::mt199
 TEST_CASE("core: settings are validated with file, key, value and expectation", "[core]") {
   const admm::AdmmSettings s = test::admmSettings();
   CHECK(s.rho > 0.0);
-  CHECK(s.ipopt_iterations == 1);
+  CHECK(s.ipopt_iterations == 3);  // config/admm.yaml: three per ADMM iteration, as the centralized MPC's solver.max_iter
   CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");
   CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
@@ -185,7 +185,7 @@ TEST_CASE("core: free_contactless_base frees the base rows of the arm only, and 
     admm::AdmmSettings as = test::admmSettings();
     as.free_contactless_base = free_base;
     const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), static_cast<int>(parts.size()), as);
-    CHECK(local.coupling_prices == as.coupling_prices);
+    CHECK(local.coupling_prices == (as.coupling_prices || as.wrench_sharing));  // sharing uses the base prices
     for (const auto& s : parts) {
       const ocp::OcpProblem p(robot, s, local);
       ocp::OcpNlp nlp(p);

@@ -32,6 +32,7 @@ lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, doub
 admm::AdmmSettings rejectingCappedSolves() {
   admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
   as.accept_infeasibility = 1e-12;
+  as.ipopt_iterations = 1;  // capped after one iteration (three may converge a standing problem)
   return as;
 }
 

@@ -6,8 +6,9 @@
 #   centralized path): every state answered once, no fall, mean forward velocity within 20 %;
 #   quadruped_arm, centralized, trot at 0.3 m/s with the end-effector spiral, 5 s: no fall,
 #   end-effector RMS error at most 3 cm (issue 8's second scenario, centralized path);
-#   distributed (front/hind), stand, 1 s: every state answered once (the mechanics of the
-#   multi-process ADMM in the loop; its control quality is issue 5's).
+#   the same two through the distributed MPC (front/hind and front/hind/arm: one solver process
+#   per subsystem, consensus ADMM with config/admm.yaml's closed-loop settings): no fall, velocity
+#   within 20 %, end-effector RMS error at most 3 cm, two and three solver processes.
 # After each run: the solver processes and the segment are gone, no started pid remains.
 #   mpc_loop.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
@@ -56,6 +57,16 @@ ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/arm/summary.json" | awk '{
 [ -n "$ee" ] || fail "arm: no end-effector error in summary.json"
 awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "arm: end-effector RMS error $ee m above 3 cm"
 echo "arm: end-effector RMS error $ee m"
-run distributed quadruped 1 50 --mode distributed --partition quadruped_front_hind --gait stand
+run distributed quadruped 5 250 --mode distributed --partition quadruped_front_hind --gait trot --velocity 0.3,0
 [ "$(grep -cE '^  solver ' "$logs/distributed/coordinator.log")" = 2 ] || fail "distributed: expected 2 solver processes"
+grep -q "fell: no." "$logs/distributed/out.txt" || fail "distributed: the robot fell"
+mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/distributed/out.txt" | awk '{print $3}')
+awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "distributed: mean velocity $mean m/s, not within 20 % of 0.3"
+echo "distributed: mean velocity $mean m/s"
+run distributed_arm quadruped_arm 5 250 --mode distributed --partition quadruped_arm_front_hind_arm --gait trot --velocity 0.3,0 --ee-task spiral
+[ "$(grep -cE '^  solver ' "$logs/distributed_arm/coordinator.log")" = 3 ] || fail "distributed_arm: expected 3 solver processes"
+grep -q "fell: no." "$logs/distributed_arm/out.txt" || fail "distributed_arm: the robot fell"
+ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/distributed_arm/summary.json" | awk '{print $2}')
+awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "distributed_arm: end-effector RMS error $ee m above 3 cm"
+echo "distributed_arm: end-effector RMS error $ee m"
 echo "mpc loop: passed"
