@@ -6,9 +6,11 @@
 // contact schedule (AdmmDriver::shift(next)); without that, stale tail forces made local solves
 // infeasible within ~10 cycles.
 // NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
-// `splitmpc_test_admm "[goal]"` runs and measures them): with the default settings (rho 50, split
-// base cost, free arm base rows) the residual sits at mean 5.6e-2, worst 9.8e-2 (quadruped) and
-// 8.9e-2, 0.14 (arm), spread over the horizon (per node 2e-3..2e-2, largest at the last two
+// `splitmpc_test_admm "[goal]"` runs and measures them): with config/admm.yaml's closed-loop
+// settings (wrench sharing, shared correction, full base weights, rho 10) the residual sits at
+// mean 8.8e-2, worst 0.17 (quadruped) and 0.16, 0.29 (arm), no local solve rejected; with the
+// earlier settings (rho 50, split base cost, replicated rows) mean 5.6e-2, worst 9.8e-2 (quadruped)
+// and 8.9e-2, 0.14 (arm), spread over the horizon (per node 2e-3..2e-2, largest at the last two
 // nodes); no local solve is rejected. (Before, rho 200: quadruped mean 4.3e-2 with spikes of
 // 0.2..0.5 at contact changes.)
 #include <catch2/catch.hpp>
