@@ -1,10 +1,13 @@
 # Consensus ADMM over the subsystems of a partition (coordinator/admm.hpp documents every key; all
-# keys optional, unknown keys refused).
+# keys optional, unknown keys refused). These are the closed-loop settings with which the distributed
+# MPC trots (docs/distributed.md); Algorithm 1 as in the paper (replicated base rows, split base
+# weights, rho 50, one Ipopt iteration): test/admm/test_convergence.cpp.
 rho: 10.0                 # weight of the consensus term 0.5 rho |v_base_i,k - (z_k - y_i,k)|^2, s^2/m^2 (and s^2/rad^2)
 sigma: 1.0                # weight of the proximal term 0.5 sigma |x_i,k - x_i,k^prev|^2 (per state unit^-2)
 epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^2) < epsilon (m/s, rad/s)
 max_iterations: 20        # ADMM iteration cap of a run to convergence
-ipopt_iterations: 3       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step)
+ipopt_iterations: 3       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step; at N = 50 one leaves
+                          # the local solves infeasible, 3 as the centralized MPC's solver.max_iter trot: docs/distributed.md)
 coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1 - beta) previous (1: the paper)
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
 split_base_cost: false    # true: base weights divided by the subsystem count (the local costs sum to the centralized one); false: full in each
@@ -14,7 +17,7 @@ coupling_prices: false    # true: each local cost prices its joints and forces b
 share_base_correction: true # true: each of the S_b subsystems with base rows closes 1 / S_b of the base-wrench gap of the last iterate
                              # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm.hpp
 wrench_sharing: true     # true: sharing ADMM on the base rows (each subsystem's rows = its share + the others'; one dual u): the
-                          # fixed point is the centralized optimum (docs/distributed.md); excludes coupling_prices
+                          # fixed point is the centralized optimum with split_base_cost true (docs/distributed.md); excludes coupling_prices
 share_weight: 30.0        # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
