@@ -10,9 +10,21 @@
 //   <robot>.centralized.warm_infeasibility_1iter / _2iter   the same with caps of 1 and 2
 //   quadruped.centralized.exact_hessian_iteration_ms   per Ipopt iteration of the same warm MPC
 //                                            loop with `hessian: exact` (ratio to GN in the note)
+//   quadruped.centralized.warm_solve_ms_other_core_busy   the same warm MPC loop while a second
+//                                            process runs it on the other core (2 cores)
+//   machine.parallel_solve_slowdown          that median over the one measured alone: how much one
+//                                            solve slows when the other core solves too (1: the two
+//                                            cores scale; 2: together they do the work of one), the
+//                                            bound it puts on a speed-up from running subsystems in
+//                                            parallel on this machine
 // The MPC loop: 40 cycles of a trot (duty 0.65, 1.35 Hz) from standing; the next state is the
 // plan's node 1 with a seeded push on the base twist (0.02 m/s, rad/s rms), one node shift per
 // cycle. Infeasibility in row units (dynamics N s, integration m / rad, contacts m/s / m).
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -20,6 +32,7 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bench/report.hpp"
@@ -68,6 +81,48 @@ LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& p
   return st;
 }
 
+/// The warm MPC loop alone, then while a forked copy of it runs on the other core (pinned there,
+/// ended with SIGKILL afterwards, PR_SET_PDEATHSIG if this process dies first), then alone again;
+/// reports the median with the copy running and its ratio to the median of the two runs alone.
+void parallelSlowdown(const model::RobotDescription& robot, const ocp::OcpProblem& problem, bench::Report& report) {
+  if (sysconf(_SC_NPROCESSORS_ONLN) < 2) {
+    std::cerr << "bench ocp: one core online, no parallel_solve_slowdown\n";
+    return;
+  }
+  cpu_set_t own;
+  CPU_ZERO(&own);
+  sched_getaffinity(0, sizeof own, &own);
+  const int other = CPU_ISSET(0, &own) ? 1 : 0;
+  const LoopStats before = mpcLoop(robot, problem, problem.settings.max_iter);
+  std::cout.flush();  // the copy must not repeat buffered output
+  const pid_t child = fork();
+  if (child < 0) {
+    std::cerr << "bench ocp: fork failed, no parallel_solve_slowdown\n";
+    return;
+  }
+  if (child == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    bench::pinToCore(other);
+    for (;;) mpcLoop(robot, problem, problem.settings.max_iter);
+  }
+  // Let the copy get past its cold solve before measuring.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const LoopStats busy = mpcLoop(robot, problem, problem.settings.max_iter);
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  const LoopStats after = mpcLoop(robot, problem, problem.settings.max_iter);
+  std::vector<double> alone = before.solve_ms;
+  alone.insert(alone.end(), after.solve_ms.begin(), after.solve_ms.end());
+  const double alone_ms = bench::summarize(alone).p50, busy_ms = bench::summarize(busy.solve_ms).p50;
+  report.add(problem.robot_name + ".centralized.warm_solve_ms_other_core_busy", busy_ms, "ms",
+             "median over " + std::to_string(kCycles) + " MPC cycles while the same loop runs on core " +
+                 std::to_string(other) + " (2 cores)");
+  report.add("machine.parallel_solve_slowdown", busy_ms / alone_ms, "x",
+             "warm solve with the other core solving too over alone (" + std::to_string(alone_ms) +
+                 " ms, median of the loops just before and after), same run; 1 = the cores scale, 2 = two "
+                 "cores do the work of one");
+}
+
 void benchRobot(const std::string& name, bench::Report& report) {
   const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath(name));
   const ocp::OcpSettings settings = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
@@ -114,6 +169,7 @@ void benchRobot(const std::string& name, bench::Report& report) {
              "cap 1 iteration, worst of " + std::to_string(kCycles));
 
   if (name != "quadruped") return;
+  parallelSlowdown(robot, problem, report);
   // The exact Lagrangian Hessian option in the same loop (same seeds, cap, references).
   ocp::OcpSettings exact_settings = settings;
   exact_settings.hessian = ocp::HessianMode::Exact;
