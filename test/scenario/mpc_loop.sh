@@ -58,6 +58,7 @@ run() {  # NAME ROBOT DURATION STATES COORDINATOR-ARGS...
 # Fig. 5 in numbers: per joint, the RMS difference of q and qdot between two runs' joints.csv
 # (lockstep, same seed: row k is the same simulated time in both) and the first run's excursion.
 compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV
+  local agree=0
   awk -F, -v name="$1" '
     FNR == 1 { if (NR == 1) { for (c = 1; c <= NF; ++c) { col[$c] = c; names[c] = $c }; width = NF }
                else for (c = 1; c <= NF; ++c) other[$c] = c
@@ -80,7 +81,9 @@ compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV
                sd["q_" k] / used, dv, spread("v_" k), verdict
       }
       exit bad
-    }' "$2" "$3"
+    }' "$2" "$3" || agree=$?
+  [ $agree -le 1 ] || fail "$1: joints.csv of the two runs"
+  [ $agree -eq 0 ] || echo "$1: NOT MET: the distributed and centralized phase portraits differ (reported, not failed: see above)"
 }
 
 run centralized quadruped 5 250 --mode centralized --gait trot --velocity 0.3,0
@@ -105,18 +108,12 @@ grep -q "fell: no." "$logs/distributed/out.txt" || fail "distributed: the robot 
 mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/distributed/out.txt" | awk '{print $3}')
 awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "distributed: mean velocity $mean m/s, not within 20 % of 0.3"
 echo "distributed: mean velocity $mean m/s"
-agree=0
-compare_joints quadruped "$logs/centralized/joints.csv" "$logs/distributed/joints.csv" || agree=$?
-[ $agree -le 1 ] || fail "quadruped: joints.csv of the two runs"
-[ $agree -eq 0 ] || echo "quadruped: NOT MET: the distributed and centralized phase portraits differ (reported, not failed: see above)"
+compare_joints quadruped "$logs/centralized/joints.csv" "$logs/distributed/joints.csv"
 run distributed_arm quadruped_arm 5 250 --mode distributed --partition quadruped_arm_front_hind_arm --gait trot --velocity 0.3,0 --ee-task spiral
 [ "$(grep -cE '^  solver ' "$logs/distributed_arm/coordinator.log")" = 3 ] || fail "distributed_arm: expected 3 solver processes"
 grep -q "fell: no." "$logs/distributed_arm/out.txt" || fail "distributed_arm: the robot fell"
 ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/distributed_arm/summary.json" | awk '{print $2}')
 awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "distributed_arm: end-effector RMS error $ee m above 3 cm"
 echo "distributed_arm: end-effector RMS error $ee m"
-agree=0
-compare_joints quadruped_arm "$logs/arm/joints.csv" "$logs/distributed_arm/joints.csv" || agree=$?
-[ $agree -le 1 ] || fail "quadruped_arm: joints.csv of the two runs"
-[ $agree -eq 0 ] || echo "quadruped_arm: NOT MET: the distributed and centralized phase portraits differ (reported, not failed: see above)"
+compare_joints quadruped_arm "$logs/arm/joints.csv" "$logs/distributed_arm/joints.csv"
 echo "mpc loop: passed"
