@@ -189,6 +189,8 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
       rec_q_.push_back(q_[7 + j]);
       rec_v_.push_back(v_[6 + j]);
     }
+    for (int d = 0; d < 7; ++d) rec_base_.push_back(q_[d]);
+    for (int d = 0; d < 6; ++d) rec_base_.push_back(v_[d]);
   } else if (rec_capacity_ > 0) {
     ++unrecorded_;
   }
@@ -218,6 +220,7 @@ void MpcController::recordCycles(std::size_t max_cycles) {
   rec_iterations_.reserve(rec_capacity_ * S);
   rec_q_.reserve(rec_capacity_ * nj);
   rec_v_.reserve(rec_capacity_ * nj);
+  rec_base_.reserve(rec_capacity_ * kBaseColumns);
 }
 
 void MpcController::writeCycleCsv(std::ostream& os) const {
@@ -243,12 +246,14 @@ void MpcController::writeJointCsv(std::ostream& os) const {
   os << "cycle,sim_time_s";
   for (const std::string& j : robot_.joints) os << ",q_" << j;
   for (const std::string& j : robot_.joints) os << ",v_" << j;
+  os << ",base_x,base_y,base_z,base_qw,base_qx,base_qy,base_qz,base_vx,base_vy,base_vz,base_wx,base_wy,base_wz";
   os << '\n';
   const auto precision = os.precision(9);
   for (std::size_t c = 0; c < rec_sim_time_.size(); ++c) {
     os << rec_first_ + c << ',' << rec_sim_time_[c];
     for (std::size_t j = 0; j < nj; ++j) os << ',' << rec_q_[c * nj + j];
     for (std::size_t j = 0; j < nj; ++j) os << ',' << rec_v_[c * nj + j];
+    for (std::size_t d = 0; d < kBaseColumns; ++d) os << ',' << rec_base_[c * kBaseColumns + d];
     os << '\n';
   }
   os.precision(precision);

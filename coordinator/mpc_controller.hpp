@@ -33,7 +33,8 @@ struct MpcSettings {
   GaitSettings gait;           ///< gait, its timing and the initial command (coordinator/gait.hpp)
   int admm_iterations = 1;     ///< ADMM iterations per MPC cycle (the paper: 1), >= 1
   double kp = 30.0;            ///< Nm/rad, joint PD around the plan's node 1
-  double kd = 1.0;             ///< Nm s/rad (both capped per joint: jointGains)
+  double kd = 3.0;             ///< Nm s/rad (both capped per joint: jointGains); 1 leaves the distributed
+                               ///< MPC's trunk roll chattering at 25 Hz (docs/distributed.md)
   double physics_dt = kDefaultPhysicsDt;  ///< s, the step at which the PD is applied
   std::string mode = "distributed";  ///< telemetry's mode ("distributed" or "centralized")
   // Fallbacks (issue 10): a subsystem without an accepted solve in a cycle is commanded from its
@@ -104,7 +105,9 @@ class MpcController {
   /// and ipopt_iterations_<name>.
   void writeCycleCsv(std::ostream& os) const;
   /// One row per recorded cycle: cycle, sim_time_s, then q_<joint> (rad) and v_<joint> (rad/s) of
-  /// every joint (YAML order) of the measured state the cycle answered.
+  /// every joint (YAML order) of the measured state the cycle answered, then the base: base_x,
+  /// base_y, base_z (m, world), base_qw..base_qz (unit quaternion base->world), base_vx..base_vz
+  /// (m/s) and base_wx..base_wz (rad/s), both in the base frame.
   void writeJointCsv(std::ostream& os) const;
 
  private:
@@ -139,6 +142,8 @@ class MpcController {
   std::size_t rec_capacity_ = 0, rec_first_ = 0;  // rec_first_: index in cycle_s_ of record 0
   long unrecorded_ = 0;
   std::vector<double> rec_sim_time_, rec_solve_s_, rec_q_, rec_v_;
+  static constexpr std::size_t kBaseColumns = 13;  // base position, quaternion (w x y z), twist
+  std::vector<double> rec_base_;                    // kBaseColumns per recorded cycle
   std::vector<std::uint8_t> rec_mode_;
   std::vector<int> rec_iterations_;
 };

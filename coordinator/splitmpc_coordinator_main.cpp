@@ -55,17 +55,19 @@ const char* kUsage =
     "  --ocp FILE            OCP settings (default config/ocp.yaml)\n"
     "  --admm FILE           ADMM settings (default config/admm.yaml)\n"
     "  --nodes N             override the OCP horizon\n"
-    "  --admm-iterations K   ADMM iterations per MPC cycle (default 1, as in the paper)\n"
+    "  --admm-iterations K   ADMM iterations per MPC cycle (default: the partition's mpc key,\n"
+    "                        else 1)\n"
     "  --cores LIST          cores of the solver processes, e.g. 0,1 (default: subsystem i on core\n"
     "                        i mod cores online)\n"
     "  --run-id ID           shared-memory segment /dev/shm/splitmpc_ID (default coord_<pid>)\n"
     "  --log-dir DIR         solver logs DIR/solver_<subsystem>.log (default: this process's stderr)\n"
-    "  --kp X --kd X         joint gains, Nm/rad and Nm s/rad (MPC default 30, 1; stand 80, 2)\n"
+    "  --kp X --kd X         joint gains, Nm/rad and Nm s/rad (MPC default 30, 3; stand 80, 2)\n"
     "  --duration S          wall-clock seconds to run (default 0 = until SIGINT/SIGTERM)\n"
     "  --summary FILE        also write the closing summary as JSON (cycle times, residuals, ...)\n"
     "  --cycle-csv FILE      at the end, one CSV row per MPC cycle: sim time, wall-clock cycle,\n"
     "                        ADMM residual, mode, per subsystem solve time and Ipopt iterations\n"
     "  --joint-csv FILE      at the end, one CSV row per MPC cycle: measured q and v of every joint\n"
+    "                        and the base pose and twist\n"
     "  --record-cycles N     cycles the CSV records are preallocated for (default 30000 = 10 min\n"
     "                        at 50 Hz; later cycles are not recorded)\n"
     "  --period S            MPC period for the deadline count, s (default 0.02: 50 Hz)\n"
@@ -172,7 +174,7 @@ int main(int argc, char** argv) {
   config.admm_yaml = splitmpc::admm::defaultAdmmSettingsPath();
   splitmpc::coordinator::StandSettings stand;
   splitmpc::coordinator::MpcSettings mpc_settings;
-  bool kp_set = false, kd_set = false;
+  bool kp_set = false, kd_set = false, admm_iterations_set = false;
   std::optional<Eigen::Vector2d> velocity;
   std::optional<double> yaw_rate;
   std::string ee_task;
@@ -202,7 +204,7 @@ int main(int argc, char** argv) {
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
-      else if (a == "--admm-iterations") mpc_settings.admm_iterations = static_cast<int>(number(a, v, 1, 100));
+      else if (a == "--admm-iterations") mpc_settings.admm_iterations = static_cast<int>(number(a, v, 1, 100)), admm_iterations_set = true;
       else if (a == "--cores") cores_text = v;
       else if (a == "--run-id") run_id = v;
       else if (a == "--log-dir") log_dir = v;
@@ -267,6 +269,7 @@ int main(int argc, char** argv) {
         config.partition_yaml = partition;
       }
       const splitmpc::runtime::Run run = splitmpc::runtime::loadRun(config);
+      if (!admm_iterations_set && run.cycle.admm_iterations > 0) mpc_settings.admm_iterations = run.cycle.admm_iterations;
       splitmpc::runtime::RuntimeOptions opt;
       opt.run_id = run_id;
       opt.log_dir = log_dir;
@@ -276,7 +279,8 @@ int main(int argc, char** argv) {
                                                             rt->transportFactory());
       std::cout << "splitmpc_coordinator: robot " << robot.name << ", mode " << mode << ", "
                 << (mode == "centralized" ? std::string("one solver process") : "partition " + partition) << ", N "
-                << run.ocp.nodes << ", segment /dev/shm/" << rt->link().segment().name() << "\n";
+                << run.ocp.nodes << ", " << mpc_settings.admm_iterations << " ADMM iteration(s) x "
+                << (mode == "centralized" ? run.ocp.max_iter : run.admm.ipopt_iterations) << " Ipopt iterations per cycle, segment /dev/shm/" << rt->link().segment().name() << "\n";
       for (int i = 0; i < driver->size(); ++i)
         std::cout << "  solver " << driver->problem(i).subsystem.name << ": pid " << rt->processes().pids()[static_cast<std::size_t>(i)]
                   << ", core " << rt->processes().cores()[static_cast<std::size_t>(i)] << "\n";

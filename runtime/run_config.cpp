@@ -24,6 +24,8 @@ Run loadRun(const RunConfig& config) {
     run.partition = {ocp::centralized(md)};
   } else {
     run.partition = ocp::loadPartition(config.partition_yaml, run.robot);
+    run.cycle = ocp::loadCycleBudget(config.partition_yaml);
+    if (run.cycle.ipopt_iterations > 0) run.admm.ipopt_iterations = run.cycle.ipopt_iterations;
   }
   return run;
 }

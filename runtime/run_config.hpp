@@ -11,6 +11,7 @@
 #include "model/robot_description.hpp"
 #include "subsystem_solver/problem.hpp"
 #include "subsystem_solver/settings.hpp"
+#include "subsystem_solver/partition.hpp"
 #include "subsystem_solver/subsystem.hpp"
 
 namespace splitmpc::runtime {
@@ -30,7 +31,8 @@ struct Run {
   model::RobotDescription robot;
   std::vector<ocp::Subsystem> partition;  ///< partition order (centralized: one subsystem)
   ocp::OcpSettings ocp;                   ///< as loaded (with the nodes override)
-  admm::AdmmSettings admm;
+  admm::AdmmSettings admm;               ///< ipopt_iterations from the partition's mpc key if it sets one
+  ocp::CycleBudget cycle;                 ///< the partition's mpc key (0s: not set; centralized: not set)
 };
 
 /// Loads and validates every file (throws splitmpc::ConfigError naming file, key, value).

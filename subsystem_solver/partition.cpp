@@ -53,7 +53,7 @@ std::vector<Subsystem> loadPartition(const std::string& path, const model::Robot
     throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) throw configError(path, "document", "is not a mapping (expected keys robot, subsystems)");
-  onlyKeys(path, root, "", {"robot", "subsystems"});
+  onlyKeys(path, root, "", {"robot", "subsystems", "mpc"});
   const YAML::Node r = root["robot"];
   if (!r.IsDefined()) throw configError(path, "robot", "is missing (expected '" + robot.name + "')");
   if (!r.IsScalar() || r.Scalar() != robot.name)
@@ -128,6 +128,44 @@ std::vector<Subsystem> loadPartition(const std::string& path, const model::Robot
                       "contacts " + joinNames(missing_contacts) + " are in no subsystem (expected every contact of " +
                           robot.name + " in exactly one subsystem)");
   return out;
+}
+
+CycleBudget loadCycleBudget(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw configError(path, "file", "cannot be read (expected a partition YAML)");
+  } catch (const YAML::Exception& e) {
+    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
+  }
+  CycleBudget b;
+  if (!root.IsMap() || !root["mpc"].IsDefined()) return b;
+  const YAML::Node m = root["mpc"];
+  if (!m.IsMap()) throw configError(path, where(m, "mpc"), "is not a mapping (expected {admm_iterations, ipopt_iterations})");
+  onlyKeys(path, m, "mpc", {"admm_iterations", "ipopt_iterations"});
+  auto count = [&](const char* key, int max) {
+    const YAML::Node n = m[key];
+    if (!n.IsDefined()) return 0;
+    const std::string k = std::string("mpc.") + key;
+    double v = 0.0;
+    bool ok = n.IsScalar();
+    if (ok) {
+      try {
+        v = n.as<double>();
+      } catch (const YAML::Exception&) {
+        ok = false;
+      }
+    }
+    if (!ok || !(v >= 1.0 && v <= max) || v != static_cast<double>(static_cast<int>(v)))
+      throw configError(path, where(n, k),
+                        "'" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "' is not an integer in 1.." + std::to_string(max) +
+                            " (expected " + (std::string(key) == "admm_iterations" ? "ADMM iterations per MPC cycle)" : "Ipopt iterations per local solve)"));
+    return static_cast<int>(v);
+  };
+  b.admm_iterations = count("admm_iterations", 20);
+  b.ipopt_iterations = count("ipopt_iterations", 100);
+  return b;
 }
 
 std::string partitionPath(const std::string& name) { return std::string(SPLITMPC_OCP_CONFIG_DIR) + "/partitions/" + name + ".yaml"; }

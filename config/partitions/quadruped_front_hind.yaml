@@ -5,7 +5,13 @@
 #     - {name: <unique>, joints: [<joint>, ...], contacts: [<contact>, ...]}
 # Every joint and every contact of the robot belongs to exactly one subsystem (no overlap, no gap);
 # a subsystem owns at least one joint; contacts may be empty (e.g. an arm). Names as in the robot YAML.
+#   mpc: {admm_iterations: K, ipopt_iterations: M}  optional: the closed-loop MPC's iterations per cycle
+#                                                    (default 1 ADMM iteration, admm.yaml's ipopt_iterations)
 robot: quadruped
 subsystems:
   - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}
   - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}
+# Closed loop: 2 ADMM iterations of 2 Ipopt iterations per MPC cycle. With 1 x 3 the two halves
+# coordinate a sideways push too slowly and the trunk rolls over in 3 of 100 push trials
+# (docs/distributed.md, "Push trials").
+mpc: {admm_iterations: 2, ipopt_iterations: 2}

@@ -204,7 +204,7 @@ std::vector<std::vector<std::string>> csvRows(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, solves, joints", "[mpc]") {
+TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, solves, joints, base", "[mpc]") {
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
   ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
   os.nodes = 5;
@@ -238,9 +238,18 @@ TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, sol
 
   const auto j = csvRows(joints.str());
   REQUIRE(j.size() == 3u);
-  REQUIRE(j[0].size() == 2u + 2u * static_cast<std::size_t>(robot.nj()));
+  const std::size_t nj = static_cast<std::size_t>(robot.nj()), base = 2 + 2 * nj;
+  REQUIRE(j[0].size() == base + 13u);  // cycle, time, q and v per joint, base pose (7) and twist (6)
   CHECK(j[0][2] == "q_" + robot.joints[0]);
-  CHECK(j[0][2 + static_cast<std::size_t>(robot.nj())] == "v_" + robot.joints[0]);
+  CHECK(j[0][2 + nj] == "v_" + robot.joints[0]);
+  CHECK(j[0][base] == "base_x");
+  CHECK(j[0][base + 3] == "base_qw");
+  CHECK(j[0][base + 12] == "base_wz");
+  for (std::size_t r = 1; r < j.size(); ++r) REQUIRE(j[r].size() == j[0].size());
   for (int k = 0; k < robot.nj(); ++k)
     CHECK(std::stod(j[1][2 + static_cast<std::size_t>(k)]) == Approx(robot.nominal_posture[k]));
+  const Eigen::VectorXd q0 = robot.nominalConfiguration();
+  CHECK(std::stod(j[1][base + 2]) == Approx(q0[2] - 0.005));  // stateAt lowers the base by 5 mm
+  CHECK(std::stod(j[1][base + 3]) == Approx(q0[3]));          // quaternion w first, as in q
+  for (std::size_t d = 7; d < 13; ++d) CHECK(std::stod(j[1][base + d]) == Approx(0.0).margin(1e-12));
 }
