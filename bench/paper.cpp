@@ -2,9 +2,9 @@
 // robots, in one run. Every run is the demo's process set (scripts/lib/demo-inside.sh: simulator,
 // coordinator, solver processes) in its own private network namespace, on a snapshot of the
 // executables (build/bench/paper/bin), trot at 0.3 m/s with random pushes up to 30 N, N = 50,
-// dt = 0.01 s, one MPC cycle (distributed: one ADMM iteration of config/admm.yaml's
-// ipopt_iterations Ipopt iterations per subsystem; centralized: solver.max_iter) per 20 ms control
-// period; the arm robot follows its end-effector spiral. The coordinator writes one CSV row
+// dt = 0.01 s, one MPC cycle (distributed: the partition's `mpc` budget, e.g. front/hind 2 ADMM
+// iterations of 2 Ipopt iterations per subsystem, else one ADMM iteration of config/admm.yaml's
+// ipopt_iterations; centralized: solver.max_iter) per 20 ms control period; the arm robot follows its end-effector spiral. The coordinator writes one CSV row
 // per cycle (--cycle-csv: wall-clock cycle, residual, mode, per-subsystem solve time) and the
 // measured joints (--joint-csv); build/bench/paper/runs.csv indexes the runs for scripts/figures.
 //
@@ -400,7 +400,7 @@ int main(int argc, char** argv) {
       std::snprintf(t, sizeof t, "%g", target);
       report.add(robot + ".speedup_p50", speedup, "x",
                  goal(speedup >= target, std::string(">= ") + t + "x on " + cores_text) + "; distributed " +
-                     honesty["distributed"] + " (every distributed cycle runs one ADMM iteration of the solvers)");
+                     honesty["distributed"] + " (every distributed cycle runs the partition's ADMM iterations per cycle)");
     }
   }
   if (p50.count("quadruped.distributed") && p50.count("quadruped_arm.distributed")) {

@@ -7,7 +7,8 @@ sigma: 1.0                # weight of the proximal term 0.5 sigma |x_i,k - x_i,k
 epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^2) < epsilon (m/s, rad/s)
 max_iterations: 20        # ADMM iteration cap of a run to convergence
 ipopt_iterations: 3       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step; at N = 50 one leaves
-                          # the local solves infeasible, 3 as the centralized MPC's solver.max_iter trot: docs/distributed.md)
+                          # the local solves infeasible, 3 as the centralized MPC's solver.max_iter trot: docs/distributed.md);
+                          # a partition's `mpc: {ipopt_iterations}` overrides it (front/hind: 2, with 2 ADMM iterations per cycle)
 coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1 - beta) previous (1: the paper)
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
 split_base_cost: false    # true: base weights divided by the subsystem count (the local costs sum to the centralized one); false: full in each
