@@ -41,17 +41,21 @@ void onlyKeys(const std::string& file, const YAML::Node& map, const std::string&
   }
 }
 
-}  // namespace
-
-std::vector<Subsystem> loadPartition(const std::string& path, const model::RobotDescription& robot) {
-  YAML::Node root;
+/// The parsed partition file (ConfigError for an unreadable or unparsable one).
+YAML::Node loadFile(const std::string& path) {
   try {
-    root = YAML::LoadFile(path);
+    return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw configError(path, "file", "cannot be read (expected a partition YAML)");
   } catch (const YAML::Exception& e) {
     throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
   }
+}
+
+}  // namespace
+
+std::vector<Subsystem> loadPartition(const std::string& path, const model::RobotDescription& robot) {
+  const YAML::Node root = loadFile(path);
   if (!root.IsMap()) throw configError(path, "document", "is not a mapping (expected keys robot, subsystems)");
   onlyKeys(path, root, "", {"robot", "subsystems", "mpc"});
   const YAML::Node r = root["robot"];
@@ -131,14 +135,7 @@ std::vector<Subsystem> loadPartition(const std::string& path, const model::Robot
 }
 
 CycleBudget loadCycleBudget(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw configError(path, "file", "cannot be read (expected a partition YAML)");
-  } catch (const YAML::Exception& e) {
-    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = loadFile(path);
   CycleBudget b;
   if (!root.IsMap() || !root["mpc"].IsDefined()) return b;
   const YAML::Node m = root["mpc"];
