@@ -4,7 +4,8 @@
 // executables (build/bench/paper/bin), trot at 0.3 m/s with random pushes up to 30 N, N = 50,
 // dt = 0.01 s, one MPC cycle (distributed: the partition's `mpc` budget, e.g. front/hind 2 ADMM
 // iterations of 2 Ipopt iterations per subsystem, else one ADMM iteration of config/admm.yaml's
-// ipopt_iterations; centralized: solver.max_iter) per 20 ms control period; the arm robot follows its end-effector spiral. The coordinator writes one CSV row
+// ipopt_iterations; centralized: solver.max_iter) per 20 ms control period; the arm robot
+// follows its end-effector spiral. The coordinator writes one CSV row
 // per cycle (--cycle-csv: wall-clock cycle, residual, mode, per-subsystem solve time) and the
 // measured joints (--joint-csv); build/bench/paper/runs.csv indexes the runs for scripts/figures.
 //

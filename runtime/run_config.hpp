@@ -9,9 +9,9 @@
 #include "coordinator/admm.hpp"
 #include "ipc/layout_spec.hpp"
 #include "model/robot_description.hpp"
+#include "subsystem_solver/partition.hpp"
 #include "subsystem_solver/problem.hpp"
 #include "subsystem_solver/settings.hpp"
-#include "subsystem_solver/partition.hpp"
 #include "subsystem_solver/subsystem.hpp"
 
 namespace splitmpc::runtime {

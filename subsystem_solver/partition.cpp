@@ -141,7 +141,7 @@ CycleBudget loadCycleBudget(const std::string& path) {
   const YAML::Node m = root["mpc"];
   if (!m.IsMap()) throw configError(path, where(m, "mpc"), "is not a mapping (expected {admm_iterations, ipopt_iterations})");
   onlyKeys(path, m, "mpc", {"admm_iterations", "ipopt_iterations"});
-  auto count = [&](const char* key, int max) {
+  auto count = [&](const char* key, int max, const char* what) {
     const YAML::Node n = m[key];
     if (!n.IsDefined()) return 0;
     const std::string k = std::string("mpc.") + key;
@@ -157,11 +157,11 @@ CycleBudget loadCycleBudget(const std::string& path) {
     if (!ok || !(v >= 1.0 && v <= max) || v != static_cast<double>(static_cast<int>(v)))
       throw configError(path, where(n, k),
                         "'" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "' is not an integer in 1.." + std::to_string(max) +
-                            " (expected " + (std::string(key) == "admm_iterations" ? "ADMM iterations per MPC cycle)" : "Ipopt iterations per local solve)"));
+                            " (expected " + what + ")");
     return static_cast<int>(v);
   };
-  b.admm_iterations = count("admm_iterations", 20);
-  b.ipopt_iterations = count("ipopt_iterations", 100);
+  b.admm_iterations = count("admm_iterations", 20, "ADMM iterations per MPC cycle");
+  b.ipopt_iterations = count("ipopt_iterations", 100, "Ipopt iterations per local solve");
   return b;
 }
 
