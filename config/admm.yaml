@@ -8,7 +8,7 @@ epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^
 max_iterations: 20        # ADMM iteration cap of a run to convergence
 ipopt_iterations: 3       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step; at N = 50 one leaves
                           # the local solves infeasible, 3 as the centralized MPC's solver.max_iter trot: docs/distributed.md);
-                          # a partition's `mpc: {ipopt_iterations}` overrides it (front/hind: 2, with 2 ADMM iterations per cycle)
+                          # a partition's `mpc: {ipopt_iterations}` overrides it
 coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1 - beta) previous (1: the paper)
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
 split_base_cost: false    # true: base weights divided by the subsystem count (the local costs sum to the centralized one); false: full in each
@@ -19,7 +19,8 @@ share_base_correction: true # true: each of the S_b subsystems with base rows cl
                              # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm.hpp
 wrench_sharing: true     # true: sharing ADMM on the base rows (each subsystem's rows = its share + the others'; one dual u): the
                           # fixed point is the centralized optimum with split_base_cost true (docs/distributed.md); excludes coupling_prices
-share_weight: 30.0        # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0
+share_weight: 100.0       # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0; 100 holds
+                          # roll and yaw in the push trials (30: the trunk rolls away, docs/distributed.md, "Share weight")
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
   enabled: false

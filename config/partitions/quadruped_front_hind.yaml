@@ -11,7 +11,6 @@ robot: quadruped
 subsystems:
   - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}
   - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}
-# Closed loop: 2 ADMM iterations of 2 Ipopt iterations per MPC cycle. With 1 x 3 the two halves
-# coordinate a sideways push too slowly and the trunk rolls over in 3 of 100 push trials
-# (docs/distributed.md, "Push trials").
-mpc: {admm_iterations: 2, ipopt_iterations: 2}
+# Closed loop: 1 ADMM iteration of 3 Ipopt iterations per MPC cycle (docs/distributed.md,
+# "Share weight"; with share_weight 30 it took 2 x 2 to hold a sideways push).
+mpc: {admm_iterations: 1, ipopt_iterations: 3}

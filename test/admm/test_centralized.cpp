@@ -47,6 +47,9 @@ Match compare(const std::string& robot_name, const std::string& partition, Coupl
   as.share_base_correction = false;
   as.wrench_sharing = coupling == Coupling::Sharing;
   as.ipopt_iterations = 3;  // converge the local problems at each iteration
+  // The fixed point does not depend on the share weight w; w = 30 reaches it within the 80
+  // iterations (w = 100, the closed loop's, takes about 150: docs/distributed.md).
+  as.share_weight = 30.0;
   as.max_iterations = 80;
   as.epsilon = 1e-7;
   admm::AdmmDriver driver(robot, ocp::loadPartition(ocp::partitionPath(partition), robot), test::ocpSettings(kNodes), as);
