@@ -14,13 +14,13 @@
 #   joint's own spread (the RMS of its centralized q and qdot about their means) and the mean
 #   difference; a joint's portraits are taken to agree when its position differs by at most
 #   0.1 rad RMS (below the 0.13-0.16 rad spread of the hips and knees in the trot, so that the
-#   orbits overlap). Reported, not failed: on this seed the distributed robot rolls and drifts
-#   sideways after the pushes (docs/distributed.md), its four HAA joints sit about 0.15 rad off
-#   the centralized ones on average (0.19-0.21 rad RMS) while hips and knees agree within
-#   0.02-0.10 rad; with the arm the legs agree (0.03-0.08 rad) and the arm's first two joints sit
-#   0.14-0.17 rad off on average (it reaches the same end-effector targets, 12.5 against 7.7 mm
-#   RMS error, from another posture); the line says NOT MET then. Velocities are not bounded either: sampled once per
-#   20 ms cycle through touch-downs, their difference is of the order of the signal in either mode.
+#   orbits overlap). Fails for any of the quadruped's joints (Fig. 5's robot; on this seed they
+#   differ by 0.006-0.015 rad) and for the arm robot's legs (0.008-0.027 rad); the arm robot's arm
+#   joints are reported, not failed: arm_j2 differs by about 0.15 rad (arm_j3 0.09), the
+#   distributed trunk walking 5 cm behind the centralized one and the arm reaching forward to the
+#   same world-frame targets (docs/distributed.md, "Share weight 100"); the line says NOT MET
+#   then. Velocities are not bounded: sampled once per 20 ms cycle through touch-downs, their
+#   difference is of the order of the signal in either mode.
 #   Missing or short joints.csv files fail.
 # After each run: the solver processes and the segment are gone, no started pid remains.
 #   mpc_loop.sh SOURCE_DIR BUILD_DIR
@@ -57,9 +57,9 @@ run() {  # NAME ROBOT DURATION STATES COORDINATOR-ARGS...
 
 # Fig. 5 in numbers: per joint, the RMS difference of q and qdot between two runs' joints.csv
 # (lockstep, same seed: row k is the same simulated time in both) and the first run's excursion.
-compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV
+compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV STRICT-REGEX (joints whose difference fails)
   local agree=0
-  awk -F, -v name="$1" '
+  awk -F, -v name="$1" -v strict="$4" '
     FNR == 1 { if (NR == 1) { for (c = 1; c <= NF; ++c) { col[$c] = c; names[c] = $c }; width = NF }
                else for (c = 1; c <= NF; ++c) other[$c] = c
                next }
@@ -76,12 +76,13 @@ compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV
       for (c = 1; c <= width; ++c) if (names[c] ~ /^q_/) {
         k = substr(names[c], 3); dq = sqrt(s2["q_" k] / used); dv = sqrt(s2["v_" k] / used)
         verdict = dq <= 0.1 ? "agree" : "DIFFER"
-        if (verdict != "agree") bad = 1
+        if (verdict != "agree") { bad = bad < 1 ? 1 : bad; if (k ~ strict) { bad = 3; verdict = verdict " (fails)" } }
         printf "  %-8s q %.4f rad (%.4f; mean difference %+.4f)  qdot %.3f rad/s (%.3f)  %s\n", k, dq, spread("q_" k),
                sd["q_" k] / used, dv, spread("v_" k), verdict
       }
       exit bad
     }' "$2" "$3" || agree=$?
+  [ $agree -ne 3 ] || fail "$1: the phase portraits of a joint that must agree differ (see above)"
   [ $agree -le 1 ] || fail "$1: joints.csv of the two runs"
   [ $agree -eq 0 ] || echo "$1: NOT MET: the distributed and centralized phase portraits differ (reported, not failed: see above)"
 }
@@ -108,12 +109,12 @@ grep -q "fell: no." "$logs/distributed/out.txt" || fail "distributed: the robot 
 mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/distributed/out.txt" | awk '{print $3}')
 awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "distributed: mean velocity $mean m/s, not within 20 % of 0.3"
 echo "distributed: mean velocity $mean m/s"
-compare_joints quadruped "$logs/centralized/joints.csv" "$logs/distributed/joints.csv"
+compare_joints quadruped "$logs/centralized/joints.csv" "$logs/distributed/joints.csv" '.'
 run distributed_arm quadruped_arm 5 250 --mode distributed --partition quadruped_arm_front_hind_arm --gait trot --velocity 0.3,0 --ee-task spiral
 [ "$(grep -cE '^  solver ' "$logs/distributed_arm/coordinator.log")" = 3 ] || fail "distributed_arm: expected 3 solver processes"
 grep -q "fell: no." "$logs/distributed_arm/out.txt" || fail "distributed_arm: the robot fell"
 ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/distributed_arm/summary.json" | awk '{print $2}')
 awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "distributed_arm: end-effector RMS error $ee m above 3 cm"
 echo "distributed_arm: end-effector RMS error $ee m"
-compare_joints quadruped_arm "$logs/arm/joints.csv" "$logs/distributed_arm/joints.csv"
+compare_joints quadruped_arm "$logs/arm/joints.csv" "$logs/distributed_arm/joints.csv" '^(LF|RF|LH|RH)_'
 echo "mpc loop: passed"
