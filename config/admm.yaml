@@ -20,7 +20,7 @@ share_base_correction: true # true: each of the S_b subsystems with base rows cl
 wrench_sharing: true     # true: sharing ADMM on the base rows (each subsystem's rows = its share + the others'; one dual u): the
                           # fixed point is the centralized optimum with split_base_cost true (docs/distributed.md); excludes coupling_prices
 share_weight: 100.0       # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0; 100 holds
-                          # roll and yaw in the push trials (30: the trunk rolls away, docs/distributed.md, "Share weight")
+                          # roll and yaw in the push trials (30: the trunk rolls away, docs/distributed.md, "Share weight 100")
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
   enabled: false

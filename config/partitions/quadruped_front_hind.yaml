@@ -12,5 +12,5 @@ subsystems:
   - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}
   - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}
 # Closed loop: 1 ADMM iteration of 3 Ipopt iterations per MPC cycle (docs/distributed.md,
-# "Share weight"; with share_weight 30 it took 2 x 2 to hold a sideways push).
+# "Share weight 100"; with share_weight 30 it took 2 x 2 to hold a sideways push).
 mpc: {admm_iterations: 1, ipopt_iterations: 3}

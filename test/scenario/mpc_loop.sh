@@ -76,7 +76,8 @@ compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV STRICT-REGEX (joints 
       for (c = 1; c <= width; ++c) if (names[c] ~ /^q_/) {
         k = substr(names[c], 3); dq = sqrt(s2["q_" k] / used); dv = sqrt(s2["v_" k] / used)
         verdict = dq <= 0.1 ? "agree" : "DIFFER"
-        if (verdict != "agree") { bad = bad < 1 ? 1 : bad; if (k ~ strict) { bad = 3; verdict = verdict " (fails)" } }
+        if (verdict != "agree" && k ~ strict) { bad = 3; verdict = verdict " (fails)" }
+        else if (verdict != "agree" && !bad) bad = 1
         printf "  %-8s q %.4f rad (%.4f; mean difference %+.4f)  qdot %.3f rad/s (%.3f)  %s\n", k, dq, spread("q_" k),
                sd["q_" k] / used, dv, spread("v_" k), verdict
       }
