@@ -1,5 +1,6 @@
 #include "coordinator/admm.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
@@ -94,10 +95,14 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
 
 std::string defaultAdmmSettingsPath() { return std::string(SPLITMPC_ADMM_CONFIG_DIR) + "/admm.yaml"; }
 
-ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_subsystems, const AdmmSettings& admm) {
-  if (num_subsystems < 1) throw std::invalid_argument("subsystemSettings: num_subsystems " + std::to_string(num_subsystems) + " < 1");
+ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, const std::vector<ocp::Subsystem>& partition,
+                                   const AdmmSettings& admm) {
+  const int num_subsystems = static_cast<int>(partition.size());
+  if (num_subsystems < 1) throw std::invalid_argument("subsystemSettings: empty partition");
+  int with_rows = 0;  // subsystems that keep their base dynamics rows (and the base cost)
+  for (const ocp::Subsystem& p : partition) with_rows += (admm.free_contactless_base && p.nc() == 0) ? 0 : 1;
   ocp::OcpSettings s = settings;
-  const double share = admm.split_base_cost ? 1.0 / num_subsystems : 1.0;
+  const double share = admm.split_base_cost ? 1.0 / std::max(1, with_rows) : 1.0;
   s.weights.base_position *= share;
   s.weights.base_orientation *= share;
   s.weights.base_linear_velocity *= share;
@@ -493,10 +498,26 @@ void AdmmCore::shift(const ocp::Reference& next) {
   const ocp::OcpProblem& p = *problems_[0];
   const int k = N_ - 1;
   const int ns = next.stanceCount(k);
-  for (Eigen::Index c = 0; c < forces_.rows() / 3; ++c) {
+  const Eigen::Index nc = forces_.rows() / 3;
+  double fz_before = 0.0, fz_after = 0.0;
+  for (Eigen::Index c = 0; c < nc; ++c) fz_before += forces_(3 * c + 2, k);
+  for (Eigen::Index c = 0; c < nc; ++c) {
     auto f = forces_.block<3, 1>(3 * c, k);
     if (!next.stance(c, k)) f.setZero();
     else if (f[2] <= 0.0 && ns > 0) f = Eigen::Vector3d(0.0, 0.0, p.total_mass * p.gravity / ns);
+    fz_after += f[2];
+  }
+  // The repeated interval carried the robot with the old stance set; with the new one the feet in
+  // stance share that same vertical load (scaled together), so the guess neither drops a lifted
+  // foot's load nor counts a landing foot on top of the others.
+  if (fz_before > 0.0 && fz_after > 0.0) forces_.col(k) *= fz_before / fz_after;
+  // Each subsystem's own forces of that interval as handed on: its base rows count their change
+  // from the last iterate (share_base_correction), which must be the guess the others see, not the
+  // stale repeated value (a lifted foot's old load would enter its rows with the wrong sign).
+  for (std::size_t i = 0; i < iterates_.size(); ++i) {
+    const std::vector<int>& own = problems_[i]->subsystem.contacts;
+    for (std::size_t c = 0; c < own.size(); ++c)
+      iterates_[i].forces.block<3, 1>(3 * static_cast<Eigen::Index>(c), k) = forces_.block<3, 1>(3 * own[c], k);
   }
 }
 
@@ -568,7 +589,7 @@ const ocp::SolveResult& InProcessTransport::finish(int i) {
 AdmmDriver::AdmmDriver(const model::RobotDescription& robot, const std::vector<ocp::Subsystem>& partition,
                        const ocp::OcpSettings& ocp_settings, AdmmSettings settings, const TransportFactory& transport) {
   const int S = static_cast<int>(partition.size());
-  const ocp::OcpSettings local = subsystemSettings(ocp_settings, S, settings);
+  const ocp::OcpSettings local = subsystemSettings(ocp_settings, partition, settings);
   std::vector<const ocp::OcpProblem*> ptrs;
   for (const ocp::Subsystem& s : partition) {
     problems_.push_back(std::make_unique<ocp::OcpProblem>(robot, s, local));
@@ -607,6 +628,12 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
     // satisfies the whole robot's base rows with the guess of the others; the shares then start
     // consistent (their sum is 0). With a zero weight the rows would be free in the cold solve.
     par.share_weight = kColdShareWeight;
+    // A copy of the base without rows carries no cost of its own (OcpProblem): in the cold solve
+    // it follows the reference twist with the consensus weight, else it would be left anywhere.
+    if (p.settings.free_base_dynamics && p.layout.nc == 0) {
+      par.twist_target = reference.base_twist;
+      par.rho = core_->settings().rho;
+    }
     transport_->start(i, Job::Cold, par, -1, iteration_);
   }
   bool ok = true;

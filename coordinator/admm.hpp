@@ -126,10 +126,14 @@ void validateAdmmSettings(const AdmmSettings& settings);
 /// config/admm.yaml in the source tree.
 std::string defaultAdmmSettingsPath();
 
-/// OCP settings of one of `num_subsystems` local problems: with admm.split_base_cost the base
-/// terms of the cost (base position, orientation, linear and angular velocity weights) divided by
-/// num_subsystems; accept_infeasibility from the ADMM settings. Everything else unchanged.
-ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, int num_subsystems, const AdmmSettings& admm);
+/// OCP settings of the local problems of `partition`: with admm.split_base_cost the base terms of
+/// the cost (base position, orientation, linear and angular velocity weights) divided by the number
+/// of subsystems with base dynamics rows (a subsystem whose rows are free, see
+/// free_contactless_base, carries no base cost: OcpProblem zeroes it, so the local base costs still
+/// add up to the centralized one); accept_infeasibility from the ADMM settings. Everything else
+/// unchanged.
+ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, const std::vector<ocp::Subsystem>& partition,
+                                   const AdmmSettings& admm);
 
 /// A whole-body guess of the joint and contact trajectories (Algorithm 1's x^guess, u^guess), from
 /// which every subsystem takes the others' parameters when it is initialized.
@@ -185,7 +189,10 @@ class AdmmCore {
   void shift();
   /// shift(), then the forces of the last interval handed to the others follow the contact
   /// schedule of `next` (the reference of the coming solve): zero for a swing foot, and for a foot
-  /// entering stance the weight shared by the stance feet (z) instead of the stale zero.
+  /// entering stance the weight shared by the stance feet (z) instead of the stale zero; then the
+  /// stance feet's forces of that interval are scaled together to the vertical load the repeated
+  /// interval carried, and every subsystem's own iterate takes the same values (they are the
+  /// "last iterate" its base rows count with share_base_correction).
   void shift(const ocp::Reference& next);
 
   int size() const { return static_cast<int>(problems_.size()); }

@@ -31,7 +31,7 @@ Run loadRun(const RunConfig& config) {
 }
 
 std::vector<ocp::OcpProblem> buildProblems(const Run& run) {
-  const ocp::OcpSettings local = admm::subsystemSettings(run.ocp, static_cast<int>(run.partition.size()), run.admm);
+  const ocp::OcpSettings local = admm::subsystemSettings(run.ocp, run.partition, run.admm);
   std::vector<ocp::OcpProblem> out;
   out.reserve(run.partition.size());
   for (const ocp::Subsystem& s : run.partition) out.emplace_back(run.robot, s, local);

@@ -12,6 +12,15 @@ OcpProblem::OcpProblem(const model::RobotDescription& robot, Subsystem sub, OcpS
     : robot_name(robot.name), model(model::buildModel(robot)), subsystem(std::move(sub)), settings(std::move(s)) {
   validateOcpSettings(settings);
   const bool base_rows = !(settings.free_base_dynamics && subsystem.nc() == 0);
+  if (!base_rows) {
+    // A copy of the base without dynamics rows is no physical trajectory: a tracking cost on it
+    // would pull the consensus toward the reference with nothing to back it (the subsystems with
+    // contacts carry the base cost). Its twist is priced by the consensus term alone.
+    settings.weights.base_position.setZero();
+    settings.weights.base_orientation.setZero();
+    settings.weights.base_linear_velocity.setZero();
+    settings.weights.base_angular_velocity.setZero();
+  }
   layout = Layout(settings.nodes, subsystem.nj(), subsystem.nc(), settings.base_share && base_rows ? 6 : 0);
   local_joint.assign(static_cast<std::size_t>(model.nj), -1);
   for (int a = 0; a < subsystem.nj(); ++a) local_joint[static_cast<std::size_t>(subsystem.joints[static_cast<std::size_t>(a)])] = a;

@@ -61,7 +61,8 @@ struct OcpSettings {
   int mumps_permuting_scaling = 0;
   // Local problems of the ADMM only (set by admm::subsystemSettings from config/admm.yaml, not read
   // from ocp.yaml): a subsystem without contacts leaves its 6 base dynamics rows free (its coupling
-  // wrench F_i of eq. 7a is whatever makes its copy of the base follow the consensus) ...
+  // wrench F_i of eq. 7a is whatever makes its copy of the base follow the consensus, and
+  // OcpProblem zeroes its base weights: that copy is priced by the consensus term alone) ...
   bool free_base_dynamics = false;
   // ... and every accepted solve computes the coupling prices of its plan (CouplingPrices) ...
   bool coupling_prices = false;

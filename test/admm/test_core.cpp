@@ -184,7 +184,7 @@ TEST_CASE("core: free_contactless_base frees the base rows of the arm only, and 
   for (const bool free_base : {true, false}) {
     admm::AdmmSettings as = test::admmSettings();
     as.free_contactless_base = free_base;
-    const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), static_cast<int>(parts.size()), as);
+    const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), parts, as);
     CHECK(local.coupling_prices == (as.coupling_prices || as.wrench_sharing));  // sharing uses the base prices
     for (const auto& s : parts) {
       const ocp::OcpProblem p(robot, s, local);
@@ -203,8 +203,61 @@ TEST_CASE("core: free_contactless_base frees the base rows of the arm only, and 
       // The joint rows are always imposed.
       CHECK(gl[p.layout.dynamics(0) + 6] == 0.0);
       CHECK(gu[p.layout.dynamics(0) + 6] == 0.0);
+      // A free copy of the base carries no base cost; the others keep config/ocp.yaml's weights.
+      const ocp::CostWeights& w = p.settings.weights;
+      const ocp::CostWeights& w0 = local.weights;
+      CHECK((w.base_position.norm() == 0.0 && w.base_orientation.norm() == 0.0 && w.base_linear_velocity.norm() == 0.0 &&
+             w.base_angular_velocity.norm() == 0.0) == expect_free);
+      if (!expect_free) CHECK((w.base_position - w0.base_position).norm() == 0.0);
     }
+    // split_base_cost divides the base weights over the subsystems that carry them: 2 with a free
+    // arm, 3 without (the local base costs add up to the centralized one either way).
+    as.split_base_cost = true;
+    const ocp::OcpSettings split = admm::subsystemSettings(test::ocpSettings(4), parts, as);
+    const double carriers = free_base ? 2.0 : 3.0;
+    CHECK((split.weights.base_position - test::ocpSettings(4).weights.base_position / carriers).norm() <= 1e-12);
+    CHECK((split.weights.base_angular_velocity - test::ocpSettings(4).weights.base_angular_velocity / carriers).norm() <=
+          1e-12);
   }
+}
+
+TEST_CASE("core: shift(next) gives the new last interval the next stance set, the old load, and one value per force",
+          "[core]") {
+  const Problems p("quadruped", "quadruped_front_hind", 6);
+  const int N = 6, k = N - 1;
+  std::mt19937 rng(11);
+  std::vector<admm::SubsystemIterate> its = randomIterates(p, rng);
+  // Last-interval forces: front LF 120 N, RF 0 (swing); hind LH 0 (swing), RH 100 N (z; x, y random).
+  for (auto& it : its) it.forces.row(2).setConstant(0.0), it.forces.row(5).setConstant(0.0);
+  its[0].forces(2, k) = 120.0;
+  its[1].forces(5, k) = 100.0;
+  admm::AdmmSettings s;
+  s.coupling_relaxation = 1.0;
+  admm::AdmmCore core(p.ptrs, s);
+  core.initialize(its);
+  const Eigen::VectorXd before = core.contactForces().col(k);
+  const double load = before[2] + before[5] + before[8] + before[11];
+  REQUIRE(load == Approx(220.0));
+  // Next schedule at the last interval: LF lifts off, RF and LH land, RH stays.
+  ocp::Reference next = ocp::standingReference(p.robot, p.owned[0]->model, N);
+  next.stance(0, k) = false;
+  core.shift(next);
+  const Eigen::VectorXd f = core.contactForces().col(k);
+  CHECK(f.segment<3>(0).norm() == 0.0);  // LF in swing
+  // The feet in stance carry the repeated interval's 220 N; 1e-9 N: rounding of the sum.
+  CHECK(f[5] + f[8] + f[11] == Approx(load).margin(1e-9));
+  // Landing feet start from the weight share, scaled with the foot that stays (RH).
+  CHECK(f[5] == Approx(f[8]).margin(1e-12));
+  CHECK(f.segment<3>(9).cwiseQuotient(before.segment<3>(9)).minCoeff() ==
+        Approx(f.segment<3>(9).cwiseQuotient(before.segment<3>(9)).maxCoeff()));
+  // The owners' iterates hold the values the others are handed (their last iterate for
+  // share_base_correction): front owns LF, RF; hind LH, RH.
+  CHECK((core.iterate(0).forces.col(k) - f.head<6>()).norm() == 0.0);
+  CHECK((core.iterate(1).forces.col(k) - f.tail<6>()).norm() == 0.0);
+  ocp::OcpParameters par;
+  core.parameters(1, par);
+  CHECK((par.own_forces.col(k) - f.tail<6>()).norm() == 0.0);
+  CHECK((par.other_forces.col(k) - f.head<6>()).norm() == 0.0);
 }
 
 TEST_CASE("core: share_base_correction hands each subsystem with base rows force_share S_b and its last forces", "[core]") {
@@ -214,7 +267,7 @@ TEST_CASE("core: share_base_correction hands each subsystem with base rows force
     admm::AdmmSettings as = test::admmSettings();
     as.share_base_correction = share;
     as.free_contactless_base = true;  // the arm has no base rows: S_b = 2 of the 3 subsystems
-    const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), static_cast<int>(parts.size()), as);
+    const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), parts, as);
     std::vector<std::unique_ptr<ocp::OcpProblem>> owned;
     std::vector<const ocp::OcpProblem*> ptrs;
     for (const auto& s : parts) {
@@ -255,7 +308,7 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
   as.free_contactless_base = true;
   as.coupling_relaxation = 1.0;
   const int N = 4;
-  const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(N), static_cast<int>(parts.size()), as);
+  const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(N), parts, as);
   REQUIRE(local.base_share);
   REQUIRE(local.coupling_prices);
   std::vector<std::unique_ptr<ocp::OcpProblem>> owned;

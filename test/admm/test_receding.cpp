@@ -3,18 +3,22 @@
 // The next initial state is the merged plan's node 1 (a perfect model of the robot, no simulator).
 // Residual per cycle goes to <build>/admm/receding_<robot>.csv.
 // After each shift the forces of the new last interval handed to the others follow the next
-// contact schedule (AdmmDriver::shift(next)); without that, stale tail forces made local solves
-// infeasible within ~10 cycles.
+// contact schedule, scaled to the load the repeated interval carried, and each subsystem's own
+// iterate takes the same values (AdmmDriver::shift(next)); without the schedule, stale tail forces
+// made local solves infeasible within ~10 cycles.
+// Every 10 cycles the merged plan is compared with the centralized optimum from the same state
+// (largest base twist and joint difference over the horizon, reported).
 // NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
 // `splitmpc_test_admm "[goal]"` runs and measures them): with config/admm.yaml's closed-loop
-// settings (wrench sharing, shared correction, full base weights, rho 10) the residual sits at
-// mean 8.8e-2, worst 0.17 (quadruped) and 0.16, 0.29 (arm), no local solve rejected; with the
-// earlier settings (rho 50, split base cost, replicated rows) mean 5.6e-2, worst 9.8e-2 (quadruped)
-// and 8.9e-2, 0.14 (arm), spread over the horizon (per node 2e-3..2e-2, largest at the last two
-// nodes); no local solve is rejected. (Before, rho 200: quadruped mean 4.3e-2 with spikes of
-// 0.2..0.5 at contact changes.)
+// settings the residual sits at mean 8.4e-2, worst 0.145 (quadruped) and 8.5e-2, 0.137 (arm), no
+// local solve rejected, the plans within 0.052 / 0.049 (base twist) and 0.087 / 0.084 rad
+// (joints) of the centralized ones. The residual is largest at the last nodes (the newest, with
+// the fewest iterations). Settings that bring it to 1e-2..2e-2 here (sigma 0, coupling_relaxation
+// 1, rho 100) make the closed loop fall (docs/distributed.md, "Open-loop receding horizon against
+// the settings").
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 
 #include "admm_test_util.hpp"
@@ -48,6 +52,7 @@ void receding(const std::string& robot_name, const std::string& partition) {
   const std::vector<admm::IterationRecord> start = driver.run(q, v, ref);
   std::vector<double> res;
   int rejected = 0;
+  double twist_gap = 0.0, joint_gap = 0.0;  // largest |merged - centralized| over the horizon
   for (int i = 1; i <= kCycles; ++i) {
     driver.mergedState(1, q, v);
     ref = ocp::trotReference(robot, md, kNodes, os.dt, t0 + i * os.dt);
@@ -55,6 +60,17 @@ void receding(const std::string& robot_name, const std::string& partition) {
     const admm::IterationRecord r = driver.iterate(q, v, ref);
     for (const auto& s : r.solves) rejected += s.accepted ? 0 : 1;
     res.push_back(r.residuals.primal);
+    // Every 10 cycles the merged plan against the centralized optimum from the same state: a small
+    // residual alone does not show a good plan (a large rho freezes every base copy to z).
+    if (i % 10 == 0) {
+      ocp::SubsystemSolver ccold(central);
+      REQUIRE(ccold.solve(q, v, ref, ocp::makeParameters(central), ocp::StartMode::Cold).accepted);
+      admm::SubsystemIterate c;
+      admm::extractIterate(central, ccold.solution(), c);
+      const admm::WholeBodyGuess g = admm::planGuess(central, ccold.solution());
+      twist_gap = std::max(twist_gap, (driver.core().consensus() - c.twist).cwiseAbs().maxCoeff());
+      joint_gap = std::max(joint_gap, (driver.core().jointPositions() - g.q).cwiseAbs().maxCoeff());
+    }
 
   }
   const std::string csv = test::outputDir() + "/receding_" + robot_name + ".csv";
@@ -66,7 +82,9 @@ void receding(const std::string& robot_name, const std::string& partition) {
   for (double r : res) mean += r / kCycles;
   WARN(robot_name << " (" << partition << "): start " << start.size() << " ADMM iterations to ||r|| "
                   << start.back().residuals.primal << "; over " << kCycles << " cycles of 1 ADMM iteration: mean ||r|| "
-                  << mean << ", worst " << worst << "; rejected local solves " << rejected << "; CSV " << csv);
+                  << mean << ", worst " << worst << "; rejected local solves " << rejected
+                  << "; largest distance to the centralized plan (every 10 cycles): base twist " << twist_gap
+                  << ", joints " << joint_gap << " rad; CSV " << csv);
   CHECK(rejected == 0);
   CHECK(worst <= 1e-2);  // issue 5's bound (the paper reports the order of 1e-3)
 }

@@ -15,11 +15,11 @@
 #   difference; a joint's portraits are taken to agree when its position differs by at most
 #   0.1 rad RMS (below the 0.13-0.16 rad spread of the hips and knees in the trot, so that the
 #   orbits overlap). Fails for any of the quadruped's joints (Fig. 5's robot; on this seed they
-#   differ by 0.007-0.015 rad) and for the arm robot's legs (0.008-0.027 rad); the arm robot's arm
-#   joints are reported, not failed: arm_j2 differs by about 0.15 rad (arm_j3 0.09), the
-#   distributed trunk walking 5 cm behind the centralized one and the arm reaching forward to the
-#   same world-frame targets (docs/distributed.md, "Share weight 100"); the line says NOT MET
-#   then. Velocities are not bounded: sampled once per 20 ms cycle through touch-downs, their
+#   differ by 0.007-0.015 rad) and for the arm robot's legs (0.006-0.018 rad); the arm robot's arm
+#   joints are reported, not failed: they agree on this seed (0.0005-0.089 rad), but arm_j2's
+#   0.089 rad is too close to the bound to fail on (it was 0.148 before the arm's copy of the base
+#   lost its base cost, docs/distributed.md, "The arm's copy of the base"); the line says NOT MET
+#   if one differs. Velocities are not bounded: sampled once per 20 ms cycle through touch-downs, their
 #   difference is of the order of the signal in either mode.
 #   Missing or short joints.csv files fail.
 # After each run: the solver processes and the segment are gone, no started pid remains.
