@@ -11,8 +11,8 @@ ipopt_iterations: 3       # Ipopt iterations of each subsystem per ADMM iteratio
                           # a partition's `mpc: {ipopt_iterations}` overrides it
 coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1 - beta) previous (1: the paper)
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
-split_base_cost: false    # true: base weights divided by the subsystem count (the local costs sum to the centralized one); false: full in each
-free_contactless_base: true  # a subsystem without contacts (arm) leaves its base dynamics rows free (its base copy follows the consensus)
+split_base_cost: false    # true: base weights divided by the count of subsystems with base rows (the local costs sum to the centralized one); false: full in each
+free_contactless_base: true  # a subsystem without contacts (arm) leaves its base dynamics rows free (its base copy follows the consensus, no base cost)
 coupling_prices: false    # true: each local cost prices its joints and forces by the others' base-row multipliers (fixed point = centralized
                           # optimum; needs converged local solves: with 1 Ipopt iteration at N = 50 the ADMM does not converge, see admm.hpp)
 share_base_correction: true # true: each of the S_b subsystems with base rows closes 1 / S_b of the base-wrench gap of the last iterate

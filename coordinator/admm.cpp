@@ -99,16 +99,20 @@ ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, const std::
                                    const AdmmSettings& admm) {
   const int num_subsystems = static_cast<int>(partition.size());
   if (num_subsystems < 1) throw std::invalid_argument("subsystemSettings: empty partition");
-  int with_rows = 0;  // subsystems that keep their base dynamics rows (and the base cost)
-  for (const ocp::Subsystem& p : partition) with_rows += (admm.free_contactless_base && p.nc() == 0) ? 0 : 1;
+  // Free base rows for the contactless subsystems of a split, as long as one subsystem keeps them
+  // (the centralized problem, or a robot without contacts, keeps its rows).
+  int with_contacts = 0;
+  for (const ocp::Subsystem& p : partition) with_contacts += p.nc() > 0 ? 1 : 0;
+  const bool free_base = admm.free_contactless_base && num_subsystems > 1 && with_contacts > 0;
+  const int with_rows = free_base ? with_contacts : num_subsystems;  // they carry the base cost
   ocp::OcpSettings s = settings;
-  const double share = admm.split_base_cost ? 1.0 / std::max(1, with_rows) : 1.0;
+  const double share = admm.split_base_cost ? 1.0 / with_rows : 1.0;
   s.weights.base_position *= share;
   s.weights.base_orientation *= share;
   s.weights.base_linear_velocity *= share;
   s.weights.base_angular_velocity *= share;
   s.accept_infeasibility = admm.accept_infeasibility;
-  s.free_base_dynamics = admm.free_contactless_base;
+  s.free_base_dynamics = free_base;
   // Wrench sharing needs two subsystems at least; one (the centralized problem) keeps its rows.
   const bool sharing = admm.wrench_sharing && num_subsystems > 1;
   s.coupling_prices = admm.coupling_prices || sharing;  // sharing uses the own base prices
@@ -267,10 +271,7 @@ void AdmmCore::assemble(double beta) {
   prices_started_ = true;
 }
 
-bool AdmmCore::hasBaseRows(int i) const {
-  const ocp::OcpProblem& p = *problems_[static_cast<std::size_t>(i)];
-  return !(p.settings.free_base_dynamics && p.layout.nc == 0);
-}
+bool AdmmCore::hasBaseRows(int i) const { return problems_[static_cast<std::size_t>(i)]->base_rows; }
 
 void AdmmCore::initialize(const std::vector<SubsystemIterate>& iterates) {
   if (static_cast<int>(iterates.size()) != size()) throw std::invalid_argument("AdmmCore::initialize: wrong number of iterates");
@@ -504,16 +505,17 @@ void AdmmCore::shift(const ocp::Reference& next) {
   for (Eigen::Index c = 0; c < nc; ++c) {
     auto f = forces_.block<3, 1>(3 * c, k);
     if (!next.stance(c, k)) f.setZero();
-    else if (f[2] <= 0.0 && ns > 0) f = Eigen::Vector3d(0.0, 0.0, p.total_mass * p.gravity / ns);
+    else if (f[2] <= 0.0) f = Eigen::Vector3d(0.0, 0.0, p.total_mass * p.gravity / ns);  // ns >= 1 here
     fz_after += f[2];
   }
   // The repeated interval carried the robot with the old stance set; with the new one the feet in
   // stance share that same vertical load (scaled together), so the guess neither drops a lifted
   // foot's load nor counts a landing foot on top of the others.
   if (fz_before > 0.0 && fz_after > 0.0) forces_.col(k) *= fz_before / fz_after;
-  // Each subsystem's own forces of that interval as handed on: its base rows count their change
-  // from the last iterate (share_base_correction), which must be the guess the others see, not the
-  // stale repeated value (a lifted foot's old load would enter its rows with the wrong sign).
+  // Each subsystem's own forces of that new interval as handed on: its base rows count their
+  // change from the last iterate (share_base_correction), which at this interval is the guess the
+  // others see, not the stale repeated value (a lifted foot's old load entered its rows with the
+  // wrong sign).
   for (std::size_t i = 0; i < iterates_.size(); ++i) {
     const std::vector<int>& own = problems_[i]->subsystem.contacts;
     for (std::size_t c = 0; c < own.size(); ++c)
@@ -630,7 +632,7 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
     par.share_weight = kColdShareWeight;
     // A copy of the base without rows carries no cost of its own (OcpProblem): in the cold solve
     // it follows the reference twist with the consensus weight, else it would be left anywhere.
-    if (p.settings.free_base_dynamics && p.layout.nc == 0) {
+    if (!p.base_rows) {
       par.twist_target = reference.base_twist;
       par.rho = core_->settings().rho;
     }

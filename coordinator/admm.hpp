@@ -73,15 +73,19 @@ struct AdmmSettings {
   // it damps the Jacobi over-correction of the coupling (two subsystems correcting the same base
   // error with their own forces at once).
   double coupling_relaxation = 1.0;
-  // Base terms of the cost (base position, orientation, twist weights) in every local problem:
-  // false = the full weights in each (every subsystem carries the whole base dynamics, so the
-  // centralized optimum is a fixed point with zero duals up to the rows a subsystem does not
-  // have); true = divided by the number of subsystems (the local costs sum to the centralized one).
+  // Base terms of the cost (base position, orientation, twist weights) in every local problem
+  // with base rows: false = the full weights in each (every such subsystem carries the whole base
+  // dynamics, so the centralized optimum is a fixed point with zero duals up to the rows a
+  // subsystem does not have); true = divided by the number of subsystems with base rows (the
+  // local costs sum to the centralized one). A free copy of the base (below) has none either way.
   bool split_base_cost = true;
   // A subsystem without contacts (an arm) leaves its base dynamics rows free: its coupling wrench
   // (eq. 7a) is whatever makes its copy of the base follow the consensus, and its effect on the
   // base reaches the others through its joint trajectories (and the coupling prices). With the
-  // rows imposed, the arm can move its copy of the base only by swinging itself.
+  // rows imposed, the arm can move its copy of the base only by swinging itself. That free copy
+  // has no base tracking cost (OcpProblem::base_rows), and in the cold start of initialize() it
+  // follows the reference twist with weight rho. Applies when the partition has two subsystems or
+  // more and one of them has contacts.
   bool free_contactless_base = true;
   // Coupling prices (ocp::CouplingPrices): each local cost gets the other subsystems' base-row
   // multipliers times the derivatives of their base rows with respect to its joints and forces, so
@@ -130,8 +134,9 @@ std::string defaultAdmmSettingsPath();
 /// the cost (base position, orientation, linear and angular velocity weights) divided by the number
 /// of subsystems with base dynamics rows (a subsystem whose rows are free, see
 /// free_contactless_base, carries no base cost: OcpProblem zeroes it, so the local base costs still
-/// add up to the centralized one); accept_infeasibility from the ADMM settings. Everything else
-/// unchanged.
+/// add up to the centralized one); free_base_dynamics only for a split with contacts somewhere;
+/// accept_infeasibility from the ADMM settings. Everything else unchanged. Throws
+/// std::invalid_argument for an empty partition.
 ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, const std::vector<ocp::Subsystem>& partition,
                                    const AdmmSettings& admm);
 
@@ -249,14 +254,14 @@ struct IterationRecord {
 /// memory with runtime::ShmTransport), every local solver warm-started at every ADMM iteration.
 class AdmmDriver {
  public:
-  /// One local problem per subsystem with subsystemSettings(ocp_settings, S); the transport from
+  /// One local problem per subsystem with subsystemSettings(ocp_settings, partition, settings); the transport from
   /// `transport` (empty: InProcessTransport).
   AdmmDriver(const model::RobotDescription& robot, const std::vector<ocp::Subsystem>& partition,
              const ocp::OcpSettings& ocp_settings, AdmmSettings settings, const TransportFactory& transport = {});
 
   /// Warm start: every subsystem solved cold (cold_max_iter) from (q0, v0) with rho = sigma = 0
-  /// and the others' parameters from `guess`; then AdmmCore::initialize. Returns false if a cold
-  /// solve was not accepted.
+  /// (a subsystem without base rows: rho toward reference.base_twist) and the others' parameters
+  /// from `guess`; then AdmmCore::initialize. Returns false if a cold solve was not accepted.
   bool initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
                   const WholeBodyGuess& guess);
   /// Same with staticGuess(q0, v0, reference).

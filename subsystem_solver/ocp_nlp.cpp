@@ -702,7 +702,7 @@ bool OcpNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Number* x_
   }
   for (int k = 0; k < L_.N; ++k) {
     for (int r = 0; r < L_.dynamicsRows(); ++r) g_l[L_.dynamics(k) + r] = g_u[L_.dynamics(k) + r] = 0.0;
-    if (p_.settings.free_base_dynamics && L_.nc == 0)
+    if (!p_.base_rows)
       for (int r = 0; r < 6; ++r) {
         g_l[L_.dynamics(k) + r] = -kInf;
         g_u[L_.dynamics(k) + r] = kInf;

@@ -11,11 +11,12 @@ namespace splitmpc::ocp {
 OcpProblem::OcpProblem(const model::RobotDescription& robot, Subsystem sub, OcpSettings s)
     : robot_name(robot.name), model(model::buildModel(robot)), subsystem(std::move(sub)), settings(std::move(s)) {
   validateOcpSettings(settings);
-  const bool base_rows = !(settings.free_base_dynamics && subsystem.nc() == 0);
+  base_rows = !(settings.free_base_dynamics && subsystem.nc() == 0);
   if (!base_rows) {
     // A copy of the base without dynamics rows is no physical trajectory: a tracking cost on it
     // would pull the consensus toward the reference with nothing to back it (the subsystems with
-    // contacts carry the base cost). Its twist is priced by the consensus term alone.
+    // contacts carry the base cost). It has no tracking cost of its own (the consensus and
+    // proximal terms, and its end-effector cost, still act on it).
     settings.weights.base_position.setZero();
     settings.weights.base_orientation.setZero();
     settings.weights.base_linear_velocity.setZero();

@@ -18,7 +18,8 @@ namespace splitmpc::ocp {
 
 struct OcpProblem {
   /// Builds the model from `robot` and derives the structure. Throws splitmpc::ConfigError if a
-  /// joint of settings.weights.joint_position_overrides is not a joint of the robot.
+  /// joint of settings.weights.joint_position_overrides is not a joint of the robot. Without base
+  /// rows (see base_rows) the stored settings have zero base weights.
   OcpProblem(const model::RobotDescription& robot, Subsystem subsystem, OcpSettings settings);
 
   std::string robot_name;
@@ -26,6 +27,9 @@ struct OcpProblem {
   Subsystem subsystem;
   OcpSettings settings;
   Layout layout;
+  /// False for a subsystem without contacts when settings.free_base_dynamics (an arm in the ADMM):
+  /// its 6 base dynamics rows are free and its copy of the base has no tracking cost of its own.
+  bool base_rows = true;
 
   std::vector<int> other_joints;       // joints not owned (parameters), ascending YAML indices
   std::vector<int> other_contacts;     // contacts not owned (their forces are parameters)

@@ -7,8 +7,9 @@
 // Without prices a subsystem ignores how its joints and forces enter the others' copies of the
 // base rows and the ADMM converges to a Nash equilibrium of the local problems: measured with rho
 // 50 and the split base cost, quadruped 6.6 mm, 0.019 rad, torques 5.7 % of the limit; with arm 6.6
-// mm, 0.023 rad, 7.4 % (with the arm's base rows imposed its joints swung to their velocity
-// limits, 0.65 rad off).
+// mm, 0.023 rad, 7.4 % (before 9196709, when the arm's free copy of the base still carried a third
+// of the base cost; with the arm's base rows imposed its joints swung to their velocity limits,
+// 0.65 rad off).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -42,7 +43,7 @@ Match compare(const std::string& robot_name, const std::string& partition, Coupl
   as.coupling_prices = coupling == Coupling::Prices;
   // The fixed points compared with the centralized optimum: local costs that add up to the
   // centralized one (split base cost), without the shared correction (config/admm.yaml's closed-
-  // loop settings use full base weights in every local cost, another problem).
+  // loop settings use full base weights in every local cost with base rows, another problem).
   as.split_base_cost = true;
   as.share_base_correction = false;
   as.wrench_sharing = coupling == Coupling::Sharing;

@@ -23,9 +23,10 @@ constexpr int kIterations = 20;
 constexpr int kNodes = 20;
 
 /// Algorithm 1 as in the paper: replicated base rows with the others' last iterate (eq. 10), base
-/// weights split over the subsystems, rho 50, one Ipopt iteration per ADMM iteration. The shipped
-/// config/admm.yaml holds the closed-loop settings instead (wrench sharing with the shared
-/// correction and the full base weights in every local cost, rho 10, 3 Ipopt iterations), with
+/// weights split over the subsystems with base rows, rho 50, one Ipopt iteration per ADMM
+/// iteration. The shipped config/admm.yaml holds the closed-loop settings instead (wrench sharing
+/// with the shared correction and the full base weights in every local cost with base rows, rho
+/// 10, 3 Ipopt iterations), with
 /// which the mean residual of these trials levels off at about 7e-3 (quadruped) and 2e-2 (with
 /// arm) after 20 iterations (docs/distributed.md).
 admm::AdmmSettings algorithmOneSettings() {

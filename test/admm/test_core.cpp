@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <unistd.h>
@@ -231,9 +233,7 @@ TEST_CASE("core: shift(next) gives the new last interval the next stance set, th
   for (auto& it : its) it.forces.row(2).setConstant(0.0), it.forces.row(5).setConstant(0.0);
   its[0].forces(2, k) = 120.0;
   its[1].forces(5, k) = 100.0;
-  admm::AdmmSettings s;
-  s.coupling_relaxation = 1.0;
-  admm::AdmmCore core(p.ptrs, s);
+  admm::AdmmCore core(p.ptrs, admm::AdmmSettings{});
   core.initialize(its);
   const Eigen::VectorXd before = core.contactForces().col(k);
   const double load = before[2] + before[5] + before[8] + before[11];
@@ -258,6 +258,55 @@ TEST_CASE("core: shift(next) gives the new last interval the next stance set, th
   core.parameters(1, par);
   CHECK((par.own_forces.col(k) - f.tail<6>()).norm() == 0.0);
   CHECK((par.other_forces.col(k) - f.head<6>()).norm() == 0.0);
+  // No foot in stance: every force of the interval zero (nothing to scale).
+  for (int c = 0; c < 4; ++c) next.stance(c, k) = false;
+  core.shift(next);
+  CHECK(core.contactForces().col(k).norm() == 0.0);
+  CHECK(core.iterate(0).forces.col(k).norm() == 0.0);
+}
+
+namespace {
+/// In-process transport that records the parameters of every Cold job.
+class RecordingTransport : public admm::InProcessTransport {
+ public:
+  using InProcessTransport::InProcessTransport;
+  void start(int i, admm::Job job, const ocp::OcpParameters& parameters, int max_iter, std::uint64_t iteration) override {
+    if (job == admm::Job::Cold) cold[i] = parameters;
+    InProcessTransport::start(i, job, parameters, max_iter, iteration);
+  }
+  std::map<int, ocp::OcpParameters> cold;
+};
+}  // namespace
+
+TEST_CASE("core: the cold start gives a free copy of the base the reference twist with rho, the others no target",
+          "[core]") {
+  const model::RobotDescription robot = test::loadRobot("quadruped_arm");
+  const auto parts = ocp::loadPartition(ocp::partitionPath("quadruped_arm_front_hind_arm"), robot);
+  admm::AdmmSettings as = test::admmSettings();
+  as.free_contactless_base = true;
+  RecordingTransport* rec = nullptr;
+  const admm::TransportFactory factory = [&rec](const std::vector<const ocp::OcpProblem*>& problems) {
+    auto t = std::make_unique<RecordingTransport>(problems);
+    rec = t.get();
+    return std::unique_ptr<admm::SubsystemTransport>(std::move(t));
+  };
+  const int N = 4;
+  admm::AdmmDriver driver(robot, parts, test::ocpSettings(N), as, factory);
+  const model::Model& md = driver.problem(0).model;
+  ocp::Reference ref = ocp::standingReference(robot, md, N);
+  ref.base_twist.row(0).setConstant(0.2);  // a forward twist, so that the target is not zero
+  REQUIRE(driver.initialize(robot.nominalConfiguration(), Eigen::VectorXd::Zero(md.nv), ref));
+  REQUIRE(rec != nullptr);
+  REQUIRE(rec->cold.size() == 3);
+  for (int i = 0; i < 3; ++i) {
+    INFO(parts[static_cast<std::size_t>(i)].name);
+    const ocp::OcpParameters& par = rec->cold.at(i);
+    const bool free_copy = !driver.problem(i).base_rows;
+    CHECK(free_copy == (parts[static_cast<std::size_t>(i)].nc() == 0));
+    CHECK(par.rho == (free_copy ? as.rho : 0.0));
+    if (free_copy) CHECK((par.twist_target - ref.base_twist).norm() == 0.0);
+    CHECK(par.sigma == 0.0);
+  }
 }
 
 TEST_CASE("core: share_base_correction hands each subsystem with base rows force_share S_b and its last forces", "[core]") {

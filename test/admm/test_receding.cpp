@@ -11,7 +11,7 @@
 // NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
 // `splitmpc_test_admm "[goal]"` runs and measures them): with config/admm.yaml's closed-loop
 // settings the residual sits at mean 8.4e-2, worst 0.145 (quadruped) and 8.5e-2, 0.137 (arm), no
-// local solve rejected, the plans within 0.052 / 0.049 (base twist) and 0.087 / 0.084 rad
+// local solve rejected, the merged plans within 0.052 / 0.049 (base twist) and 0.050 / 0.047 rad
 // (joints) of the centralized ones. The residual is largest at the last nodes (the newest, with
 // the fewest iterations). Settings that bring it to 1e-2..2e-2 here (sigma 0, coupling_relaxation
 // 1, rho 100) make the closed loop fall (docs/distributed.md, "Open-loop receding horizon against
@@ -53,6 +53,7 @@ void receding(const std::string& robot_name, const std::string& partition) {
   std::vector<double> res;
   int rejected = 0;
   double twist_gap = 0.0, joint_gap = 0.0;  // largest |merged - centralized| over the horizon
+  Eigen::VectorXd qk, vk;
   for (int i = 1; i <= kCycles; ++i) {
     driver.mergedState(1, q, v);
     ref = ocp::trotReference(robot, md, kNodes, os.dt, t0 + i * os.dt);
@@ -67,9 +68,11 @@ void receding(const std::string& robot_name, const std::string& partition) {
       REQUIRE(ccold.solve(q, v, ref, ocp::makeParameters(central), ocp::StartMode::Cold).accepted);
       admm::SubsystemIterate c;
       admm::extractIterate(central, ccold.solution(), c);
-      const admm::WholeBodyGuess g = admm::planGuess(central, ccold.solution());
-      twist_gap = std::max(twist_gap, (driver.core().consensus() - c.twist).cwiseAbs().maxCoeff());
-      joint_gap = std::max(joint_gap, (driver.core().jointPositions() - g.q).cwiseAbs().maxCoeff());
+      for (int k = 0; k <= kNodes; ++k) {
+        driver.mergedState(k, qk, vk);  // twist: mean of the subsystems' copies; joints: their owners'
+        twist_gap = std::max(twist_gap, (vk.head<6>() - c.twist.col(k)).cwiseAbs().maxCoeff());
+        joint_gap = std::max(joint_gap, (qk.tail(md.nj) - c.q.col(k)).cwiseAbs().maxCoeff());
+      }
     }
 
   }
