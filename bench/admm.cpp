@@ -4,15 +4,16 @@
 // Problem (both robots): standing reference, the paper's horizon (N = 50, dt = 10 ms), initial
 // state = nominal configuration with a seeded random base twist (0.1 m/s, rad/s per component);
 // warm start = the centralized plan from the same configuration with another random twist, mapped
-// to every subsystem (AdmmDriver::initialize). Then Algorithm 1 with config/admm.yaml (one Ipopt
-// iteration per subsystem per ADMM iteration), up to 40 iterations.
+// to every subsystem (AdmmDriver::initialize). Then Algorithm 1 with config/admm.yaml but one Ipopt
+// iteration per subsystem per ADMM iteration (the closed loop's 3 replaced by the paper's single
+// Newton step, the centralized figure's unit), up to 40 iterations.
 // Figures per robot:
 //   <robot>.admm.iterations_to_1e-3          first ADMM iteration with ||r||_2 < 1e-3
 //   <robot>.admm.<subsystem>.iteration_ms    median local solve time per ADMM iteration
 //   <robot>.admm.subsystem_iteration_ms_max  median over ADMM iterations of the slowest subsystem
 //   <robot>.centralized.iteration_ms         median warm centralized solve of 1 Ipopt iteration
-//   <robot>.admm.{adaptive_rho, over_relaxation_1.5, coupling_relaxation_1}.iterations_to_1e-3
-//                                            the options against the fixed-rho default
+//   <robot>.admm.{adaptive_rho, over_relaxation_1.5, coupling_relaxation_1,
+//                 rho_tail_scale_1}.iterations_to_1e-3   the options against the default
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
@@ -72,7 +73,10 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
   const std::vector<ocp::Subsystem> parts = ocp::loadPartition(ocp::partitionPath(partition), robot);
   ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
   os.nodes = kNodes;
-  const admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  // One Ipopt iteration per local solve, the work unit of the centralized figure below (the
+  // closed-loop settings take 3 per ADMM iteration).
+  as.ipopt_iterations = 1;
   const ocp::OcpProblem central(robot, ocp::centralized(model::buildModel(robot)), os);
   const model::Model& md = central.model;
   const ocp::Reference ref = ocp::standingReference(robot, md, kNodes);
@@ -95,7 +99,8 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
   const std::string p = name + ".";
   const Run base = runAdmm(robot, parts, os, as, central, guess, q0, v0, ref);
   report.add(p + "admm.iterations_to_1e-3", base.to_eps, "iterations",
-             "fixed rho " + std::to_string(as.rho) + ", 1 Ipopt iteration per ADMM iteration, N = 50; final ||r|| " +
+             "rho " + std::to_string(as.rho) + " (rho_tail_scale " + std::to_string(as.rho_tail_scale) +
+                 "), 1 Ipopt iteration per ADMM iteration, N = 50; final ||r|| " +
                  std::to_string(base.final_residual) + (base.to_eps < 0 ? " (not reached within 40)" : ""));
   for (std::size_t i = 0; i < parts.size(); ++i)
     report.add(p + "admm." + parts[i].name + ".iteration_ms", bench::summarize(base.ms[i]).p50, "ms", "median per ADMM iteration");
@@ -119,6 +124,11 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
   const Run c = runAdmm(robot, parts, os, plain, central, guess, q0, v0, ref);
   report.add(p + "admm.coupling_relaxation_1.iterations_to_1e-3", c.to_eps, "iterations",
              "others' last iterate undamped (the paper); final ||r|| " + std::to_string(c.final_residual));
+  admm::AdmmSettings flat = as;
+  flat.rho_tail_scale = 1.0;
+  const Run t = runAdmm(robot, parts, os, flat, central, guess, q0, v0, ref);
+  report.add(p + "admm.rho_tail_scale_1.iterations_to_1e-3", t.to_eps, "iterations",
+             "rho the same at every node (the paper); final ||r|| " + std::to_string(t.final_residual));
 }
 
 }  // namespace

@@ -133,8 +133,8 @@ std::string outputDir(int argc, char** argv) {
   return "bench";
 }
 
-double summaryValue(const std::string& text, const std::string& key) {
-  const std::string s = "\n" + text, needle = "\n  \"" + key + "\": ";
+double summaryValue(const std::string& text, const std::string& key, int indent) {
+  const std::string s = "\n" + text, needle = "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "\"" + key + "\": ";
   const auto at = s.find(needle);
   if (at == std::string::npos) return std::nan("");
   const std::string rest = s.substr(at + needle.size(), 32);

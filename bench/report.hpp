@@ -87,8 +87,9 @@ std::string snapshotDemoExecutables(const std::string& build, const std::string&
 void useDemoExecutables(const std::string& bin);
 
 /// The value of "key" at the top level of one of the project's flat JSON summaries (two-space
-/// indent, as the simulator, coordinator and demo write them): a number, true = 1, false = 0; NaN
-/// if absent or null.
-double summaryValue(const std::string& text, const std::string& key);
+/// indent, as the simulator, coordinator and demo write them; indent 4: the first such key inside
+/// a section of the demo's summary.json, e.g. simulator.max_tilt_rad): a number, true = 1, false =
+/// 0; NaN if absent or null.
+double summaryValue(const std::string& text, const std::string& key, int indent = 2);
 
 }  // namespace splitmpc::bench

@@ -4,7 +4,8 @@
 // trial runs scripts/lib/demo-inside.sh in its own private network namespace and reads the run's
 // summary.json. Figures: <robot>.trials_fallen, <robot>.trials_mean_velocity (mean over trials),
 // <robot>.trials_velocity_error_max (worst |mean velocity - commanded| / commanded),
-// quadruped_arm.trials_ee_rms_error_max_m.
+// quadruped_arm.trials_ee_rms_error_max_m, <robot>.trials_max_tilt_median_rad and _worst_rad (the
+// largest roll or pitch of a trial: median and largest over the trials).
 //
 //   splitmpc_bench_trials [--out DIR] [--trials N (default 100)] [--mode centralized|distributed]
 //                         [--robots quadruped,quadruped_arm]
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
   for (const std::string& robot : robots) {
     int fallen = 0, completed = 0;
     double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0;
+    std::vector<double> tilts;  // largest roll or pitch of each completed trial, rad
     for (int seed = 1; seed <= trials; ++seed) {
       const std::string dir = build + "/bench/trials/" + robot + "_" + std::to_string(seed);
       const std::string ee = robot == "quadruped_arm" ? " --ee-task spiral" : "";
@@ -85,6 +87,7 @@ int main(int argc, char** argv) {
       velocity_sum += v;
       worst_velocity_error = std::max(worst_velocity_error, std::abs(v - commanded) / commanded);
       if (std::isfinite(e)) worst_ee = std::max(worst_ee, e);
+      if (const double t = splitmpc::bench::summaryValue(s, "max_tilt_rad", 4); std::isfinite(t)) tilts.push_back(t);
       std::printf("trials: %s seed %d: fell %s, mean velocity %.3f m/s%s\n", robot.c_str(), seed,
                   fell > 0.5 ? "yes" : "no", v, std::isfinite(e) ? (", ee RMS " + std::to_string(e) + " m").c_str() : "");
       std::fflush(stdout);
@@ -94,6 +97,10 @@ int main(int argc, char** argv) {
     report.add(robot + ".trials_mean_velocity", completed ? velocity_sum / completed : 0.0, "m/s", "commanded 0.3");
     report.add(robot + ".trials_velocity_error_max", worst_velocity_error, "-", "worst |mean - commanded| / commanded");
     if (robot == "quadruped_arm") report.add(robot + ".trials_ee_rms_error_max_m", worst_ee, "m", "worst trial; goal <= 0.03");
+    std::sort(tilts.begin(), tilts.end());
+    report.add(robot + ".trials_max_tilt_median_rad", tilts.empty() ? 0.0 : tilts[tilts.size() / 2], "rad",
+               "median over trials of the largest roll or pitch of a trial");
+    report.add(robot + ".trials_max_tilt_worst_rad", tilts.empty() ? 0.0 : tilts.back(), "rad", "largest roll or pitch of any trial");
   }
   report.write(splitmpc::bench::outputDir(argc, argv));
   return 0;

@@ -2,7 +2,10 @@
 # keys optional, unknown keys refused). These are the closed-loop settings with which the distributed
 # MPC trots (docs/distributed.md); Algorithm 1 as in the paper (replicated base rows, split base
 # weights, rho 50, one Ipopt iteration): test/admm/test_convergence.cpp.
-rho: 10.0                 # weight of the consensus term 0.5 rho |v_base_i,k - (z_k - y_i,k)|^2, s^2/m^2 (and s^2/rad^2)
+rho: 10.0                 # weight of the consensus term 0.5 rho_k |v_base_i,k - (z_k - y_i,k)|^2 at node 0, s^2/m^2 (and s^2/rad^2)
+rho_tail_scale: 30.0      # rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (1: rho at every node, the paper): the newest nodes
+                          # of the receding horizon have had the fewest ADMM iterations (docs/distributed.md, "A consensus weight
+                          # growing over the horizon")
 sigma: 1.0                # weight of the proximal term 0.5 sigma |x_i,k - x_i,k^prev|^2 (per state unit^-2)
 epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^2) < epsilon (m/s, rad/s)
 max_iterations: 20        # ADMM iteration cap of a run to convergence

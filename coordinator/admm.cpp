@@ -33,6 +33,8 @@ void check(bool ok, const std::string& source, const std::string& key, const std
 void validateAdmmSettings(const AdmmSettings& s) {
   const std::string& f = s.source;
   check(s.rho > 0.0, f, "rho", formatNumber(s.rho) + " is not positive (expected rho > 0)");
+  check(s.rho_tail_scale >= 1.0 && std::isfinite(s.rho_tail_scale), f, "rho_tail_scale",
+        formatNumber(s.rho_tail_scale) + " is not a number >= 1 (expected the factor of rho at the last node, >= 1)");
   check(s.sigma >= 0.0, f, "sigma", formatNumber(s.sigma) + " is negative (expected sigma >= 0)");
   check(s.epsilon > 0.0, f, "epsilon", formatNumber(s.epsilon) + " is not positive (expected epsilon > 0)");
   check(s.max_iterations >= 1, f, "max_iterations", std::to_string(s.max_iterations) + " is below 1 (expected an integer >= 1)");
@@ -64,10 +66,11 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   AdmmSettings s;
   s.source = path;
   if (root.IsNull()) return s;
-  onlyKeys(path, root, "", {"rho", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
+  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
                            "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
                            "coupling_prices", "share_base_correction", "wrench_sharing", "share_weight"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
+  if (root["rho_tail_scale"]) s.rho_tail_scale = number(path, root["rho_tail_scale"], "rho_tail_scale");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
   if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
   if (root["max_iterations"]) s.max_iterations = integer(path, root["max_iterations"], "max_iterations");
@@ -303,6 +306,7 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
     out.other_forces.middleRows(3 * static_cast<Eigen::Index>(b), 3) = forces_.middleRows(3 * p.other_contacts[b], 3);
   out.twist_target = z_ - y_[static_cast<std::size_t>(i)];
   out.rho = rho_;
+  out.rho_tail_scale = settings_.rho_tail_scale;
   out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
   out.sigma = settings_.sigma;
   out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
@@ -454,7 +458,10 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
   }
   r.primal = std::sqrt(primal2);
   r.pairwise = std::sqrt(pair2);
-  r.dual = rho_ * std::sqrt(static_cast<double>(S)) * (z_ - z_prev_).norm();
+  double dual2 = 0.0;
+  for (int k = 0; k <= N_; ++k)
+    dual2 += std::pow(rho_ * ocp::consensusScale(settings_.rho_tail_scale, k, N_), 2) * (z_.col(k) - z_prev_.col(k)).squaredNorm();
+  r.dual = std::sqrt(static_cast<double>(S) * dual2);
   if (settings_.adaptive_rho) {
     const double tau = settings_.adaptive_tau, mu = settings_.adaptive_mu;
     if (r.primal > mu * r.dual) {
@@ -473,7 +480,13 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
 void AdmmCore::shift() {
   shiftColumns(z_);
   shiftColumns(z_prev_);
-  for (auto& y : y_) shiftColumns(y);
+  for (auto& y : y_) {
+    shiftColumns(y);
+    // Node k now holds what was node k + 1: keep its unscaled dual rho_{k+1} y (the last node,
+    // repeated, keeps its weight).
+    for (int k = 0; k < N_; ++k)
+      y.col(k) *= ocp::consensusScale(settings_.rho_tail_scale, k + 1, N_) / ocp::consensusScale(settings_.rho_tail_scale, k, N_);
+  }
   for (auto& it : iterates_) {
     shiftColumns(it.q);
     shiftColumns(it.v);

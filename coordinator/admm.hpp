@@ -25,7 +25,7 @@
 // 0.011 rad / 3.3 %. They are an option (off by default, see AdmmSettings::coupling_prices).
 //   2. update(iterates): for i = 0..S-1 in order, w_i = alpha v_i + (1 - alpha) z^{n-1}; then
 //      z^n = (1/S) sum_i (w_i + y_i) (summed in subsystem order); y_i += w_i - z^n;
-//      primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual s = rho sqrt(S) ||z^n - z^{n-1}||_F,
+//      primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual s = sqrt(S sum_k rho_k^2 |z^n_k - z^{n-1}_k|^2),
 //      pairwise (eq. 11) sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2); with adaptive rho, rho and y are
 //      rescaled after the residuals (residual balancing).
 //   3. stop when ||r||_2 < epsilon or at settings.max_iterations.
@@ -33,8 +33,8 @@
 // OCP settings (subsystemSettings) and solver history; the initial state and reference of the tick;
 // and from the coordinator, before each solve, parameters(i) (or the global joint/force trajectories,
 // z, y_i and rho from which parameters() builds it). It publishes its SubsystemIterate.
-// Receding horizon: shift() moves z, y and the stored iterates one node earlier (last node repeated),
-// in step with SubsystemSolver::shift().
+// Receding horizon: shift() moves z, y and the stored iterates one node earlier (last node repeated;
+// y rescaled to keep rho_k y_k), in step with SubsystemSolver::shift().
 
 #include <exception>
 #include <memory>
@@ -56,7 +56,13 @@ namespace splitmpc::admm {
 
 /// Settings of the ADMM (config/admm.yaml; every key optional, unknown keys refused).
 struct AdmmSettings {
-  double rho = 50.0;         // consensus weight (cost 0.5 rho |v_base - (z - y_i)|^2), > 0
+  double rho = 50.0;         // consensus weight (cost 0.5 rho_k |v_base_k - (z_k - y_i,k)|^2), > 0
+  // rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (ocp::consensusScale; 1: rho at every
+  // node, as in the paper). In the receding horizon a node k from the end has had only k ADMM
+  // iterations since it entered the horizon, and the residual sits at the newest nodes; a stiffer
+  // consensus there lets them catch up, while the first nodes, whose plan is applied, keep rho.
+  // shift() keeps rho_k y_k (the unscaled dual) of a node as it moves one node earlier.
+  double rho_tail_scale = 1.0;
   double sigma = 1.0;        // proximal weight (cost 0.5 sigma |x_i - x_i^prev|^2), >= 0
   double epsilon = 1e-3;     // stopping threshold on ||r||_2 (m/s and rad/s mixed), > 0
   int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
@@ -172,7 +178,7 @@ void extractIterate(const ocp::OcpProblem& problem, const Eigen::VectorXd& solut
 /// Residuals of one ADMM iteration.
 struct Residuals {
   double primal = 0.0;    // ||r||_2 = sqrt(sum_i,k |v_i,k - z_k|^2)
-  double dual = 0.0;      // rho sqrt(S) ||z^n - z^{n-1}||_F
+  double dual = 0.0;      // sqrt(S sum_k rho_k^2 |z^n_k - z^{n-1}_k|^2)
   double pairwise = 0.0;  // eq. 11: sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2)
   double rho = 0.0;       // rho used in the NEXT iteration (after adaptation)
   double base_rows = 0.0; // wrench_sharing: ||sum_i s_i||_F, the whole robot's base rows (row units)

@@ -541,8 +541,10 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
       term(v0 + i, -1, x[v0 + i] - ref_.base_twist(i, k),
            s * (i < 3 ? W.base_linear_velocity[i] : W.base_angular_velocity[i - 3]));
     for (int a = 0; a < L_.nj; ++a) term(L_.jointVelocity(k, a), -1, x[L_.jointVelocity(k, a)], s * W.joint_velocity);
-    if (par_.rho > 0.0)
-      for (int i = 0; i < 6; ++i) term(v0 + i, -1, x[v0 + i] - par_.twist_target(i, k), par_.rho);
+    if (par_.rho > 0.0) {
+      const double rho_k = par_.rho * consensusScale(par_.rho_tail_scale, k, L_.N);
+      for (int i = 0; i < 6; ++i) term(v0 + i, -1, x[v0 + i] - par_.twist_target(i, k), rho_k);
+    }
     if (par_.sigma > 0.0)
       for (int i = 0; i < L_.nx(); ++i)
         term(L_.x(k) + i, i < L_.nq() ? i : -1, x[L_.x(k) + i] - par_.proximal_x(i, k), par_.sigma);

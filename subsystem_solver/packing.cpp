@@ -44,6 +44,7 @@ void walkParameters(P& par, C& c) {
   c.matrix(par.other_forces);
   c.matrix(par.twist_target);
   c.scalar(par.rho);
+  c.scalar(par.rho_tail_scale);
   c.matrix(par.proximal_x);
   c.scalar(par.sigma);
   c.matrix(par.own_forces);

@@ -46,6 +46,12 @@ struct OcpProblem {
   std::vector<int> local_joint;
 };
 
+/// Factor of the consensus weight at node k of N: 1 + (tail_scale - 1) k / N, from 1 at node 0 to
+/// tail_scale at node N (AdmmSettings::rho_tail_scale).
+inline double consensusScale(double tail_scale, int k, int N) {
+  return 1.0 + (tail_scale - 1.0) * static_cast<double>(k) / static_cast<double>(N);
+}
+
 /// Per-solve parameters (all sizes fixed by the problem; see makeParameters).
 struct OcpParameters {
   Eigen::MatrixXd other_q;       // n_other x (N+1), rad: angles of the joints not owned
@@ -53,7 +59,8 @@ struct OcpParameters {
   Eigen::MatrixXd other_a;       // n_other x N, rad/s^2: (v_{k+1} - v_k) / dt of the others' plan
   Eigen::MatrixXd other_forces;  // 3 n_other_contacts x N, N, world: forces of the contacts not owned
   Eigen::Matrix<double, 6, Eigen::Dynamic> twist_target;  // 6 x (N+1), base frame: ADMM consensus target
-  double rho = 0.0;              // weight of 0.5 rho |v_base_k - twist_target_k|^2
+  double rho = 0.0;              // weight of 0.5 rho_k |v_base_k - twist_target_k|^2 at node 0
+  double rho_tail_scale = 1.0;   // >= 1: rho_k = rho * consensusScale(rho_tail_scale, k, N) (1: rho at every node)
   Eigen::MatrixXd proximal_x;    // nx x (N+1): proximal target of x_k (layout order)
   double sigma = 0.0;            // weight of 0.5 sigma |x_k - proximal_x_k|^2
   /// Shared correction of the base wrench (ADMM option share_base_correction): the base rows count

@@ -48,6 +48,10 @@ Match compare(const std::string& robot_name, const std::string& partition, Coupl
   as.share_base_correction = false;
   as.wrench_sharing = coupling == Coupling::Sharing;
   as.ipopt_iterations = 3;  // converge the local problems at each iteration
+  // The same rho at every node (Algorithm 1): the fixed point does not depend on rho_k, but with
+  // config/admm.yaml's rho_tail_scale the primal residual falls below epsilon long before the
+  // duals and prices settle (with coupling prices, 80 iterations leave the joints 0.024 rad away).
+  as.rho_tail_scale = 1.0;
   // The fixed point does not depend on the share weight w; w = 30 reaches it within the 80
   // iterations (w = 100, the closed loop's, takes about 150: docs/distributed.md).
   as.share_weight = 30.0;

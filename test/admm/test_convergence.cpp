@@ -23,7 +23,7 @@ constexpr int kIterations = 20;
 constexpr int kNodes = 20;
 
 /// Algorithm 1 as in the paper: replicated base rows with the others' last iterate (eq. 10), base
-/// weights split over the subsystems with base rows, rho 50, one Ipopt iteration per ADMM
+/// weights split over the subsystems with base rows, rho 50 at every node, one Ipopt iteration per ADMM
 /// iteration. The shipped config/admm.yaml holds the closed-loop settings instead (wrench sharing
 /// with the shared correction and the full base weights in every local cost with base rows, rho
 /// 10, 3 Ipopt iterations), with
@@ -35,6 +35,7 @@ admm::AdmmSettings algorithmOneSettings() {
   as.share_base_correction = false;
   as.split_base_cost = true;
   as.rho = 50.0;
+  as.rho_tail_scale = 1.0;  // the paper's rho, the same at every node
   as.ipopt_iterations = 1;
   return as;
 }

@@ -3,6 +3,7 @@
 // and determinism of the in-process driver (two runs give bitwise equal iterates).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -70,11 +71,48 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
-        "rhoo (line 1): unknown key (expected one of: rho, sigma, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
+        "rhoo (line 1): unknown key (expected one of: rho, rho_tail_scale, sigma, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
         "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, wrench_sharing, share_weight)");
   CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
+  CHECK(settingsError("rho_tail_scale: 0.5\n") ==
+        "rho_tail_scale: 0.5 is not a number >= 1 (expected the factor of rho at the last node, >= 1)");
+}
+
+TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift keeps rho_k y_k", "[core]") {
+  const int N = 6;
+  const Problems p("quadruped", "quadruped_front_hind", N);
+  std::mt19937 rng(11);
+  const std::vector<admm::SubsystemIterate> it0 = randomIterates(p, rng), it1 = randomIterates(p, rng);
+  admm::AdmmSettings s;
+  s.rho = 10.0;
+  s.rho_tail_scale = 4.0;
+  s.coupling_relaxation = 1.0;
+  admm::AdmmCore core(p.ptrs, s);
+  core.initialize(it0);
+  const Eigen::MatrixXd z0 = core.consensus();
+  const admm::Residuals r = core.update(it1);
+  // rho_k = 10 (1 + 3 k / 6): 10 at node 0, 25 at node 3, 40 at node 6.
+  CHECK(ocp::consensusScale(4.0, 0, N) == 1.0);
+  CHECK(ocp::consensusScale(4.0, 3, N) == 2.5);
+  CHECK(ocp::consensusScale(4.0, N, N) == 4.0);
+  double dual2 = 0.0;
+  for (int k = 0; k <= N; ++k) dual2 += std::pow(10.0 * (1.0 + 0.5 * k), 2) * (core.consensus().col(k) - z0.col(k)).squaredNorm();
+  CHECK(r.dual == Approx(std::sqrt(2.0 * dual2)).epsilon(1e-12));
+  ocp::OcpParameters par;
+  core.parameters(0, par);
+  CHECK(par.rho == 10.0);
+  CHECK(par.rho_tail_scale == 4.0);
+  // Shift: node k takes node k + 1's scaled dual times rho_{k+1} / rho_k (the unscaled dual kept);
+  // the repeated last node keeps its value and weight.
+  const Eigen::MatrixXd y_before = core.dual(1);
+  REQUIRE(y_before.norm() > 0.1);  // random iterates: the duals are not zero after one update
+  core.shift();
+  for (int k = 0; k < N; ++k)
+    CHECK((ocp::consensusScale(4.0, k, N) * core.dual(1).col(k) - ocp::consensusScale(4.0, k + 1, N) * y_before.col(k + 1)).norm() <=
+          1e-12 * y_before.norm());
+  CHECK((core.dual(1).col(N) - y_before.col(N)).norm() == 0.0);
 }
 
 TEST_CASE("core: reduced decision variables per node beside the paper's", "[core]") {

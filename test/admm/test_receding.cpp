@@ -10,12 +10,13 @@
 // (largest base twist and joint difference over the horizon, reported).
 // NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
 // `splitmpc_test_admm "[goal]"` runs and measures them): with config/admm.yaml's closed-loop
-// settings the residual sits at mean 8.4e-2, worst 0.145 (quadruped) and 8.5e-2, 0.137 (arm), no
-// local solve rejected, the merged plans within 0.052 / 0.049 (base twist) and 0.050 / 0.047 rad
-// (joints) of the centralized ones. The residual is largest at the last nodes (the newest, with
-// the fewest iterations). Settings that bring it to 1e-2..2e-2 here (sigma 0, coupling_relaxation
-// 1, rho 100) make the closed loop fall (docs/distributed.md, "Open-loop receding horizon against
-// the settings").
+// settings (rho 10 at node 0 growing to 300 at node N, rho_tail_scale 30) the residual sits at mean
+// 9.5e-3, worst 0.022 (quadruped) and 1.3e-2, 0.029 (arm), no local solve rejected, the merged
+// plans within 0.066 / 0.077 (base twist) and 0.058 / 0.066 rad (joints) of the centralized ones
+// (with one rho for every node: 0.084 / 0.145 and 0.085 / 0.137). The worst cycles are contact
+// events entering the last interval. A stiffer tail (rho_tail_scale 300) meets the bound for the
+// quadruped, not for the arm robot, and from 100 on the closed loop loses its push margins
+// (docs/distributed.md, "A consensus weight growing over the horizon").
 #include <catch2/catch.hpp>
 
 #include <algorithm>

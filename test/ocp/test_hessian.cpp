@@ -79,6 +79,7 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
     for (Eigen::Index i = 0; i < par.other_a.size(); ++i) par.other_a.data()[i] = n(rng);
     for (Eigen::Index i = 0; i < par.other_forces.size(); ++i) par.other_forces.data()[i] = 20.0 * n(rng);
     par.rho = 3.0;
+    par.rho_tail_scale = 4.0;  // consensus weight growing over the horizon (AdmmSettings::rho_tail_scale)
     par.sigma = 0.5;
     for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
     for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);

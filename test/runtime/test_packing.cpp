@@ -34,6 +34,7 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       randomize(a.twist_target, rng);
       randomize(a.proximal_x, rng);
       a.rho = 123.25;
+      a.rho_tail_scale = 7.5;
       a.sigma = 0.5;
       std::vector<double> buf(static_cast<std::size_t>(ocp::packedParameterSize(p)), -1.0);
       ocp::packParameters(p, a, buf.data());
@@ -46,6 +47,7 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       CHECK(b.twist_target == a.twist_target);
       CHECK(b.proximal_x == a.proximal_x);
       CHECK(b.rho == a.rho);
+      CHECK(b.rho_tail_scale == a.rho_tail_scale);
       CHECK(b.sigma == a.sigma);
       // Wrong sizes are refused.
       ocp::OcpParameters bad = ocp::makeParameters(p);
