@@ -34,7 +34,7 @@ void validateAdmmSettings(const AdmmSettings& s) {
   const std::string& f = s.source;
   check(s.rho > 0.0, f, "rho", formatNumber(s.rho) + " is not positive (expected rho > 0)");
   check(s.rho_tail_scale >= 1.0 && std::isfinite(s.rho_tail_scale), f, "rho_tail_scale",
-        formatNumber(s.rho_tail_scale) + " is not a number >= 1 (expected the factor of rho at the last node, >= 1)");
+        formatNumber(s.rho_tail_scale) + " is below 1 (expected the factor of rho at the last node, >= 1)");
   check(s.sigma >= 0.0, f, "sigma", formatNumber(s.sigma) + " is negative (expected sigma >= 0)");
   check(s.epsilon > 0.0, f, "epsilon", formatNumber(s.epsilon) + " is not positive (expected epsilon > 0)");
   check(s.max_iterations >= 1, f, "max_iterations", std::to_string(s.max_iterations) + " is below 1 (expected an integer >= 1)");

@@ -58,9 +58,10 @@ namespace splitmpc::admm {
 struct AdmmSettings {
   double rho = 50.0;         // consensus weight (cost 0.5 rho_k |v_base_k - (z_k - y_i,k)|^2), > 0
   // rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (ocp::consensusScale; 1: rho at every
-  // node, as in the paper). In the receding horizon a node k from the end has had only k ADMM
-  // iterations since it entered the horizon, and the residual sits at the newest nodes; a stiffer
-  // consensus there lets them catch up, while the first nodes, whose plan is applied, keep rho.
+  // node, as in the paper). In the receding horizon, with one ADMM iteration per cycle, a node k
+  // from the end has had only k ADMM iterations since it entered the horizon, and the residual
+  // sits at the newest nodes; a stiffer consensus there lets them catch up, while the first
+  // nodes, whose plan is applied, keep rho.
   // shift() keeps rho_k y_k (the unscaled dual) of a node as it moves one node earlier.
   double rho_tail_scale = 1.0;
   double sigma = 1.0;        // proximal weight (cost 0.5 sigma |x_i - x_i^prev|^2), >= 0
@@ -90,7 +91,8 @@ struct AdmmSettings {
   // base reaches the others through its joint trajectories (and the coupling prices). With the
   // rows imposed, the arm can move its copy of the base only by swinging itself. That free copy
   // has no base tracking cost (OcpProblem::base_rows), and in the cold start of initialize() it
-  // follows the reference twist with weight rho. Applies when the partition has two subsystems or
+  // follows the reference twist with weight rho at every node (rho_tail_scale applies to the
+  // consensus of the ADMM iterations, not to this start guess). Applies when the partition has two subsystems or
   // more and one of them has contacts.
   bool free_contactless_base = true;
   // Coupling prices (ocp::CouplingPrices): each local cost gets the other subsystems' base-row
@@ -196,7 +198,8 @@ class AdmmCore {
   void parameters(int i, ocp::OcpParameters& out) const;
   /// Takes the new iterates of every subsystem, updates z, y (and rho); returns the residuals.
   Residuals update(const std::vector<SubsystemIterate>& iterates);
-  /// Moves z, y and the iterates one node earlier (last node repeated; a and forces: last kept).
+  /// Moves z, y and the iterates one node earlier (last node repeated; a and forces: last kept;
+  /// y_k multiplied by rho_{k+1} / rho_k so that each node keeps its unscaled dual).
   void shift();
   /// shift(), then the forces of the last interval handed to the others follow the contact
   /// schedule of `next` (the reference of the coming solve): zero for a swing foot, and for a foot

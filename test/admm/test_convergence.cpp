@@ -26,9 +26,9 @@ constexpr int kNodes = 20;
 /// weights split over the subsystems with base rows, rho 50 at every node, one Ipopt iteration per ADMM
 /// iteration. The shipped config/admm.yaml holds the closed-loop settings instead (wrench sharing
 /// with the shared correction and the full base weights in every local cost with base rows, rho
-/// 10, 3 Ipopt iterations), with
-/// which the mean residual of these trials levels off at about 7e-3 (quadruped) and 2e-2 (with
-/// arm) after 20 iterations (docs/distributed.md).
+/// 10 growing over the horizon, 3 Ipopt iterations); with those of before 69c6ddb (one rho for
+/// every node) the mean residual of these trials levelled off at about 7e-3 (quadruped) and 2e-2
+/// (with arm) after 20 iterations (docs/distributed.md).
 admm::AdmmSettings algorithmOneSettings() {
   admm::AdmmSettings as = test::admmSettings();
   as.wrench_sharing = false;

@@ -77,7 +77,7 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
   CHECK(settingsError("rho_tail_scale: 0.5\n") ==
-        "rho_tail_scale: 0.5 is not a number >= 1 (expected the factor of rho at the last node, >= 1)");
+        "rho_tail_scale: 0.5 is below 1 (expected the factor of rho at the last node, >= 1)");
 }
 
 TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift keeps rho_k y_k", "[core]") {
