@@ -480,13 +480,15 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
 void AdmmCore::shift() {
   shiftColumns(z_);
   shiftColumns(z_prev_);
-  for (auto& y : y_) {
-    shiftColumns(y);
-    // Node k now holds what was node k + 1: keep its unscaled dual rho_{k+1} y (the last node,
-    // repeated, keeps its weight).
-    for (int k = 0; k < N_; ++k)
-      y.col(k) *= ocp::consensusScale(settings_.rho_tail_scale, k + 1, N_) / ocp::consensusScale(settings_.rho_tail_scale, k, N_);
-  }
+  for (auto& y : y_) shiftColumns(y);
+  // Node k now holds what was node k + 1: keep its unscaled dual rho_{k+1} y (the last node,
+  // repeated, keeps its weight).
+  const double t = settings_.rho_tail_scale;
+  if (t != 1.0)
+    for (int k = 0; k < N_; ++k) {
+      const double ratio = ocp::consensusScale(t, k + 1, N_) / ocp::consensusScale(t, k, N_);
+      for (auto& y : y_) y.col(k) *= ratio;
+    }
   for (auto& it : iterates_) {
     shiftColumns(it.q);
     shiftColumns(it.v);

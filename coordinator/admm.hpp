@@ -92,8 +92,8 @@ struct AdmmSettings {
   // rows imposed, the arm can move its copy of the base only by swinging itself. That free copy
   // has no base tracking cost (OcpProblem::base_rows), and in the cold start of initialize() it
   // follows the reference twist with weight rho at every node (rho_tail_scale applies to the
-  // consensus of the ADMM iterations, not to this start guess). Applies when the partition has two subsystems or
-  // more and one of them has contacts.
+  // consensus of the ADMM iterations, not to this start guess). Applies when the partition has
+  // two subsystems or more and one of them has contacts.
   bool free_contactless_base = true;
   // Coupling prices (ocp::CouplingPrices): each local cost gets the other subsystems' base-row
   // multipliers times the derivatives of their base rows with respect to its joints and forces, so
