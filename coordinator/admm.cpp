@@ -480,15 +480,15 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
 void AdmmCore::shift() {
   shiftColumns(z_);
   shiftColumns(z_prev_);
-  for (auto& y : y_) shiftColumns(y);
-  // Node k now holds what was node k + 1: keep its unscaled dual rho_{k+1} y (the last node,
-  // repeated, keeps its weight).
+  // Duals: node k < N - 1 takes node k + 1's and keeps its unscaled dual rho_{k+1} y. The new last
+  // interior node N - 1 keeps the dual it held and the terminal node keeps its own: the terminal
+  // node's dual balances the copies' terminal costs (terminal_scale), a worse guess for an interior
+  // node than an interior node's dual (docs/distributed.md, "The duals of the newest nodes").
   const double t = settings_.rho_tail_scale;
-  if (t != 1.0)
-    for (int k = 0; k < N_; ++k) {
-      const double ratio = ocp::consensusScale(t, k + 1, N_) / ocp::consensusScale(t, k, N_);
-      for (auto& y : y_) y.col(k) *= ratio;
-    }
+  for (int k = 0; k + 1 < N_; ++k) {
+    const double ratio = t == 1.0 ? 1.0 : ocp::consensusScale(t, k + 1, N_) / ocp::consensusScale(t, k, N_);
+    for (auto& y : y_) y.col(k) = ratio * y.col(k + 1);
+  }
   for (auto& it : iterates_) {
     shiftColumns(it.q);
     shiftColumns(it.v);

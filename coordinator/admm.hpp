@@ -33,8 +33,9 @@
 // OCP settings (subsystemSettings) and solver history; the initial state and reference of the tick;
 // and from the coordinator, before each solve, parameters(i) (or the global joint/force trajectories,
 // z, y_i and rho from which parameters() builds it). It publishes its SubsystemIterate.
-// Receding horizon: shift() moves z, y and the stored iterates one node earlier (last node repeated;
-// y rescaled to keep rho_k y_k), in step with SubsystemSolver::shift().
+// Receding horizon: shift() moves z and the stored iterates one node earlier (last node repeated)
+// and y up to node N - 2 (rescaled to keep rho_k y_k; nodes N - 1 and N keep their duals), in step
+// with SubsystemSolver::shift().
 
 #include <exception>
 #include <memory>
@@ -198,8 +199,9 @@ class AdmmCore {
   void parameters(int i, ocp::OcpParameters& out) const;
   /// Takes the new iterates of every subsystem, updates z, y (and rho); returns the residuals.
   Residuals update(const std::vector<SubsystemIterate>& iterates);
-  /// Moves z, y and the iterates one node earlier (last node repeated; a and forces: last kept;
-  /// y_k multiplied by rho_{k+1} / rho_k so that each node keeps its unscaled dual).
+  /// Moves z and the iterates one node earlier (last node repeated; a and forces: last kept);
+  /// y_k = y_{k+1} rho_{k+1} / rho_k for k < N - 1 (each node keeps its unscaled dual), while the
+  /// last interior node N - 1 and the terminal node N keep the duals they held.
   void shift();
   /// shift(), then the forces of the last interval handed to the others follow the contact
   /// schedule of `next` (the reference of the coming solve): zero for a swing foot, and for a foot

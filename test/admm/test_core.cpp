@@ -104,14 +104,16 @@ TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift
   core.parameters(0, par);
   CHECK(par.rho == 10.0);
   CHECK(par.rho_tail_scale == 4.0);
-  // Shift: node k takes node k + 1's scaled dual times rho_{k+1} / rho_k (the unscaled dual kept);
-  // the repeated last node keeps its value and weight.
+  // Shift: node k < N - 1 takes node k + 1's scaled dual times rho_{k+1} / rho_k (the unscaled dual
+  // kept); the last interior node and the terminal node keep theirs.
   const Eigen::MatrixXd y_before = core.dual(1);
   REQUIRE(y_before.norm() > 0.1);  // random iterates: the duals are not zero after one update
+  REQUIRE((y_before.col(N - 1) - y_before.col(N)).norm() > 0.01);  // so that keeping node N - 1 shows
   core.shift();
-  for (int k = 0; k < N; ++k)
+  for (int k = 0; k + 1 < N; ++k)
     CHECK((ocp::consensusScale(4.0, k, N) * core.dual(1).col(k) - ocp::consensusScale(4.0, k + 1, N) * y_before.col(k + 1)).norm() <=
           1e-12 * y_before.norm());
+  CHECK((core.dual(1).col(N - 1) - y_before.col(N - 1)).norm() == 0.0);
   CHECK((core.dual(1).col(N) - y_before.col(N)).norm() == 0.0);
 }
 
@@ -173,12 +175,13 @@ TEST_CASE("core: consensus, scaled duals, residuals, over-relaxation, adaptive r
   CHECK((par.twist_target - (core.consensus() - core.dual(2))).norm() == 0.0);
   CHECK(par.rho == 10.0);
   CHECK((par.proximal_x - it1[2].x).norm() == 0.0);
-  // Shift: node k <- k + 1, the last node kept.
+  // Shift: node k <- k + 1, the last node kept; the duals of nodes 5 and 6 (N - 1, N) stay.
   const Eigen::MatrixXd z_before = core.consensus(), y_before = core.dual(1);
   core.shift();
   CHECK((core.consensus().leftCols(6) - z_before.rightCols(6)).norm() == 0.0);
   CHECK((core.consensus().col(6) - z_before.col(6)).norm() == 0.0);
-  CHECK((core.dual(1).leftCols(6) - y_before.rightCols(6)).norm() == 0.0);
+  CHECK((core.dual(1).leftCols(5) - y_before.middleCols(1, 5)).norm() == 0.0);
+  CHECK((core.dual(1).rightCols(2) - y_before.rightCols(2)).norm() == 0.0);
 
   // Adaptive rho: a primal residual far above the dual one multiplies rho by tau and divides y.
   admm::AdmmSettings ad;
