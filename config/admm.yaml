@@ -7,6 +7,8 @@ rho_tail_scale: 30.0      # rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (
                           # of the receding horizon have had the fewest ADMM iterations (docs/distributed.md, "A consensus weight
                           # growing over the horizon")
 sigma: 1.0                # weight of the proximal term 0.5 sigma |x_i,k - x_i,k^prev|^2 (per state unit^-2)
+sigma_terminal_scale: 0.0 # the proximal weight at the terminal node N is sigma * this, >= 0 (1: sigma at every node, the paper); 0: the
+                          # newest node of the receding horizon is not held back (docs/distributed.md, "The newest nodes")
 epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^2) < epsilon (m/s, rad/s)
 max_iterations: 20        # ADMM iteration cap of a run to convergence
 ipopt_iterations: 3       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step; at N = 50 one leaves

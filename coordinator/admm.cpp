@@ -36,6 +36,8 @@ void validateAdmmSettings(const AdmmSettings& s) {
   check(s.rho_tail_scale >= 1.0 && std::isfinite(s.rho_tail_scale), f, "rho_tail_scale",
         formatNumber(s.rho_tail_scale) + " is below 1 (expected the factor of rho at the last node, >= 1)");
   check(s.sigma >= 0.0, f, "sigma", formatNumber(s.sigma) + " is negative (expected sigma >= 0)");
+  check(s.sigma_terminal_scale >= 0.0 && std::isfinite(s.sigma_terminal_scale), f, "sigma_terminal_scale",
+        formatNumber(s.sigma_terminal_scale) + " is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
   check(s.epsilon > 0.0, f, "epsilon", formatNumber(s.epsilon) + " is not positive (expected epsilon > 0)");
   check(s.max_iterations >= 1, f, "max_iterations", std::to_string(s.max_iterations) + " is below 1 (expected an integer >= 1)");
   check(s.ipopt_iterations >= 1, f, "ipopt_iterations",
@@ -66,12 +68,13 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   AdmmSettings s;
   s.source = path;
   if (root.IsNull()) return s;
-  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
+  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
                            "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
                            "coupling_prices", "share_base_correction", "wrench_sharing", "share_weight"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["rho_tail_scale"]) s.rho_tail_scale = number(path, root["rho_tail_scale"], "rho_tail_scale");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
+  if (root["sigma_terminal_scale"]) s.sigma_terminal_scale = number(path, root["sigma_terminal_scale"], "sigma_terminal_scale");
   if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
   if (root["max_iterations"]) s.max_iterations = integer(path, root["max_iterations"], "max_iterations");
   if (root["ipopt_iterations"]) s.ipopt_iterations = integer(path, root["ipopt_iterations"], "ipopt_iterations");
@@ -309,6 +312,7 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   out.rho_tail_scale = settings_.rho_tail_scale;
   out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
   out.sigma = settings_.sigma;
+  out.sigma_terminal_scale = settings_.sigma_terminal_scale;
   out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
   out.own_forces = iterates_[static_cast<std::size_t>(i)].forces;
   if (settings_.wrench_sharing) {
@@ -483,7 +487,7 @@ void AdmmCore::shift() {
   // Duals: node k < N - 1 takes node k + 1's and keeps its unscaled dual rho_{k+1} y. The new last
   // interior node N - 1 keeps the dual it held and the terminal node keeps its own: the terminal
   // node's dual balances the copies' terminal costs (terminal_scale), a worse guess for an interior
-  // node than an interior node's dual (docs/distributed.md, "The duals of the newest nodes").
+  // node than an interior node's dual (docs/distributed.md, "The newest nodes").
   const double t = settings_.rho_tail_scale;
   for (int k = 0; k + 1 < N_; ++k) {
     const double ratio = t == 1.0 ? 1.0 : ocp::consensusScale(t, k + 1, N_) / ocp::consensusScale(t, k, N_);

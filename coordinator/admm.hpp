@@ -66,6 +66,11 @@ struct AdmmSettings {
   // shift() keeps rho_k y_k (the unscaled dual) of a node as it moves one node earlier.
   double rho_tail_scale = 1.0;
   double sigma = 1.0;        // proximal weight (cost 0.5 sigma |x_i - x_i^prev|^2), >= 0
+  // The proximal weight at the terminal node N is sigma * sigma_terminal_scale, >= 0 (1: sigma at
+  // every node, as in the paper). In the receding horizon the terminal node is the newest and
+  // least converged one; the proximal term there slows its consensus (docs/distributed.md, "The
+  // newest nodes: their duals and the proximal term").
+  double sigma_terminal_scale = 1.0;
   double epsilon = 1e-3;     // stopping threshold on ||r||_2 (m/s and rad/s mixed), > 0
   int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
   int ipopt_iterations = 1;  // Ipopt iterations per subsystem per ADMM iteration, >= 1

@@ -545,9 +545,10 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
       const double rho_k = par_.rho * consensusScale(par_.rho_tail_scale, k, L_.N);
       for (int i = 0; i < 6; ++i) term(v0 + i, -1, x[v0 + i] - par_.twist_target(i, k), rho_k);
     }
-    if (par_.sigma > 0.0)
+    const double sigma_k = k == L_.N ? par_.sigma * par_.sigma_terminal_scale : par_.sigma;
+    if (sigma_k > 0.0)
       for (int i = 0; i < L_.nx(); ++i)
-        term(L_.x(k) + i, i < L_.nq() ? i : -1, x[L_.x(k) + i] - par_.proximal_x(i, k), par_.sigma);
+        term(L_.x(k) + i, i < L_.nq() ? i : -1, x[L_.x(k) + i] - par_.proximal_x(i, k), sigma_k);
     if (k < L_.N) {
       for (int a = 0; a < L_.nj; ++a) term(L_.tau(k, a), -1, x[L_.tau(k, a)], W.joint_torque);
       for (int r = 0; r < L_.ns; ++r)

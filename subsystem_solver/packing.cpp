@@ -47,6 +47,7 @@ void walkParameters(P& par, C& c) {
   c.scalar(par.rho_tail_scale);
   c.matrix(par.proximal_x);
   c.scalar(par.sigma);
+  c.scalar(par.sigma_terminal_scale);
   c.matrix(par.own_forces);
   c.scalar(par.force_share);
   c.matrix(par.linear_cost);

@@ -62,7 +62,8 @@ struct OcpParameters {
   double rho = 0.0;              // weight of 0.5 rho_k |v_base_k - twist_target_k|^2 at node 0
   double rho_tail_scale = 1.0;   // >= 1: rho_k = rho * consensusScale(rho_tail_scale, k, N) (1: rho at every node)
   Eigen::MatrixXd proximal_x;    // nx x (N+1): proximal target of x_k (layout order)
-  double sigma = 0.0;            // weight of 0.5 sigma |x_k - proximal_x_k|^2
+  double sigma = 0.0;            // weight of 0.5 sigma |x_k - proximal_x_k|^2 at nodes 0 .. N - 1
+  double sigma_terminal_scale = 1.0;  // >= 0: the weight at node N is sigma * sigma_terminal_scale
   /// Shared correction of the base wrench (ADMM option share_base_correction): the base rows count
   /// the own contact forces as force_share * lambda - (force_share - 1) * own_forces, i.e. they
   /// assume that each of the force_share subsystems with base rows changes its part of the base

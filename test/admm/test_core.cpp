@@ -71,13 +71,15 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
-        "rhoo (line 1): unknown key (expected one of: rho, rho_tail_scale, sigma, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
+        "rhoo (line 1): unknown key (expected one of: rho, rho_tail_scale, sigma, sigma_terminal_scale, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
         "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, wrench_sharing, share_weight)");
   CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
   CHECK(settingsError("rho_tail_scale: 0.5\n") ==
         "rho_tail_scale: 0.5 is below 1 (expected the factor of rho at the last node, >= 1)");
+  CHECK(settingsError("sigma_terminal_scale: -0.5\n") ==
+        "sigma_terminal_scale: -0.5 is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
 }
 
 TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift keeps rho_k y_k", "[core]") {

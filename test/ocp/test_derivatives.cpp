@@ -72,6 +72,7 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   par.rho = 3.0;
   par.rho_tail_scale = 4.0;  // consensus weight growing over the horizon (AdmmSettings::rho_tail_scale)
   par.sigma = 0.5;
+  par.sigma_terminal_scale = 0.25;  // the terminal node's proximal weight (AdmmSettings::sigma_terminal_scale)
   for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.linear_cost.size(); ++i) par.linear_cost[i] = n(rng);  // coupling prices
@@ -238,6 +239,43 @@ TEST_CASE("cost gradient matches central differences and the GN Hessian is exact
   // The gradient is linear here: the differences are exact up to round-off eps * |grad| / h.
   CHECK(err <= 1e-6 * std::max(1.0, H.cwiseAbs().maxCoeff()));
   CHECK(H.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff() >= -1e-9 * H.norm());  // PSD
+}
+
+TEST_CASE("per-node weights: rho_k grows over the horizon, the terminal proximal weight is sigma * sigma_terminal_scale",
+          "[derivatives]") {
+  // The cost is a sum of squares; the consensus and proximal terms are its only terms that depend
+  // on rho, rho_tail_scale, sigma and sigma_terminal_scale, so the objective's change when one of
+  // them changes is exactly the change of those terms (up to round-off of the ~1e4 objective).
+  Fixture f = makeFixture({"quadruped", true}, 13);
+  const ocp::Layout& L = f.problem->layout;
+  const int N = L.N;
+  ocp::OcpParameters par = ocp::makeParameters(*f.problem);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
+  for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
+  auto objective = [&](double rho, double tail, double sigma, double terminal) {
+    par.rho = rho;
+    par.rho_tail_scale = tail;
+    par.sigma = sigma;
+    par.sigma_terminal_scale = terminal;
+    f.nlp->setParameters(par);
+    return f.nlp->evaluateObjective(f.x);
+  };
+  double consensus = 0.0, proximal = 0.0, terminal = 0.0;  // 0.5 sum |.|^2 with weight 1 per node
+  for (int k = 0; k <= N; ++k) {
+    const double wk = 1.0 + 3.0 * k / N;  // rho_tail_scale 4
+    consensus += 0.5 * wk * (f.x.segment<6>(L.v(k)) - par.twist_target.col(k)).squaredNorm();
+    const double pk = 0.5 * (f.x.segment(L.x(k), L.nx()) - par.proximal_x.col(k)).squaredNorm();
+    (k == N ? terminal : proximal) += pk;
+  }
+  REQUIRE(terminal > 0.1);
+  const double base = objective(0.0, 1.0, 0.0, 1.0);
+  const double tol = 1e-9 * std::max(1.0, std::abs(base));
+  CHECK(std::abs(objective(3.0, 4.0, 0.0, 1.0) - base - 3.0 * consensus) <= tol);
+  CHECK(std::abs(objective(0.0, 1.0, 0.5, 1.0) - base - 0.5 * (proximal + terminal)) <= tol);
+  CHECK(std::abs(objective(0.0, 1.0, 0.5, 0.25) - base - 0.5 * (proximal + 0.25 * terminal)) <= tol);
+  CHECK(std::abs(objective(0.0, 1.0, 0.5, 0.0) - base - 0.5 * proximal) <= tol);
 }
 
 TEST_CASE("raw quaternion: the model rows do not depend on |quat| and the chain rule sees it", "[derivatives]") {

@@ -81,6 +81,7 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
     par.rho = 3.0;
     par.rho_tail_scale = 4.0;  // consensus weight growing over the horizon (AdmmSettings::rho_tail_scale)
     par.sigma = 0.5;
+    par.sigma_terminal_scale = 0.25;  // the terminal node's proximal weight (AdmmSettings::sigma_terminal_scale)
     for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
     for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
     // Shared correction on (ADMM share_base_correction with two subsystems with base rows).

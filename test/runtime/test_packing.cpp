@@ -36,6 +36,7 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       a.rho = 123.25;
       a.rho_tail_scale = 7.5;
       a.sigma = 0.5;
+      a.sigma_terminal_scale = 0.25;
       std::vector<double> buf(static_cast<std::size_t>(ocp::packedParameterSize(p)), -1.0);
       ocp::packParameters(p, a, buf.data());
       ocp::unpackParameters(p, buf.data(), b);
@@ -49,6 +50,7 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       CHECK(b.rho == a.rho);
       CHECK(b.rho_tail_scale == a.rho_tail_scale);
       CHECK(b.sigma == a.sigma);
+      CHECK(b.sigma_terminal_scale == a.sigma_terminal_scale);
       // Wrong sizes are refused.
       ocp::OcpParameters bad = ocp::makeParameters(p);
       bad.twist_target.resize(6, 3);
