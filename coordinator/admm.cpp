@@ -35,7 +35,7 @@ void validateAdmmSettings(const AdmmSettings& s) {
   check(s.rho > 0.0, f, "rho", formatNumber(s.rho) + " is not positive (expected rho > 0)");
   check(s.rho_tail_scale >= 1.0 && std::isfinite(s.rho_tail_scale), f, "rho_tail_scale",
         formatNumber(s.rho_tail_scale) + " is below 1 (expected the factor of rho at the last node, >= 1)");
-  check(s.sigma >= 0.0, f, "sigma", formatNumber(s.sigma) + " is negative (expected sigma >= 0)");
+  check(s.sigma >= 0.0 && std::isfinite(s.sigma), f, "sigma", formatNumber(s.sigma) + " is not a finite number >= 0 (expected sigma >= 0)");
   check(s.sigma_terminal_scale >= 0.0 && std::isfinite(s.sigma_terminal_scale), f, "sigma_terminal_scale",
         formatNumber(s.sigma_terminal_scale) + " is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
   check(s.epsilon > 0.0, f, "epsilon", formatNumber(s.epsilon) + " is not positive (expected epsilon > 0)");

@@ -121,7 +121,8 @@ void checkParameters(const OcpProblem& p, const OcpParameters& r) {
   same(r.share_target, p.layout.ns, N, "share_target");
   if (!(r.share_weight >= 0.0) || !std::isfinite(r.share_weight))
     throw std::invalid_argument("OcpParameters: share_weight must be finite and >= 0");
-  if (!(r.rho >= 0.0) || !(r.sigma >= 0.0)) throw std::invalid_argument("OcpParameters: rho and sigma must be >= 0");
+  if (!(r.rho >= 0.0) || !(r.sigma >= 0.0) || !std::isfinite(r.rho) || !std::isfinite(r.sigma))
+    throw std::invalid_argument("OcpParameters: rho and sigma must be finite and >= 0");
   if (!(r.sigma_terminal_scale >= 0.0) || !std::isfinite(r.sigma_terminal_scale))
     throw std::invalid_argument("OcpParameters: sigma_terminal_scale must be finite and >= 0");
   if (!(r.rho_tail_scale >= 1.0) || !std::isfinite(r.rho_tail_scale))

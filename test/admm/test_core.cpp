@@ -67,6 +67,7 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   const admm::AdmmSettings s = test::admmSettings();
   CHECK(s.rho > 0.0);
   CHECK(s.ipopt_iterations == 3);  // config/admm.yaml: three per ADMM iteration, as the centralized MPC's solver.max_iter
+  CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the default is 1)
   CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");
   CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
@@ -78,6 +79,7 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
   CHECK(settingsError("rho_tail_scale: 0.5\n") ==
         "rho_tail_scale: 0.5 is below 1 (expected the factor of rho at the last node, >= 1)");
+  CHECK(settingsError("sigma: .inf\n") == "sigma (line 1): '.inf' is not finite (expected a finite number)");
   CHECK(settingsError("sigma_terminal_scale: -0.5\n") ==
         "sigma_terminal_scale: -0.5 is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
 }
@@ -90,6 +92,7 @@ TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift
   admm::AdmmSettings s;
   s.rho = 10.0;
   s.rho_tail_scale = 4.0;
+  s.sigma_terminal_scale = 0.25;
   s.coupling_relaxation = 1.0;
   admm::AdmmCore core(p.ptrs, s);
   core.initialize(it0);
@@ -106,6 +109,7 @@ TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift
   core.parameters(0, par);
   CHECK(par.rho == 10.0);
   CHECK(par.rho_tail_scale == 4.0);
+  CHECK(par.sigma_terminal_scale == 0.25);  // handed on to the local solve
   // Shift: node k < N - 1 takes node k + 1's scaled dual times rho_{k+1} / rho_k (the unscaled dual
   // kept); the last interior node and the terminal node keep theirs.
   const Eigen::MatrixXd y_before = core.dual(1);
