@@ -490,7 +490,7 @@ void AdmmCore::shift() {
   // node than an interior node's dual (docs/distributed.md, "The newest nodes").
   const double t = settings_.rho_tail_scale;
   for (int k = 0; k + 1 < N_; ++k) {
-    const double ratio = t == 1.0 ? 1.0 : ocp::consensusScale(t, k + 1, N_) / ocp::consensusScale(t, k, N_);
+    const double ratio = ocp::consensusScale(t, k + 1, N_) / ocp::consensusScale(t, k, N_);  // exactly 1 at t = 1
     for (auto& y : y_) y.col(k) = ratio * y.col(k + 1);
   }
   for (auto& it : iterates_) {
