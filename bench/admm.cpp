@@ -13,7 +13,7 @@
 //   <robot>.admm.subsystem_iteration_ms_max  median over ADMM iterations of the slowest subsystem
 //   <robot>.centralized.iteration_ms         median warm centralized solve of 1 Ipopt iteration
 //   <robot>.admm.{adaptive_rho, over_relaxation_1.5, coupling_relaxation_1,
-//                 rho_tail_scale_1}.iterations_to_1e-3   the options against the default
+//                 rho_tail_scale_1, dual_step_1}.iterations_to_1e-3   the options against the default
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
@@ -129,6 +129,11 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
   const Run t = runAdmm(robot, parts, os, flat, central, guess, q0, v0, ref);
   report.add(p + "admm.rho_tail_scale_1.iterations_to_1e-3", t.to_eps, "iterations",
              "rho the same at every node (the paper); final ||r|| " + std::to_string(t.final_residual));
+  admm::AdmmSettings unit_step = as;
+  unit_step.dual_step = 1.0;
+  const Run d = runAdmm(robot, parts, os, unit_step, central, guess, q0, v0, ref);
+  report.add(p + "admm.dual_step_1.iterations_to_1e-3", d.to_eps, "iterations",
+             "dual step 1 (the paper); final ||r|| " + std::to_string(d.final_residual));
 }
 
 }  // namespace

@@ -24,6 +24,8 @@ using coordinator::yaml::integer;
 using coordinator::yaml::number;
 using coordinator::yaml::onlyKeys;
 
+constexpr double kGoldenRatio = 1.6180339887498949;  // (1 + sqrt 5) / 2: the bound of the dual step
+
 void check(bool ok, const std::string& source, const std::string& key, const std::string& problem) {
   if (!ok) throw configError(source, key, problem);
 }
@@ -44,6 +46,8 @@ void validateAdmmSettings(const AdmmSettings& s) {
         std::to_string(s.ipopt_iterations) + " is below 1 (expected an integer >= 1)");
   check(s.over_relaxation >= 1.0 && s.over_relaxation < 2.0, f, "over_relaxation",
         formatNumber(s.over_relaxation) + " is outside [1, 2) (expected alpha in [1, 2))");
+  check(s.dual_step > 0.0 && s.dual_step < kGoldenRatio, f, "dual_step",
+        formatNumber(s.dual_step) + " is outside (0, 1.618) (expected theta in (0, (1 + sqrt 5) / 2))");
   check(s.accept_infeasibility > 0.0 && s.accept_infeasibility < 1.0, f, "accept_infeasibility",
         formatNumber(s.accept_infeasibility) + " is outside (0, 1) (expected a violation bound in (0, 1))");
   check(s.coupling_relaxation > 0.0 && s.coupling_relaxation <= 1.0, f, "coupling_relaxation",
@@ -68,7 +72,7 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   AdmmSettings s;
   s.source = path;
   if (root.IsNull()) return s;
-  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "adaptive_rho",
+  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "dual_step", "adaptive_rho",
                            "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
                            "coupling_prices", "share_base_correction", "wrench_sharing", "share_weight"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
@@ -79,6 +83,7 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["max_iterations"]) s.max_iterations = integer(path, root["max_iterations"], "max_iterations");
   if (root["ipopt_iterations"]) s.ipopt_iterations = integer(path, root["ipopt_iterations"], "ipopt_iterations");
   if (root["over_relaxation"]) s.over_relaxation = number(path, root["over_relaxation"], "over_relaxation");
+  if (root["dual_step"]) s.dual_step = number(path, root["dual_step"], "dual_step");
   if (root["accept_infeasibility"]) s.accept_infeasibility = number(path, root["accept_infeasibility"], "accept_infeasibility");
   if (root["split_base_cost"]) s.split_base_cost = boolean(path, root["split_base_cost"], "split_base_cost");
   if (root["free_contactless_base"])
@@ -446,7 +451,7 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
   z_ = w_sum_ / static_cast<double>(S);
   for (int i = 0; i < S; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    y_[ui] += w_[ui] - z_;
+    y_[ui] += settings_.dual_step * (w_[ui] - z_);
   }
   Residuals r;
   if (settings_.wrench_sharing) {

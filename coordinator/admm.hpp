@@ -24,7 +24,8 @@
 // 6.6 mm / 0.019 rad / 5.7 % of the torque limit away from the centralized one, with them 4.8 mm /
 // 0.011 rad / 3.3 %. They are an option (off by default, see AdmmSettings::coupling_prices).
 //   2. update(iterates): for i = 0..S-1 in order, w_i = alpha v_i + (1 - alpha) z^{n-1}; then
-//      z^n = (1/S) sum_i (w_i + y_i) (summed in subsystem order); y_i += w_i - z^n;
+//      z^n = (1/S) sum_i (w_i + y_i) (summed in subsystem order); y_i += theta (w_i - z^n)
+//      (theta = dual_step, 1 in the paper);
 //      primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual s = sqrt(S sum_k rho_k^2 |z^n_k - z^{n-1}_k|^2),
 //      pairwise (eq. 11) sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2); with adaptive rho, rho and y are
 //      rescaled after the residuals (residual balancing).
@@ -75,6 +76,12 @@ struct AdmmSettings {
   int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
   int ipopt_iterations = 1;  // Ipopt iterations per subsystem per ADMM iteration, >= 1
   double over_relaxation = 1.0;  // alpha in [1, 2)
+  // theta in (0, (1 + sqrt 5) / 2): the dual step, y_i += theta (w_i - z) (1: plain ADMM, the
+  // paper). Above 1 the duals integrate the residual faster; for convex problems ADMM converges
+  // for every theta below the golden ratio (Glowinski's step; Fortin and Glowinski 1983). In the
+  // receding horizon with one ADMM iteration per cycle the duals follow a moving problem, and a
+  // longer step lets them keep up (docs/distributed.md, "The dual step").
+  double dual_step = 1.0;
   bool adaptive_rho = false;     // residual balancing
   double adaptive_mu = 10.0;     // > 1: rescale when one residual exceeds mu times the other
   double adaptive_tau = 2.0;     // > 1: rho multiplied (divided) by tau, scaled duals divided (multiplied)

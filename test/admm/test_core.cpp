@@ -68,18 +68,22 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(s.rho > 0.0);
   CHECK(s.ipopt_iterations == 3);  // config/admm.yaml: three per ADMM iteration, as the centralized MPC's solver.max_iter
   CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the default is 1)
+  CHECK(s.dual_step == 1.6);             // config/admm.yaml: Glowinski's longer dual step (the default is 1)
   CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");
   CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
         "rhoo (line 1): unknown key (expected one of: rho, rho_tail_scale, sigma, sigma_terminal_scale, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
-        "adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, wrench_sharing, share_weight)");
+        "dual_step, adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, wrench_sharing, share_weight)");
   CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
   CHECK(settingsError("rho_tail_scale: 0.5\n") ==
         "rho_tail_scale: 0.5 is below 1 (expected the factor of rho at the last node, >= 1)");
   CHECK(settingsError("sigma: .inf\n") == "sigma (line 1): '.inf' is not finite (expected a finite number)");
+  CHECK(settingsError("dual_step: 1.62\n") ==
+        "dual_step: 1.62 is outside (0, 1.618) (expected theta in (0, (1 + sqrt 5) / 2))");
+  CHECK(settingsError("dual_step: 0\n") == "dual_step: 0 is outside (0, 1.618) (expected theta in (0, (1 + sqrt 5) / 2))");
   CHECK(settingsError("sigma_terminal_scale: -0.5\n") ==
         "sigma_terminal_scale: -0.5 is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
 }
@@ -141,7 +145,7 @@ TEST_CASE("core: reduced decision variables per node beside the paper's", "[core
         std::string::npos);
 }
 
-TEST_CASE("core: consensus, scaled duals, residuals, over-relaxation, adaptive rho and shift", "[core]") {
+TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation, adaptive rho and shift", "[core]") {
   const Problems p("quadruped_arm", "quadruped_arm_front_hind_arm", 6);
   std::mt19937 rng(3);
   const std::vector<admm::SubsystemIterate> it0 = randomIterates(p, rng), it1 = randomIterates(p, rng);
@@ -149,6 +153,7 @@ TEST_CASE("core: consensus, scaled duals, residuals, over-relaxation, adaptive r
   s.rho = 10.0;
   s.over_relaxation = 1.5;
   s.coupling_relaxation = 1.0;
+  s.dual_step = 1.3;
   admm::AdmmCore core(p.ptrs, s);
   core.initialize(it0);
   const Eigen::MatrixXd z0 = (it0[0].twist + it0[1].twist + it0[2].twist) / 3.0;
@@ -164,7 +169,7 @@ TEST_CASE("core: consensus, scaled duals, residuals, over-relaxation, adaptive r
   CHECK((core.consensus() - z).norm() <= 1e-12);
   double primal2 = 0.0;
   for (int i = 0; i < 3; ++i) {
-    CHECK((core.dual(i) - (w[i] - z)).norm() <= 1e-12);
+    CHECK((core.dual(i) - 1.3 * (w[i] - z)).norm() <= 1e-12);  // y = 0 + theta (w_i - z)
     primal2 += (it1[static_cast<std::size_t>(i)].twist - z).squaredNorm();
   }
   CHECK(r.primal == Approx(std::sqrt(primal2)).epsilon(1e-12));

@@ -11,14 +11,16 @@
 // NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
 // `splitmpc_test_admm "[goal]"` runs and measures them): with config/admm.yaml's closed-loop
 // settings (rho 10 at node 0 growing to 300 at node N, rho_tail_scale 30; the newest interior
-// node keeps its dual at a shift; sigma_terminal_scale 0) the residual sits at mean 8.6e-3, worst
-// 0.015 (quadruped) and 1.1e-2, 0.019 (arm) (with one rho for every node and the paper's proximal
-// term: 0.084 / 0.145 and 0.085 / 0.137), no local solve rejected, the merged plans within 0.064 /
-// 0.076 (base twist) and 0.057 / 0.066 rad (joints) of the centralized ones (one rho: 0.052 /
-// 0.049 and 0.050 / 0.047). The worst cycles are contact events entering the last interval. A
-// stiffer tail (rho_tail_scale 100: 0.0108 / 0.0114) comes closer, and from 100 on the closed loop
-// loses its push margins (docs/distributed.md, "A consensus weight growing over the horizon",
-// "The newest nodes").
+// node keeps its dual at a shift; sigma_terminal_scale 0; dual_step 1.6) the residual sits at mean
+// 6.7e-3, worst 0.015 (quadruped) and 8.4e-3, 0.017 (arm) (with dual_step 1: 8.6e-3 / 0.015 and
+// 1.1e-2 / 0.019; with one rho for every node and the paper's proximal term: 0.084 / 0.145 and
+// 0.085 / 0.137), no local solve rejected, the merged plans within 0.064 / 0.075 (base twist) and
+// 0.057 / 0.066 rad (joints) of the centralized ones (one rho: 0.052 / 0.049 and 0.050 / 0.047).
+// The worst cycles are the newest node at a landing (quadruped) and stretches of the gait period
+// in which the copies' vertical velocity and pitch rate disagree over the whole horizon (arm). A
+// stiffer tail (rho_tail_scale 100 with dual_step 1: 0.0108 / 0.0114) comes closer, and from 100
+// on the closed loop loses its push margins (docs/distributed.md, "A consensus weight growing over
+// the horizon", "The newest nodes", "The dual step").
 #include <catch2/catch.hpp>
 
 #include <algorithm>
