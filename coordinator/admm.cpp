@@ -47,7 +47,7 @@ void validateAdmmSettings(const AdmmSettings& s) {
   check(s.over_relaxation >= 1.0 && s.over_relaxation < 2.0, f, "over_relaxation",
         formatNumber(s.over_relaxation) + " is outside [1, 2) (expected alpha in [1, 2))");
   check(s.dual_step > 0.0 && s.dual_step < kGoldenRatio, f, "dual_step",
-        formatNumber(s.dual_step) + " is outside (0, 1.618) (expected theta in (0, (1 + sqrt 5) / 2))");
+        formatNumber(s.dual_step) + " is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
   check(s.accept_infeasibility > 0.0 && s.accept_infeasibility < 1.0, f, "accept_infeasibility",
         formatNumber(s.accept_infeasibility) + " is outside (0, 1) (expected a violation bound in (0, 1))");
   check(s.coupling_relaxation > 0.0 && s.coupling_relaxation <= 1.0, f, "coupling_relaxation",

@@ -78,7 +78,9 @@ struct AdmmSettings {
   double over_relaxation = 1.0;  // alpha in [1, 2)
   // theta in (0, (1 + sqrt 5) / 2): the dual step, y_i += theta (w_i - z) (1: plain ADMM, the
   // paper). Above 1 the duals integrate the residual faster; for convex problems ADMM converges
-  // for every theta below the golden ratio (Glowinski's step; Fortin and Glowinski 1983). In the
+  // for every theta below the golden ratio (Glowinski's step; Fortin and Glowinski 1983), with
+  // over_relaxation 1: the theory does not cover both above 1 together. Only the y_i take the
+  // step; the sharing dual u (wrench_sharing) keeps step 1. In the
   // receding horizon with one ADMM iteration per cycle the duals follow a moving problem, and a
   // longer step lets them keep up (docs/distributed.md, "The dual step").
   double dual_step = 1.0;

@@ -82,8 +82,8 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
         "rho_tail_scale: 0.5 is below 1 (expected the factor of rho at the last node, >= 1)");
   CHECK(settingsError("sigma: .inf\n") == "sigma (line 1): '.inf' is not finite (expected a finite number)");
   CHECK(settingsError("dual_step: 1.62\n") ==
-        "dual_step: 1.62 is outside (0, 1.618) (expected theta in (0, (1 + sqrt 5) / 2))");
-  CHECK(settingsError("dual_step: 0\n") == "dual_step: 0 is outside (0, 1.618) (expected theta in (0, (1 + sqrt 5) / 2))");
+        "dual_step: 1.62 is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
+  CHECK(settingsError("dual_step: 0\n") == "dual_step: 0 is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
   CHECK(settingsError("sigma_terminal_scale: -0.5\n") ==
         "sigma_terminal_scale: -0.5 is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
 }
@@ -177,6 +177,20 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   const double pair = std::sqrt((it1[0].twist - it1[1].twist).squaredNorm() + (it1[0].twist - it1[2].twist).squaredNorm() +
                                 (it1[1].twist - it1[2].twist).squaredNorm());
   CHECK(r.pairwise == Approx(pair).epsilon(1e-12));
+  // A second update starts from non-zero duals: z2 = mean(w2_i + y1_i), y2_i = y1_i + theta (w2_i - z2).
+  {
+    admm::AdmmCore c4(p.ptrs, s);
+    c4.initialize(it0);
+    c4.update(it1);
+    c4.update(it0);
+    Eigen::MatrixXd w2[3], z2 = Eigen::MatrixXd::Zero(6, 7);
+    for (int i = 0; i < 3; ++i) {
+      w2[i] = a * it0[static_cast<std::size_t>(i)].twist + (1 - a) * z;
+      z2 += (w2[i] + 1.3 * (w[i] - z)) / 3.0;
+    }
+    CHECK((c4.consensus() - z2).norm() <= 1e-12);
+    for (int i = 0; i < 3; ++i) CHECK((c4.dual(i) - 1.3 * (w[i] - z) - 1.3 * (w2[i] - z2)).norm() <= 1e-12);
+  }
   // Parameters: the others' joints from their owners, twist target z - y_i, rho, own x.
   ocp::OcpParameters par;
   core.parameters(2, par);  // the arm: every leg joint and all four contacts are "others"
