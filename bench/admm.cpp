@@ -116,9 +116,10 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
                  "; final ||r|| " + std::to_string(a.final_residual));
   admm::AdmmSettings over = as;
   over.over_relaxation = 1.5;
+  over.dual_step = 1.0;  // validateAdmmSettings refuses a dual step other than 1 with alpha above 1
   const Run o = runAdmm(robot, parts, os, over, central, guess, q0, v0, ref);
   report.add(p + "admm.over_relaxation_1.5.iterations_to_1e-3", o.to_eps, "iterations",
-             "alpha 1.5; final ||r|| " + std::to_string(o.final_residual));
+             "alpha 1.5 (dual step 1); final ||r|| " + std::to_string(o.final_residual));
   admm::AdmmSettings plain = as;
   plain.coupling_relaxation = 1.0;
   const Run c = runAdmm(robot, parts, os, plain, central, guess, q0, v0, ref);

@@ -28,7 +28,8 @@ share_weight: 100.0       # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2,
                           # roll and yaw in the push trials (30: the trunk rolls away, docs/distributed.md, "Share weight 100")
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
 dual_step: 1.6            # theta in (0, 1.618): y_i += theta (v_hat_i - z) (1: plain ADMM, the paper); the duals of the receding
-                          # horizon keep up with the moving problem (docs/distributed.md, "The dual step")
+                          # horizon keep up with the moving problem (docs/distributed.md, "The dual step"); other than 1 only
+                          # with over_relaxation 1 (the pair diverges)
 adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
   enabled: false
   mu: 10.0                # rescale when one residual exceeds mu times the other (> 1)

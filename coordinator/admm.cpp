@@ -48,6 +48,9 @@ void validateAdmmSettings(const AdmmSettings& s) {
         formatNumber(s.over_relaxation) + " is outside [1, 2) (expected alpha in [1, 2))");
   check(s.dual_step > 0.0 && s.dual_step < kGoldenRatio, f, "dual_step",
         formatNumber(s.dual_step) + " is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
+  check(s.dual_step == 1.0 || s.over_relaxation == 1.0, f, "dual_step",
+        formatNumber(s.dual_step) + " together with over_relaxation " + formatNumber(s.over_relaxation) +
+            " (expected one of the two at 1: the pair diverges in bench admm)");
   check(s.accept_infeasibility > 0.0 && s.accept_infeasibility < 1.0, f, "accept_infeasibility",
         formatNumber(s.accept_infeasibility) + " is outside (0, 1) (expected a violation bound in (0, 1))");
   check(s.coupling_relaxation > 0.0 && s.coupling_relaxation <= 1.0, f, "coupling_relaxation",

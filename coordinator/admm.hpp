@@ -79,8 +79,9 @@ struct AdmmSettings {
   // theta in (0, (1 + sqrt 5) / 2): the dual step, y_i += theta (w_i - z) (1: plain ADMM, the
   // paper). Above 1 the duals integrate the residual faster; for convex problems ADMM converges
   // for every theta below the golden ratio (Glowinski's step; Fortin and Glowinski 1983), with
-  // over_relaxation 1: the theory does not cover both above 1 together. Only the y_i take the
-  // step; the sharing dual u (wrench_sharing) keeps step 1. In the
+  // over_relaxation 1. Together with over_relaxation 1.5 the ADMM diverges (bench admm, N = 50:
+  // ||r|| 4.7 after 40 iterations with theta 1.6), so a theta other than 1 requires alpha 1. Only
+  // the y_i take the step; the sharing dual u (wrench_sharing) keeps step 1. In the
   // receding horizon with one ADMM iteration per cycle the duals follow a moving problem, and a
   // longer step lets them keep up (docs/distributed.md, "The dual step").
   double dual_step = 1.0;

@@ -83,6 +83,8 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("sigma: .inf\n") == "sigma (line 1): '.inf' is not finite (expected a finite number)");
   CHECK(settingsError("dual_step: 1.62\n") ==
         "dual_step: 1.62 is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
+  CHECK(settingsError("dual_step: 1.3\nover_relaxation: 1.5\n") ==
+        "dual_step: 1.3 together with over_relaxation 1.5 (expected one of the two at 1: the pair diverges in bench admm)");
   CHECK(settingsError("dual_step: 0\n") == "dual_step: 0 is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
   CHECK(settingsError("sigma_terminal_scale: -0.5\n") ==
         "sigma_terminal_scale: -0.5 is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
@@ -153,7 +155,6 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   s.rho = 10.0;
   s.over_relaxation = 1.5;
   s.coupling_relaxation = 1.0;
-  s.dual_step = 1.3;
   admm::AdmmCore core(p.ptrs, s);
   core.initialize(it0);
   const Eigen::MatrixXd z0 = (it0[0].twist + it0[1].twist + it0[2].twist) / 3.0;
@@ -169,7 +170,7 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   CHECK((core.consensus() - z).norm() <= 1e-12);
   double primal2 = 0.0;
   for (int i = 0; i < 3; ++i) {
-    CHECK((core.dual(i) - 1.3 * (w[i] - z)).norm() <= 1e-12);  // y = 0 + theta (w_i - z)
+    CHECK((core.dual(i) - (w[i] - z)).norm() <= 1e-12);
     primal2 += (it1[static_cast<std::size_t>(i)].twist - z).squaredNorm();
   }
   CHECK(r.primal == Approx(std::sqrt(primal2)).epsilon(1e-12));
@@ -177,19 +178,26 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   const double pair = std::sqrt((it1[0].twist - it1[1].twist).squaredNorm() + (it1[0].twist - it1[2].twist).squaredNorm() +
                                 (it1[1].twist - it1[2].twist).squaredNorm());
   CHECK(r.pairwise == Approx(pair).epsilon(1e-12));
-  // A second update starts from non-zero duals: z2 = mean(w2_i + y1_i), y2_i = y1_i + theta (w2_i - z2).
+  // Dual step theta 1.3 (alpha 1): y1_i = theta (v1_i - z1); a second update from these non-zero
+  // duals: z2 = mean(v2_i + y1_i), y2_i = y1_i + theta (v2_i - z2).
   {
-    admm::AdmmCore c4(p.ptrs, s);
+    admm::AdmmSettings st = s;
+    st.over_relaxation = 1.0;
+    st.dual_step = 1.3;
+    admm::AdmmCore c4(p.ptrs, st);
     c4.initialize(it0);
     c4.update(it1);
-    c4.update(it0);
-    Eigen::MatrixXd w2[3], z2 = Eigen::MatrixXd::Zero(6, 7);
+    Eigen::MatrixXd z1 = Eigen::MatrixXd::Zero(6, 7), z2 = Eigen::MatrixXd::Zero(6, 7), y1[3];
+    for (int i = 0; i < 3; ++i) z1 += it1[static_cast<std::size_t>(i)].twist / 3.0;
     for (int i = 0; i < 3; ++i) {
-      w2[i] = a * it0[static_cast<std::size_t>(i)].twist + (1 - a) * z;
-      z2 += (w2[i] + 1.3 * (w[i] - z)) / 3.0;
+      y1[i] = 1.3 * (it1[static_cast<std::size_t>(i)].twist - z1);
+      CHECK((c4.dual(i) - y1[i]).norm() <= 1e-12);
     }
+    c4.update(it0);
+    for (int i = 0; i < 3; ++i) z2 += (it0[static_cast<std::size_t>(i)].twist + y1[i]) / 3.0;
     CHECK((c4.consensus() - z2).norm() <= 1e-12);
-    for (int i = 0; i < 3; ++i) CHECK((c4.dual(i) - 1.3 * (w[i] - z) - 1.3 * (w2[i] - z2)).norm() <= 1e-12);
+    for (int i = 0; i < 3; ++i)
+      CHECK((c4.dual(i) - y1[i] - 1.3 * (it0[static_cast<std::size_t>(i)].twist - z2)).norm() <= 1e-12);
   }
   // Parameters: the others' joints from their owners, twist target z - y_i, rho, own x.
   ocp::OcpParameters par;
