@@ -251,6 +251,7 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
   const int ncontacts = static_cast<int>(md.contact_frames.size());
   for (int k = 0; k < L_.N; ++k) {
     // Dynamics: dt * (rnea(q, v, a) - sum_c J_c^T lambda_c - S tau) on base and owned rows.
+    const double share_k = forceShareAt(par_, k, L_.N);
     assemble(x, k);
     assembleAcceleration(x, k);
     model::rnea(md, data_, qfull_, vfull_, afull_);
@@ -260,9 +261,9 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
       const Eigen::Vector3d lam(contactForce(x, k, c, 0), contactForce(x, k, c, 1), contactForce(x, k, c, 2));
       tau_.noalias() -= J6_.topRows<3>().transpose() * lam;
       const int lc = contact_local_[static_cast<std::size_t>(c)];
-      if (lc >= 0 && par_.force_share != 1.0) {
+      if (lc >= 0 && share_k != 1.0) {
         // Shared correction: base rows count (share - 1) (lambda - own_forces) more of the own force.
-        const Eigen::Vector3d extra = (par_.force_share - 1.0) * (lam - par_.own_forces.block<3, 1>(3 * lc, k));
+        const Eigen::Vector3d extra = (share_k - 1.0) * (lam - par_.own_forces.block<3, 1>(3 * lc, k));
         tau_.head<6>().noalias() -= J6_.topLeftCorner<3, 6>().transpose() * extra;
       }
     }
@@ -317,6 +318,7 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
 void OcpNlp::computeNodeDynamicsDerivatives(const double* x, int k) {
   const model::Model& md = p_.model;
   const double dt = p_.settings.dt;
+  const double share_k = forceShareAt(par_, k, L_.N);
   assemble(x, k);
   assembleAcceleration(x, k);
   model::computeRNEADerivatives(md, data_, qfull_, vfull_, afull_);
@@ -326,9 +328,9 @@ void OcpNlp::computeNodeDynamicsDerivatives(const double* x, int k) {
     const Eigen::Vector3d minus_lam(-contactForce(x, k, ci, 0), -contactForce(x, k, ci, 1), -contactForce(x, k, ci, 2));
     model::addJacobianTransposeForceDerivative(md, data_, md.contact_frames[c], minus_lam, Dq_);
     const int lc = contact_local_[c];
-    if (lc >= 0 && par_.force_share != 1.0) {
+    if (lc >= 0 && share_k != 1.0) {
       // d/dq of the shared correction's extra base-row term (rows 0..5 only).
-      const Eigen::Vector3d minus_extra = -(par_.force_share - 1.0) * (-minus_lam - par_.own_forces.block<3, 1>(3 * lc, k));
+      const Eigen::Vector3d minus_extra = -(share_k - 1.0) * (-minus_lam - par_.own_forces.block<3, 1>(3 * lc, k));
       DqShare_.setZero();
       model::addJacobianTransposeForceDerivative(md, data_, md.contact_frames[c], minus_extra, DqShare_);
       Dq_.topRows<6>() += DqShare_.topRows<6>();
@@ -395,6 +397,7 @@ void OcpNlp::forEachJacobianEntry(const double* x, bool compute, Emit&& emit) {
   for (int k = 0; k < L_.N; ++k) {
     // Dynamics rows.
     if (compute) computeNodeDynamicsDerivatives(x, k);
+    const double share_k = forceShareAt(par_, k, L_.N);
     for (int r = 0; r < L_.dynamicsRows(); ++r) {
       const int row = L_.dynamics(k) + r;
       const int i = r < 6 ? r : 6 + joints[static_cast<std::size_t>(r - 6)];
@@ -414,7 +417,7 @@ void OcpNlp::forEachJacobianEntry(const double* x, bool compute, Emit&& emit) {
       for (int c = 0; c < L_.nc; ++c) {
         const auto cf = static_cast<std::size_t>(p_.subsystem.contacts[static_cast<std::size_t>(c)]);
         if (!p_.contact_support[cf][static_cast<std::size_t>(i)]) continue;
-        const double share = i < 6 ? par_.force_share : 1.0;  // shared correction (OcpParameters::force_share)
+        const double share = i < 6 ? share_k : 1.0;  // shared correction (OcpParameters::force_share)
         for (int d = 0; d < 3; ++d) emit(row, L_.lambda(k, c) + d, -dt * share * Jc_[cf](d, i));
       }
       for (int b = 0; b < 6; ++b) emit(row, L_.v(k + 1) + b, Mn_(i, b));

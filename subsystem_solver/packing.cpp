@@ -50,6 +50,7 @@ void walkParameters(P& par, C& c) {
   c.scalar(par.sigma_terminal_scale);
   c.matrix(par.own_forces);
   c.scalar(par.force_share);
+  c.scalar(par.force_share_fade);
   c.matrix(par.linear_cost);
   c.matrix(par.others_share);
   c.matrix(par.share_target);

@@ -16,8 +16,8 @@ namespace splitmpc::ocp {
 
 /// Doubles of packParameters: other_q, other_v (n_other x (N+1) each), other_a, (n_other x N),
 /// other_forces (3 n_other_contacts x N), twist_target (6 x (N+1)), rho, rho_tail_scale, proximal_x
-/// (nx x (N+1)), sigma, sigma_terminal_scale, own_forces (3 nc x N), force_share, linear_cost (n), others_share and
-/// share_target (ns x N each), share_weight; column-major matrices one after the other.
+/// (nx x (N+1)), sigma, sigma_terminal_scale, own_forces (3 nc x N), force_share, force_share_fade, linear_cost (n),
+/// others_share and share_target (ns x N each), share_weight; column-major matrices one after the other.
 std::int64_t packedParameterSize(const OcpProblem& problem);
 /// Writes `parameters` (sizes as makeParameters(problem), checked) to out[0 .. packedParameterSize).
 void packParameters(const OcpProblem& problem, const OcpParameters& parameters, double* out);

@@ -129,6 +129,8 @@ void checkParameters(const OcpProblem& p, const OcpParameters& r) {
     throw std::invalid_argument("OcpParameters: rho_tail_scale must be finite and >= 1");
   if (!(r.force_share >= 1.0) || !std::isfinite(r.force_share))
     throw std::invalid_argument("OcpParameters: force_share must be finite and >= 1");
+  if (!(r.force_share_fade >= 0.0 && r.force_share_fade <= 1.0))
+    throw std::invalid_argument("OcpParameters: force_share_fade must be in [0, 1]");
 }
 
 }  // namespace splitmpc::ocp

@@ -70,8 +70,15 @@ struct OcpParameters {
   /// wrench as this one does, so each closes 1 / force_share of the gap left by the last iterate
   /// (plain Jacobi: every subsystem closes all of it, and a correction of the measured state is
   /// applied force_share times). 1: off. Exact at a fixed point (lambda = own_forces).
+  /// force_share_fade in [0, 1] lets the factor fall over the horizon: interval k counts
+  /// forceShareAt(*this, k, N) = 1 + (force_share - 1) (1 - force_share_fade k / N) (0: force_share
+  /// at every interval; 1: from force_share at interval 0 to nearly 1 at the last). A correction
+  /// of the measured state is common to the subsystems at the first intervals; at the newest
+  /// intervals their force changes are the contact events of the new tail, which differ between
+  /// the subsystems and are not repeated by the others.
   Eigen::MatrixXd own_forces;    // 3 nc x N, N, world: this subsystem's forces of the last iterate
   double force_share = 1.0;      // >= 1
+  double force_share_fade = 0.0; // in [0, 1]
   /// n (layout.numVariables()): linear cost term linear_cost . x, the coupling prices of the ADMM
   /// (the other subsystems' base-row multipliers times the derivatives of their base rows with
   /// respect to this subsystem's joints and forces; see CouplingPrices).
@@ -83,6 +90,11 @@ struct OcpParameters {
   Eigen::MatrixXd share_target;  // 6 x N: s_k^prev - mean_j s_j,k^prev - u_k (sharing ADMM)
   double share_weight = 0.0;     // 1 / row unit^2
 };
+
+/// The shared correction's factor of interval k (OcpParameters::force_share, force_share_fade).
+inline double forceShareAt(const OcpParameters& p, int k, int N) {
+  return 1.0 + (p.force_share - 1.0) * (1.0 - p.force_share_fade * k / N);
+}
 
 /// What a solved subsystem reports about its base dynamics rows: mu_k^T d(base rows_k)/d(quantity)
 /// for every joint and contact force of the robot (own and others'), with mu_k the Ipopt

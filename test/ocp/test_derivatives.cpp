@@ -81,6 +81,7 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   par.share_weight = c.sharing ? 30.0 : 0.0;
   if (c.share) {
     par.force_share = 2.0;
+    par.force_share_fade = 0.5;  // the factor falls from 2 at interval 0 towards 1.5 (forceShareAt)
     for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
   }
   f.nlp->setParameters(par);
@@ -177,6 +178,47 @@ TEST_CASE("shared correction: exact at a fixed point, the base rows count force_
   CHECK(base_moved > 1e-3);        // dt * |J^T e_z| ~ 0.01: the test sees the term
   CHECK(base_err <= 1e-10);        // linear in the force: equal up to round-off
   CHECK(joint_moved <= 1e-12);
+}
+
+TEST_CASE("shared correction fades over the horizon: interval k counts 1 + (share - 1) (1 - fade k / N) times",
+          "[derivatives]") {
+  Fixture f = makeFixture(Case{"quadruped", true}, 12);
+  const ocp::Layout& L = f.problem->layout;
+  ocp::OcpParameters par = f.nlp->parameters();
+  // own_forces 1 N below the point's in z: the correction's term is (share_k - 1) dt J_base^T e_z
+  // per own contact and interval, linear in (share_k - 1).
+  for (int k = 0; k < L.N; ++k)
+    for (int c = 0; c < L.nc; ++c) {
+      par.own_forces.block<3, 1>(3 * c, k) = f.x.segment<3>(L.lambda(k, c));
+      par.own_forces(3 * c + 2, k) -= 1.0;
+    }
+  Eigen::VectorXd g1, g_full, g_fade;
+  par.force_share = 1.0;
+  f.nlp->setParameters(par);
+  f.nlp->evaluateConstraints(f.x, g1);
+  par.force_share = 2.0;
+  par.force_share_fade = 0.0;
+  f.nlp->setParameters(par);
+  f.nlp->evaluateConstraints(f.x, g_full);
+  par.force_share_fade = 1.0;
+  f.nlp->setParameters(par);
+  f.nlp->evaluateConstraints(f.x, g_fade);
+  double err = 0.0, last_ratio = 0.0, moved = 0.0;
+  for (int k = 0; k < L.N; ++k)
+    for (int r = 0; r < 6; ++r) {
+      const int row = L.dynamics(k) + r;
+      const double full = g_full[row] - g1[row], faded = g_fade[row] - g1[row];
+      err = std::max(err, std::abs(faded - (1.0 - static_cast<double>(k) / L.N) * full));
+      moved = std::max(moved, std::abs(full));
+      if (k == L.N - 1 && std::abs(full) > 1e-6) last_ratio = std::max(last_ratio, std::abs(faded / full));
+    }
+  INFO("base rows moved by up to " << moved << "; error of the faded term " << err << "; last interval's ratio " << last_ratio);
+  CHECK(moved > 1e-3);               // the term is seen (dt |J^T e_z| ~ 0.01)
+  CHECK(err <= 1e-10);               // linear in the factor: equal up to round-off
+  CHECK(last_ratio <= 1.0 / L.N + 1e-9);  // the last interval keeps 1 / N of it (a factor ignored: 1)
+  // A fade outside [0, 1] never reaches the solver.
+  par.force_share_fade = 1.5;
+  CHECK_THROWS_WITH(f.nlp->setParameters(par), Catch::Contains("force_share_fade must be in [0, 1]"));
 }
 
 TEST_CASE("cost gradient matches central differences and the GN Hessian is exact for linear residuals", "[derivatives]") {

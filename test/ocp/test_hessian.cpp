@@ -86,6 +86,7 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
     for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
     // Shared correction on (ADMM share_base_correction with two subsystems with base rows).
     par.force_share = 2.0;
+    par.force_share_fade = 0.5;  // the factor falls over the horizon (forceShareAt)
     for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
     for (Eigen::Index i = 0; i < par.others_share.size(); ++i) par.others_share.data()[i] = 0.1 * n(rng);
     for (Eigen::Index i = 0; i < par.share_target.size(); ++i) par.share_target.data()[i] = 0.1 * n(rng);

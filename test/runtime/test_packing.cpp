@@ -37,6 +37,9 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       a.rho_tail_scale = 7.5;
       a.sigma = 0.5;
       a.sigma_terminal_scale = 0.25;
+      randomize(a.own_forces, rng);
+      a.force_share = 2.0;
+      a.force_share_fade = 0.75;
       std::vector<double> buf(static_cast<std::size_t>(ocp::packedParameterSize(p)), -1.0);
       ocp::packParameters(p, a, buf.data());
       ocp::unpackParameters(p, buf.data(), b);
@@ -51,6 +54,9 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       CHECK(b.rho_tail_scale == a.rho_tail_scale);
       CHECK(b.sigma == a.sigma);
       CHECK(b.sigma_terminal_scale == a.sigma_terminal_scale);
+      CHECK(b.own_forces == a.own_forces);
+      CHECK(b.force_share == a.force_share);
+      CHECK(b.force_share_fade == a.force_share_fade);
       // Wrong sizes are refused.
       ocp::OcpParameters bad = ocp::makeParameters(p);
       bad.twist_target.resize(6, 3);
