@@ -22,6 +22,9 @@ coupling_prices: false    # true: each local cost prices its joints and forces b
                           # optimum; needs converged local solves: with 1 Ipopt iteration at N = 50 the ADMM does not converge, see admm.hpp)
 share_base_correction: true # true: each of the S_b subsystems with base rows closes 1 / S_b of the base-wrench gap of the last iterate
                              # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm.hpp
+share_correction_fade: 1.0  # in [0, 1]: interval k counts them 1 + (S_b - 1) (1 - fade k / N) times (0: S_b at every interval); the
+                             # newest intervals' changes are contact events that differ between the subsystems (docs/distributed.md,
+                             # "The shared correction over the horizon")
 wrench_sharing: true     # true: sharing ADMM on the base rows (each subsystem's rows = its share + the others'; one dual u): the
                           # fixed point is the centralized optimum with split_base_cost true (docs/distributed.md); excludes coupling_prices
 share_weight: 100.0       # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0; 100 holds

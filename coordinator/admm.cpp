@@ -55,6 +55,8 @@ void validateAdmmSettings(const AdmmSettings& s) {
         formatNumber(s.accept_infeasibility) + " is outside (0, 1) (expected a violation bound in (0, 1))");
   check(s.coupling_relaxation > 0.0 && s.coupling_relaxation <= 1.0, f, "coupling_relaxation",
         formatNumber(s.coupling_relaxation) + " is outside (0, 1] (expected beta in (0, 1])");
+  check(s.share_correction_fade >= 0.0 && s.share_correction_fade <= 1.0, f, "share_correction_fade",
+        formatNumber(s.share_correction_fade) + " is outside [0, 1] (expected the fall of the shared correction over the horizon, in [0, 1])");
   check(s.share_weight > 0.0 && std::isfinite(s.share_weight), f, "share_weight",
         formatNumber(s.share_weight) + " is not a positive number (expected w > 0, 1 / row unit^2)");
   check(!(s.wrench_sharing && s.coupling_prices), f, "wrench_sharing",
@@ -77,7 +79,7 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root.IsNull()) return s;
   onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "dual_step", "adaptive_rho",
                            "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
-                           "coupling_prices", "share_base_correction", "wrench_sharing", "share_weight"});
+                           "coupling_prices", "share_base_correction", "share_correction_fade", "wrench_sharing", "share_weight"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["rho_tail_scale"]) s.rho_tail_scale = number(path, root["rho_tail_scale"], "rho_tail_scale");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
@@ -94,6 +96,8 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["coupling_prices"]) s.coupling_prices = boolean(path, root["coupling_prices"], "coupling_prices");
   if (root["share_base_correction"])
     s.share_base_correction = boolean(path, root["share_base_correction"], "share_base_correction");
+  if (root["share_correction_fade"])
+    s.share_correction_fade = number(path, root["share_correction_fade"], "share_correction_fade");
   if (root["wrench_sharing"]) s.wrench_sharing = boolean(path, root["wrench_sharing"], "wrench_sharing");
   if (root["share_weight"]) s.share_weight = number(path, root["share_weight"], "share_weight");
   if (root["coupling_relaxation"]) s.coupling_relaxation = number(path, root["coupling_relaxation"], "coupling_relaxation");
@@ -322,6 +326,7 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   out.sigma = settings_.sigma;
   out.sigma_terminal_scale = settings_.sigma_terminal_scale;
   out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
+  out.force_share_fade = settings_.share_correction_fade;
   out.own_forces = iterates_[static_cast<std::size_t>(i)].forces;
   if (settings_.wrench_sharing) {
     sharingParameters(i, out);
@@ -374,7 +379,7 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
     const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
     for (int k = 0; k < N_; ++k)
       for (int d = 0; d < 3; ++d)
-        out.linear_cost[L.lambda(k, c) + d] += M.forces(3 * cg + d, k) - out.force_share * own_price(mine.forces, 3 * cg + d, k);
+        out.linear_cost[L.lambda(k, c) + d] += M.forces(3 * cg + d, k) - ocp::forceShareAt(out, k, N_) * own_price(mine.forces, 3 * cg + d, k);
   }
 }
 
@@ -423,7 +428,7 @@ void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
     for (int c = 0; c < L.nc; ++c) {
       const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
       for (int k = 0; k < N_; ++k)
-        for (int d = 0; d < 3; ++d) out.linear_cost[L.lambda(k, c) + d] -= (out.force_share - 1.0) * mine.forces(3 * cg + d, k);
+        for (int d = 0; d < 3; ++d) out.linear_cost[L.lambda(k, c) + d] -= (ocp::forceShareAt(out, k, N_) - 1.0) * mine.forces(3 * cg + d, k);
     }
   const double back = -(S - 1.0) / S;
   for (int k = 0; k <= N_; ++k) {

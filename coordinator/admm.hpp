@@ -128,6 +128,15 @@ struct AdmmSettings {
   // ADMM iteration per cycle the correction is applied S_b times (the front/hind force split
   // oscillates with period two cycles). Exact at a fixed point.
   bool share_base_correction = false;
+  // The shared correction falls over the horizon: interval k counts its own forces'
+  // change 1 + (S_b - 1) (1 - share_correction_fade k / N) times (ocp::forceShareAt), in [0, 1]
+  // (0: S_b times at every interval). A correction of the measured state is the same for every
+  // subsystem and sits at the first intervals; at the newest intervals the force changes are the
+  // contact events entering the horizon, and there the subsystems change their forces in
+  // opposite directions (at a landing, lateral forces between the two halves), so counting
+  // one's own change S_b times doubles their disagreement (docs/distributed.md, "The shared
+  // correction over the horizon"). Exact at a fixed point, like the correction itself.
+  double share_correction_fade = 0.0;
   // Wrench sharing (sharing ADMM on the base dynamics): the base rows of each of the S_b
   // subsystems with base rows carry a share s_i (6 per interval, row units): rows_i = s_i +
   // sum_{j != i} s_j^prev, and the coupling sum_i s_i = 0 (the whole robot's base rows) is

@@ -3,6 +3,7 @@
 // and determinism of the in-process driver (two runs give bitwise equal iterates).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -69,12 +70,13 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(s.ipopt_iterations == 3);  // config/admm.yaml: three per ADMM iteration, as the centralized MPC's solver.max_iter
   CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the default is 1)
   CHECK(s.dual_step == 1.6);             // config/admm.yaml: Glowinski's longer dual step (the default is 1)
+  CHECK(s.share_correction_fade == 1.0); // config/admm.yaml: the shared correction falls over the horizon (the default is 0)
   CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");
   CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
         "rhoo (line 1): unknown key (expected one of: rho, rho_tail_scale, sigma, sigma_terminal_scale, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
-        "dual_step, adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, wrench_sharing, share_weight)");
+        "dual_step, adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, share_correction_fade, wrench_sharing, share_weight)");
   CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
         "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
@@ -86,6 +88,8 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(settingsError("dual_step: 1.3\nover_relaxation: 1.5\n") ==
         "dual_step: 1.3 together with over_relaxation 1.5 (expected one of the two at 1: the pair diverges in bench admm)");
   CHECK(settingsError("dual_step: 0\n") == "dual_step: 0 is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
+  CHECK(settingsError("share_correction_fade: 1.5\n") ==
+        "share_correction_fade: 1.5 is outside [0, 1] (expected the fall of the shared correction over the horizon, in [0, 1])");
   CHECK(settingsError("sigma_terminal_scale: -0.5\n") ==
         "sigma_terminal_scale: -0.5 is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
 }
@@ -407,9 +411,58 @@ TEST_CASE("core: share_base_correction hands each subsystem with base rows force
       INFO(parts[static_cast<std::size_t>(i)].name << " share " << share);
       const double expected = share && parts[static_cast<std::size_t>(i)].nc() > 0 ? 2.0 : 1.0;
       CHECK(par.force_share == expected);
+      CHECK(par.force_share_fade == as.share_correction_fade);
       CHECK(par.own_forces.rows() == 3 * parts[static_cast<std::size_t>(i)].nc());
       CHECK((par.own_forces - its[static_cast<std::size_t>(i)].forces).norm() == 0.0);
     }
+  }
+}
+
+TEST_CASE("core: with coupling prices, share_correction_fade scales the own force prices taken back per interval", "[core]") {
+  // Without wrench sharing the forces of a subsystem with base rows pay M - share_k pi_i (M the
+  // averaged prices, pi_i its own, share_k = forceShareAt): fade 0.5 against fade 0 moves the force
+  // entry of interval k by exactly 0.5 (k / N) pi_i, whatever M is.
+  const int N = 4;
+  const Problems p("quadruped", "quadruped_front_hind", N);
+  admm::AdmmSettings as = test::admmSettings();
+  as.wrench_sharing = false;
+  as.coupling_prices = true;
+  as.share_base_correction = true;
+  std::mt19937 rng(13);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<admm::SubsystemIterate> its = randomIterates(p, rng);
+  for (std::size_t i = 0; i < its.size(); ++i) {
+    ocp::CouplingPrices& pr = its[i].prices;
+    pr = ocp::makeCouplingPrices(*p.ptrs[i]);
+    for (Eigen::MatrixXd* m : {&pr.q, &pr.v, &pr.a, &pr.forces, &pr.base_q, &pr.base_v, &pr.base_a})
+      for (Eigen::Index e = 0; e < m->size(); ++e) m->data()[e] = n(rng);
+  }
+  as.share_correction_fade = 0.0;
+  admm::AdmmCore flat(p.ptrs, as);
+  as.share_correction_fade = 0.5;
+  admm::AdmmCore faded(p.ptrs, as);
+  flat.initialize(its);
+  faded.initialize(its);
+  for (int i = 0; i < 2; ++i) {
+    ocp::OcpParameters a, b;
+    flat.parameters(i, a);
+    faded.parameters(i, b);
+    CHECK(a.force_share == 2.0);
+    CHECK(b.force_share_fade == 0.5);
+    const ocp::Layout& L = p.ptrs[static_cast<std::size_t>(i)]->layout;
+    const auto& contacts = p.ptrs[static_cast<std::size_t>(i)]->subsystem.contacts;
+    double err = 0.0, moved = 0.0;
+    for (int k = 0; k < N; ++k)
+      for (int c = 0; c < L.nc; ++c)
+        for (int d = 0; d < 3; ++d) {
+          const int e = L.lambda(k, c) + d;
+          const double pi = its[static_cast<std::size_t>(i)].prices.forces(3 * contacts[static_cast<std::size_t>(c)] + d, k);
+          err = std::max(err, std::abs((b.linear_cost[e] - a.linear_cost[e]) - 0.5 * k / N * pi));
+          moved = std::max(moved, std::abs(b.linear_cost[e] - a.linear_cost[e]));
+        }
+    INFO("subsystem " << i << ": force prices moved by up to " << moved << ", error " << err);
+    CHECK(moved > 0.1);     // random prices of order 1: the fade is seen
+    CHECK(err <= 1e-12);    // the same arithmetic in another order
   }
 }
 
@@ -497,20 +550,27 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
   CHECK(std::abs(r.base_rows - (next[0].share + next[1].share).norm()) <= 1e-12);
   check(next, u);
   // With share_base_correction too, the own forces count force_share = S_b = 2 times in the own
-  // rows, and their conditions take back (2 - 1) of their own prices.
+  // rows, and their conditions take back (2 - 1) of their own prices; with share_correction_fade
+  // 0.5 interval k counts 1 + (1 - 0.5 k / N) times and takes back (1 - 0.5 k / N).
   admm::AdmmSettings both = as;
   both.share_base_correction = true;
+  both.share_correction_fade = 0.5;
   admm::AdmmCore core2(ptrs, both);
   core2.initialize(its);
   for (int i = 0; i < 2; ++i) {
     ocp::OcpParameters par;
     core2.parameters(i, par);
     CHECK(par.force_share == 2.0);
+    CHECK(par.force_share_fade == 0.5);
     const ocp::Layout& L = ptrs[static_cast<std::size_t>(i)]->layout;
     const auto& contacts = parts[static_cast<std::size_t>(i)].contacts;
-    for (int c = 0; c < L.nc; ++c)
-      for (int d = 0; d < 3; ++d)
-        CHECK(std::abs(par.linear_cost[L.lambda(1, c) + d] + its[static_cast<std::size_t>(i)].prices.forces(3 * contacts[static_cast<std::size_t>(c)] + d, 1)) <= 1e-12);
+    for (int k = 0; k < N; ++k) {
+      const double back = 1.0 - 0.5 * k / N;
+      for (int c = 0; c < L.nc; ++c)
+        for (int d = 0; d < 3; ++d)
+          CHECK(std::abs(par.linear_cost[L.lambda(k, c) + d] +
+                         back * its[static_cast<std::size_t>(i)].prices.forces(3 * contacts[static_cast<std::size_t>(c)] + d, k)) <= 1e-12);
+    }
   }
   // Validation: sharing excludes the coupling prices.
   admm::AdmmSettings bad = as;
