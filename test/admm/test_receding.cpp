@@ -1,26 +1,35 @@
 // Fig. 4 (right): receding horizon with ONE ADMM iteration per MPC cycle (3 Ipopt iterations per
-// subsystem, see below) over 100 cycles of a trot reference; the consensus residual stays at most 1e-2.
+// subsystem, see below) over 100 cycles of a trot reference; issue 5 asks that the consensus
+// residual stay at most 1e-2 (met with the stiff tail below, not with the closed-loop settings).
 // The next initial state is the merged plan's node 1 (a perfect model of the robot, no simulator).
-// Residual per cycle goes to <build>/admm/receding_<robot>.csv.
+// Residual per cycle goes to <build>/admm/receding_<robot>[_<label>].csv.
 // After each shift the forces of the new last interval handed to the others follow the next
 // contact schedule, scaled to the load the repeated interval carried, and each subsystem's own
 // iterate takes the same values (AdmmDriver::shift(next)); without the schedule, stale tail forces
 // made local solves infeasible within ~10 cycles.
 // Every 10 cycles the merged plan is compared with the centralized optimum from the same state
 // (largest base twist and joint difference over the horizon, reported).
-// NOT MET yet (hidden, tag [.goal]: the default run holds no case that cannot fail;
-// `splitmpc_test_admm "[goal]"` runs and measures them): with config/admm.yaml's closed-loop
-// settings (rho 10 at node 0 growing to 300 at node N, rho_tail_scale 30; the newest interior
-// node keeps its dual at a shift; sigma_terminal_scale 0; dual_step 1.6) the residual sits at mean
-// 6.7e-3, worst 0.015 (quadruped) and 8.4e-3, 0.017 (arm) (with dual_step 1: 8.6e-3 / 0.015 and
-// 1.1e-2 / 0.019; with one rho for every node and the paper's proximal term: 0.084 / 0.145 and
-// 0.085 / 0.137), no local solve rejected, the merged plans within 0.064 / 0.075 (base twist) and
-// 0.057 / 0.066 rad (joints) of the centralized ones (one rho: 0.052 / 0.049 and 0.050 / 0.047).
-// The worst cycles are the newest node at a landing (quadruped) and stretches of the gait period
-// in which the copies' vertical velocity and pitch rate disagree over the whole horizon (arm). A
-// stiffer tail (rho_tail_scale 100 with dual_step 1: 0.0108 / 0.0114) comes closer, and from 100
-// on the closed loop loses its push margins (docs/distributed.md, "A consensus weight growing over
-// the horizon", "The newest nodes", "The dual step").
+//
+// Two settings (docs/distributed.md, "The shared correction over the horizon"):
+// - config/admm.yaml with a stiffer tail, rho_tail_scale 100 (rho 10 at node 0 growing to 1000 at
+//   node N): the bound holds, measured worst 8.2e-3 (quadruped) and 7.9e-3 (arm), mean 2.8e-3 and
+//   4.4e-3, no local solve rejected; the merged plans 0.089 / 0.10 (base twist) and 0.074 / 0.088
+//   rad (joints) from the centralized ones. These cases run by default. The closed loop does not
+//   ship it: in scripts/demo (N = 50, pushes) the quadruped then overshoots the commanded 0.3 m/s
+//   by a third (seeds 3, 81) or tilts 0.26 rad with about 90 rejected local solves in 250 cycles
+//   (seeds 36, 51), and the arm robot tilts 0.22 to 0.32 rad.
+// - config/admm.yaml as shipped for the closed loop (rho_tail_scale 30): hidden ([.goal]; run with
+//   `splitmpc_test_admm "[goal]"`), NOT MET: mean 5.7e-3, worst 0.0144 (quadruped) and 7.5e-3,
+//   0.0133 (arm) (before the shared correction faded over the horizon: 6.7e-3 / 0.0149 and
+//   8.4e-3 / 0.0170), no local solve rejected, the merged plans within 0.065 / 0.072 (base twist)
+//   and 0.057 / 0.065 rad (joints) of the centralized ones.
+// With the closed-loop settings the worst cycles are contact events at the newest intervals (at a
+// landing the halves' lateral forces change in opposite directions, and each half's copy of the
+// base sees only its own change until the next iteration; share_correction_fade keeps the shared
+// correction from doubling it there).
+// The stiff-tail cases also bound the distance to the centralized plan: a consensus frozen to z
+// (one rho of 1e4 at every node, docs/distributed.md) strays 0.177 (twist) and 0.157 rad (joints)
+// from it; 0.12 and 0.10 lie between that and the measured 0.089 to 0.10 and 0.074 to 0.088.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -36,10 +45,14 @@ namespace {
 constexpr int kCycles = 100;
 constexpr int kNodes = 20;  // 0.2 s horizon (run time; see test_convergence.cpp)
 
-void receding(const std::string& robot_name, const std::string& partition) {
+/// rho_tail_scale 0: config/admm.yaml's; `label` names the CSV. max_twist_gap, max_joint_gap: bounds on
+/// the distance to the centralized plan (0: not checked).
+void receding(const std::string& robot_name, const std::string& partition, double rho_tail_scale, const std::string& label,
+              double max_twist_gap, double max_joint_gap) {
   const model::RobotDescription robot = test::loadRobot(robot_name);
   const ocp::OcpSettings os = test::ocpSettings(kNodes);
   admm::AdmmSettings as = test::admmSettings();
+  if (rho_tail_scale > 0.0) as.rho_tail_scale = rho_tail_scale;
   // Ipopt iterations per ADMM iteration in the MPC loop: one interior-point iteration does not
   // restore feasibility after the shift and a new contact schedule (the OCP bench: violation ~1
   // after 1 iteration, 1e-4 after 3), so the MPC cycle takes 3, as the centralized MPC does.
@@ -81,28 +94,41 @@ void receding(const std::string& robot_name, const std::string& partition) {
     }
 
   }
-  const std::string csv = test::outputDir() + "/receding_" + robot_name + ".csv";
+  const std::string csv = test::outputDir() + "/receding_" + robot_name + (label.empty() ? "" : "_" + label) + ".csv";
   std::ofstream f(csv);
   f << "cycle,residual\n";
   for (std::size_t i = 0; i < res.size(); ++i) f << i + 1 << ',' << res[i] << '\n';
   const double worst = *std::max_element(res.begin(), res.end());
   double mean = 0.0;
   for (double r : res) mean += r / kCycles;
-  WARN(robot_name << " (" << partition << "): start " << start.size() << " ADMM iterations to ||r|| "
+  WARN(robot_name << " (" << partition << ", rho_tail_scale " << as.rho_tail_scale << "): start " << start.size() << " ADMM iterations to ||r|| "
                   << start.back().residuals.primal << "; over " << kCycles << " cycles of 1 ADMM iteration: mean ||r|| "
                   << mean << ", worst " << worst << "; rejected local solves " << rejected
                   << "; largest distance to the centralized plan (every 10 cycles): base twist " << twist_gap
                   << ", joints " << joint_gap << " rad; CSV " << csv);
   CHECK(rejected == 0);
   CHECK(worst <= 1e-2);  // issue 5's bound (the paper reports the order of 1e-3)
+  if (max_twist_gap > 0.0) CHECK(twist_gap <= max_twist_gap);
+  if (max_joint_gap > 0.0) CHECK(joint_gap <= max_joint_gap);
 }
 
 }  // namespace
 
-TEST_CASE("receding: quadruped front/hind, one ADMM iteration per cycle, residual <= 1e-2", "[receding][.goal]") {
-  receding("quadruped", "quadruped_front_hind");
+TEST_CASE("receding: quadruped front/hind, one ADMM iteration per cycle, stiff tail, residual <= 1e-2", "[receding]") {
+  receding("quadruped", "quadruped_front_hind", 100.0, "tail100", 0.12, 0.10);
 }
 
-TEST_CASE("receding: quadruped with arm front/hind/arm, one ADMM iteration per cycle, residual <= 1e-2", "[receding][.goal]") {
-  receding("quadruped_arm", "quadruped_arm_front_hind_arm");
+TEST_CASE("receding: quadruped with arm front/hind/arm, one ADMM iteration per cycle, stiff tail, residual <= 1e-2",
+          "[receding]") {
+  receding("quadruped_arm", "quadruped_arm_front_hind_arm", 100.0, "tail100", 0.12, 0.10);
+}
+
+TEST_CASE("receding: quadruped front/hind, one ADMM iteration per cycle, closed-loop settings, residual <= 1e-2",
+          "[receding][.goal]") {
+  receding("quadruped", "quadruped_front_hind", 0.0, "", 0.0, 0.0);
+}
+
+TEST_CASE("receding: quadruped with arm front/hind/arm, one ADMM iteration per cycle, closed-loop settings, residual <= 1e-2",
+          "[receding][.goal]") {
+  receding("quadruped_arm", "quadruped_arm_front_hind_arm", 0.0, "", 0.0, 0.0);
 }
