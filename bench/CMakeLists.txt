@@ -2,6 +2,8 @@
 # scripts/bench SUITE, each writing build/bench/<suite>.json through report.hpp.
 add_library(splitmpc_bench report.cpp)
 target_include_directories(splitmpc_bench PUBLIC ${PROJECT_SOURCE_DIR})
+# The default --out: <build>/bench wherever a suite is started from (not a folder of the working directory).
+target_compile_definitions(splitmpc_bench PRIVATE SPLITMPC_BENCH_OUT_DIR="${CMAKE_BINARY_DIR}/bench")
 
 function(splitmpc_add_bench suite source)
   add_executable(splitmpc_bench_${suite} ${source})

@@ -130,7 +130,7 @@ std::string Report::write(const std::string& dir) const {
 std::string outputDir(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--out") == 0) return argv[i + 1];
-  return "bench";
+  return SPLITMPC_BENCH_OUT_DIR;
 }
 
 double summaryValue(const std::string& text, const std::string& key, int indent) {
@@ -164,7 +164,7 @@ void printUsage(std::FILE* to, const std::string& suite, const std::string& desc
   std::fprintf(to, "usage: splitmpc_bench_%s [OPTION ...]   (or scripts/bench %s -- OPTION ...)\n%s\n", suite.c_str(),
                suite.c_str(), description.c_str());
   std::vector<Option> all = options;
-  all.push_back({"--out", "DIR", "folder of " + suite + ".json (scripts/bench: build/bench)"});
+  all.push_back({"--out", "DIR", "folder of " + suite + ".json (default: " SPLITMPC_BENCH_OUT_DIR ", as scripts/bench)"});
   all.push_back({"--help", "", "this text"});
   for (const Option& o : all) {
     const std::string left = o.name + (o.value.empty() ? "" : " " + o.value);

@@ -50,7 +50,8 @@ class Report {
   std::vector<Figure> figures_;
 };
 
-/// The output folder for suites: the value of `--out DIR` in argv, else "bench".
+/// The output folder for suites: the value of `--out DIR` in argv, else the build tree's bench/
+/// (the same as scripts/bench, whatever the working directory).
 std::string outputDir(int argc, char** argv);
 
 /// The whole text of a file ("" if it cannot be read).
