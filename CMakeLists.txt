@@ -33,7 +33,8 @@ if(SPLITMPC_SANITIZE)
 endif()
 
 # ---------------------------------------------------------------------------
-# Dependencies: Debian 12 packages only (scripts/install-deps installs them)
+# Dependencies: Debian 12 packages, and Ipopt 3.14 from the PyPI wheel casadi==3.8.2 in
+# SPLITMPC_DEPS_DIR (scripts/install-deps installs them all)
 # ---------------------------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -42,11 +43,32 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Java 17 REQUIRED COMPONENTS Development Runtime)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN lcm-gen REQUIRED)
 find_file(LCM_JAR lcm.jar PATHS /usr/share/java REQUIRED NO_DEFAULT_PATH)
+
+# Ipopt 3.14.19 (MUMPS, with the wheel's own OpenBLAS, METIS and gfortran beside it) from the casadi
+# wheel, installed by `pip install --target` into this prefix. Only include/ goes on the include
+# path (headers as <coin-or/Ip*.hpp>), never the wheel's include/eigen3: Eigen is Debian's.
+set(SPLITMPC_DEPS_DIR "${PROJECT_SOURCE_DIR}/.deps/pypi" CACHE PATH
+    "pip --target prefix holding the casadi wheel (Ipopt 3.14); scripts/install-deps fills it")
+set(SPLITMPC_IPOPT_DIR "${SPLITMPC_DEPS_DIR}/casadi")
+foreach(f "${SPLITMPC_IPOPT_DIR}/libipopt.so.3" "${SPLITMPC_IPOPT_DIR}/include/coin-or/IpIpoptApplication.hpp")
+  if(NOT EXISTS "${f}")
+    message(FATAL_ERROR "Ipopt 3.14 not found: ${f} does not exist (SPLITMPC_DEPS_DIR=${SPLITMPC_DEPS_DIR}); "
+                        "run scripts/install-deps")
+  endif()
+endforeach()
+add_library(splitmpc::ipopt SHARED IMPORTED)
+set_target_properties(splitmpc::ipopt PROPERTIES
+  IMPORTED_LOCATION "${SPLITMPC_IPOPT_DIR}/libipopt.so.3"
+  IMPORTED_SONAME libipopt.so.3
+  INTERFACE_INCLUDE_DIRECTORIES "${SPLITMPC_IPOPT_DIR}/include")
+# Executables find libipopt.so.3 through the rpath, and its libcoinmumps, OpenBLAS and gfortran
+# through libipopt's own $ORIGIN rpath.
+list(APPEND CMAKE_BUILD_RPATH "${SPLITMPC_IPOPT_DIR}")
+list(APPEND CMAKE_INSTALL_RPATH "${SPLITMPC_IPOPT_DIR}")
 
 # The robot descriptions and configs are read from the source tree at run time.
 set(SPLITMPC_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")

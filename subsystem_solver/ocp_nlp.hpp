@@ -14,7 +14,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <coin/IpTNLP.hpp>
+#include <coin-or/IpTNLP.hpp>
 
 #include "model/model.hpp"
 #include "subsystem_solver/problem.hpp"

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include <coin/IpSolveStatistics.hpp>
+#include <coin-or/IpSolveStatistics.hpp>
 
 namespace splitmpc::ocp {
 
@@ -16,7 +16,10 @@ SubsystemSolver::SubsystemSolver(const OcpProblem& problem) : problem_(problem) 
   o.SetIntegerValue("print_level", s.print_level);
   o.SetStringValue("linear_solver", "mumps");
   o.SetIntegerValue("mumps_permuting_scaling", s.mumps_permuting_scaling);
-  o.SetStringValue("fixed_variable_treatment", "make_parameter");
+  // Fixed variables (e.g. a swing foot's forces) leave the problem without bound multipliers, as
+  // in Ipopt 3.11: 3.14's make_parameter returns multipliers for them, and once such a variable
+  // is free again (touch-down, after the shift) they warm-start it far from complementarity.
+  o.SetStringValue("fixed_variable_treatment", "make_parameter_nodual");
   o.SetStringValue("hessian_approximation", s.hessian == HessianMode::LimitedMemory ? "limited-memory" : "exact");
   o.SetNumericValue("tol", s.tol);
   o.SetNumericValue("constr_viol_tol", s.constr_viol_tol);

@@ -8,7 +8,7 @@
 #include <memory>
 
 #include <Eigen/Core>
-#include <coin/IpIpoptApplication.hpp>
+#include <coin-or/IpIpoptApplication.hpp>
 
 #include "subsystem_solver/ocp_nlp.hpp"
 #include "subsystem_solver/problem.hpp"

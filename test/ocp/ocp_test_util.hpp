@@ -1,8 +1,13 @@
 #pragma once
 // Shared helpers of the OCP tests: robots, settings, random NLP points and perturbed standing
 // states (all seeded).
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <random>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -24,6 +29,29 @@ inline ocp::OcpSettings settingsWithNodes(int nodes) {
   ocp::OcpSettings s = ocp::loadOcpSettings(std::string(SPLITMPC_CONFIG_DIR) + "/ocp.yaml");
   s.nodes = nodes;
   return s;
+}
+
+/// The entries of Ipopt's derivative checker output (file_print_level 4: the flagged lines, "* "
+/// first) that are errors by Ipopt 3.11's criterion |approx - exact| / max(|approx|, 1) >= tol.
+/// Ipopt 3.14 divides by max(|approx|, derivative_test_tol) instead (its ChangeLog, 3.14.0, #487):
+/// entries below 1 are then judged relative to themselves, and one whose exact value is 0 is
+/// flagged as soon as the forward difference's round-off (about 2e-16 |g| / 1e-8) exceeds 1e-8.
+/// 3.14 flags every entry 3.11's criterion does, so none is missed here.
+inline std::vector<std::string> derivativeCheckerErrors(const std::string& output, double tol = 1e-4) {
+  std::vector<std::string> errors;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("* ", 0) != 0) continue;
+    const std::size_t eq = line.find("] = "), tilde = line.find('~');
+    if (eq == std::string::npos || tilde == std::string::npos) {
+      errors.push_back(line);  // not a line of the known format: count it
+      continue;
+    }
+    const double exact = std::strtod(line.c_str() + eq + 4, nullptr);
+    const double approx = std::strtod(line.c_str() + tilde + 1, nullptr);
+    if (!(std::abs(approx - exact) / std::max(std::abs(approx), 1.0) < tol)) errors.push_back(line);
+  }
+  return errors;
 }
 
 /// A random NLP point: per node a random configuration near the nominal one (base within 0.1 m,

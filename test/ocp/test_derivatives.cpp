@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
-#include <coin/IpIpoptApplication.hpp>
+#include <coin-or/IpIpoptApplication.hpp>
 
 #include "ocp_test_util.hpp"
 #include "subsystem_solver/ocp_nlp.hpp"
@@ -370,8 +370,12 @@ TEST_CASE("Ipopt derivative_test (first order) detects no error", "[derivatives]
     const std::string s = text.str();
     INFO(c.robot << ":\n" << s.substr(0, 3000));
     // Ipopt's checker: forward differences with relative step 1e-8, an entry is an error when
-    // its relative deviation exceeds derivative_test_tol = 1e-4.
-    CHECK(s.find("No errors detected by derivative checker") != std::string::npos);
+    // its relative deviation exceeds derivative_test_tol = 1e-4 (relative to max(|approx|, 1), as
+    // Ipopt 3.11 counted: test::derivativeCheckerErrors).
+    CHECK(s.find("Starting derivative checker for first derivatives") != std::string::npos);
+    const std::vector<std::string> errors = test::derivativeCheckerErrors(s);
+    INFO(errors.size() << " errors, the first: " << (errors.empty() ? "" : errors.front()));
+    CHECK(errors.empty());
   }
 }
 

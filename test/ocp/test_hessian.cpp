@@ -11,7 +11,7 @@
 #include <sstream>
 #include <utility>
 
-#include <coin/IpIpoptApplication.hpp>
+#include <coin-or/IpIpoptApplication.hpp>
 
 #include "ocp_test_util.hpp"
 #include "subsystem_solver/ocp_nlp.hpp"
@@ -245,9 +245,12 @@ TEST_CASE("Ipopt derivative_test (second order) detects no error with the exact 
   INFO(s.substr(0, 4000));
   // The second-order part ran (its header is printed) and found nothing: forward differences of
   // the gradients with relative step 1e-8, an error is a relative deviation above
-  // derivative_test_tol = 1e-4.
+  // derivative_test_tol = 1e-4 (relative to max(|approx|, 1), as Ipopt 3.11 counted:
+  // test::derivativeCheckerErrors).
   CHECK(s.find("second derivatives") != std::string::npos);
-  CHECK(s.find("No errors detected by derivative checker") != std::string::npos);
+  const std::vector<std::string> errors = test::derivativeCheckerErrors(s);
+  INFO(errors.size() << " errors, the first: " << (errors.empty() ? "" : errors.front()));
+  CHECK(errors.empty());
 }
 
 TEST_CASE("standing: the exact Hessian reaches the Gauss-Newton plan", "[hessian][standing]") {
