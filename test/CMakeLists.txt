@@ -16,6 +16,7 @@ target_include_directories(splitmpc_test_alloc_counter PUBLIC ${CMAKE_CURRENT_SO
 add_subdirectory(lcm)
 add_subdirectory(model)
 add_subdirectory(simulator)
+add_subdirectory(kkt)
 add_subdirectory(ocp)
 add_subdirectory(ipc)
 add_subdirectory(coordinator)
