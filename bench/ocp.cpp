@@ -5,6 +5,13 @@
 //   <robot>.centralized.warm_solve_ms        warm MPC solve capped at solver.max_iter = 3 (median)
 //   <robot>.centralized.warm_iterations      iterations per warm solve (mean)
 //   <robot>.centralized.ipopt_iteration_ms   wall time per Ipopt iteration over the warm solves
+//   <robot>.centralized.riccati_over_mumps   that time per iteration over the same loop's with
+//                                            `linear_solver: mumps`, both measured in this run
+//   <robot>.centralized.warm_fixed_ms        a warm solve's time beyond its iterations: the intercept
+//                                            of the mean solve time against the mean iterations of the
+//                                            loops capped at 1, 2 and 3 iterations
+//   <robot>.centralized.kkt_factor_ms, kkt_solve_ms   per Ipopt iteration: the Riccati path's
+//                                            assembly and factorization, and its right-hand sides
 //   <robot>.centralized.eval_share           time in the TNLP eval_* callbacks / solve time
 //   <robot>.centralized.warm_infeasibility   worst primal infeasibility of the warm solves, cap 3
 //   <robot>.centralized.warm_infeasibility_1iter / _2iter   the same with caps of 1 and 2
@@ -52,6 +59,9 @@ struct LoopStats {
   std::vector<int> iterations;
   double solve_s = 0.0, eval_s = 0.0;
   int accepted = 0;
+  ocp::KktStatistics kkt;  // the warm solves' (Riccati path)
+  double meanIterations() const { return std::accumulate(iterations.begin(), iterations.end(), 0.0) / iterations.size(); }
+  double meanSolveMs() const { return std::accumulate(solve_ms.begin(), solve_ms.end(), 0.0) / solve_ms.size(); }
 };
 
 LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& problem, int cap) {
@@ -65,6 +75,7 @@ LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& p
   ocp::Reference ref = ocp::trotReference(robot, problem.model, s.nodes, s.dt, t0);
   mpc.solve(q, v, ref, par, ocp::StartMode::Cold);
   LoopStats st;
+  const ocp::KktStatistics cold = mpc.kktStatistics() ? *mpc.kktStatistics() : ocp::KktStatistics{};
   for (int i = 1; i <= kCycles; ++i) {
     mpc.planState(1, q, v);
     for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);
@@ -77,6 +88,15 @@ LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& p
     st.solve_s += r.solve_seconds;
     st.eval_s += r.eval_seconds;
     st.accepted += r.accepted ? 1 : 0;
+  }
+  if (const ocp::KktStatistics* k = mpc.kktStatistics()) {
+    st.kkt = *k;
+    st.kkt.factorizations -= cold.factorizations;
+    st.kkt.solves -= cold.solves;
+    st.kkt.fallback_calls -= cold.fallback_calls;
+    st.kkt.wrong_inertia -= cold.wrong_inertia;
+    st.kkt.factor_seconds -= cold.factor_seconds;
+    st.kkt.solve_seconds -= cold.solve_seconds;
   }
   return st;
 }
@@ -155,7 +175,45 @@ void benchRobot(const std::string& name, bench::Report& report) {
              "median over " + std::to_string(kCycles) + " MPC cycles, cap " + std::to_string(settings.max_iter) +
                  " iterations, p90 " + std::to_string(bench::summarize(w3.solve_ms).p90));
   report.add(p + "warm_iterations", total_it / kCycles, "iterations", "mean per warm solve");
-  report.add(p + "ipopt_iteration_ms", 1e3 * w3.solve_s / total_it, "ms", "warm solve time / iterations");
+  const double it_ms = 1e3 * w3.solve_s / total_it;
+  report.add(p + "ipopt_iteration_ms", it_ms, "ms",
+             std::string("warm solve time / iterations, linear solver ") +
+                 (settings.linear_solver == ocp::LinearSolver::Riccati ? "riccati" : "mumps"));
+  // The same loop on MUMPS, in this run.
+  ocp::OcpSettings mumps_settings = settings;
+  mumps_settings.linear_solver = ocp::LinearSolver::Mumps;
+  const ocp::OcpProblem mumps_problem(robot, ocp::centralized(model::buildModel(robot)), mumps_settings);
+  const LoopStats wm = mpcLoop(robot, mumps_problem, settings.max_iter);
+  const double mumps_it = std::accumulate(wm.iterations.begin(), wm.iterations.end(), 0.0);
+  const double mumps_ms = 1e3 * wm.solve_s / mumps_it;
+  report.add(p + "mumps_ipopt_iteration_ms", mumps_ms, "ms", "the same warm loop with linear_solver mumps");
+  report.add(p + "riccati_over_mumps", it_ms / mumps_ms, "x",
+             "per Ipopt iteration, both in this run (" + std::to_string(it_ms) + " / " + std::to_string(mumps_ms) +
+                 " ms); iterations per warm solve " + std::to_string(total_it / kCycles) + " / " +
+                 std::to_string(mumps_it / kCycles));
+  // Fixed cost of a warm solve: least-squares line through (mean iterations, mean solve ms) of caps 1..3.
+  {
+    const double xs[3] = {w1.meanIterations(), w2.meanIterations(), w3.meanIterations()};
+    const double ys[3] = {w1.meanSolveMs(), w2.meanSolveMs(), w3.meanSolveMs()};
+    const double mx = (xs[0] + xs[1] + xs[2]) / 3, my = (ys[0] + ys[1] + ys[2]) / 3;
+    double sxy = 0.0, sxx = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      sxy += (xs[i] - mx) * (ys[i] - my);
+      sxx += (xs[i] - mx) * (xs[i] - mx);
+    }
+    const double slope = sxx > 0.0 ? sxy / sxx : 0.0;
+    report.add(p + "warm_fixed_ms", my - slope * mx, "ms",
+               "intercept of mean warm solve time on mean iterations (caps 1, 2, 3); slope " + std::to_string(slope) +
+                   " ms per iteration; goal <= 2 ms");
+  }
+  if (w3.kkt.factorizations > 0) {
+    report.add(p + "kkt_factor_ms", 1e3 * w3.kkt.factor_seconds / total_it, "ms",
+               "Riccati assembly + factorization per Ipopt iteration (" + std::to_string(w3.kkt.factorizations) +
+                   " factorizations, " + std::to_string(w3.kkt.wrong_inertia) + " wrong inertia, " +
+                   std::to_string(w3.kkt.fallback_calls) + " systems to MUMPS over the warm loop)");
+    report.add(p + "kkt_solve_ms", 1e3 * w3.kkt.solve_seconds / total_it, "ms",
+               "Riccati right-hand sides per Ipopt iteration (" + std::to_string(w3.kkt.solves) + " solves)");
+  }
   const double share = w3.eval_s / w3.solve_s;
   report.add(p + "eval_share", share, "fraction", std::string("goal <= 0.10: ") + (share <= 0.10 ? "met" : "not met"));
   const double worst3 = *std::max_element(w3.violation.begin(), w3.violation.end());
@@ -173,6 +231,7 @@ void benchRobot(const std::string& name, bench::Report& report) {
   // The exact Lagrangian Hessian option in the same loop (same seeds, cap, references).
   ocp::OcpSettings exact_settings = settings;
   exact_settings.hessian = ocp::HessianMode::Exact;
+  exact_settings.linear_solver = ocp::LinearSolver::Mumps;  // the Riccati path takes the Gauss-Newton Hessian only
   const ocp::OcpProblem exact_problem(robot, ocp::centralized(model::buildModel(robot)), exact_settings);
   const LoopStats we = mpcLoop(robot, exact_problem, settings.max_iter);
   // One eval_h (values) at the nominal standing state repeated over the horizon, unit multipliers,

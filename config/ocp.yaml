@@ -26,6 +26,9 @@ solver:
                             #   exact: Hessian of the Lagrangian (cost + constraint curvature) by
                             #     automatic differentiation; its eval_h allocates and costs far more
                             #     than gauss_newton (not for the real-time loop)
+  linear_solver: riccati    # riccati | mumps: what solves Ipopt's augmented system
+                            #   riccati: the stage-wise Riccati recursion (kkt/), gauss_newton only
+                            #   mumps: Ipopt's general sparse solver
   max_iter: 3               # Ipopt iterations per warm (MPC) solve
   cold_max_iter: 200        # Ipopt iterations of a cold solve
   tol: 1.0e-6

@@ -8,10 +8,11 @@ add_library(splitmpc_subsystem_solver
   ocp_nlp.cpp
   ocp_nlp_hessian.cpp
   solver.cpp
+  kkt_solver.cpp
   packing.cpp
 )
 target_include_directories(splitmpc_subsystem_solver PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(splitmpc_subsystem_solver PUBLIC splitmpc_model splitmpc::ipopt Eigen3::Eigen PRIVATE yaml-cpp)
+target_link_libraries(splitmpc_subsystem_solver PUBLIC splitmpc_model splitmpc_kkt splitmpc::ipopt Eigen3::Eigen PRIVATE yaml-cpp)
 # config/ocp.yaml is read from the source tree at run time (defaultOcpSettingsPath).
 target_compile_definitions(splitmpc_subsystem_solver PRIVATE SPLITMPC_OCP_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
 

@@ -133,6 +133,8 @@ void validateOcpSettings(const OcpSettings& s) {
         std::to_string(s.mumps_permuting_scaling) + " (expected an integer in [0, 7])");
   check(s.print_level >= 0 && s.print_level <= 12, f, "solver.print_level",
         std::to_string(s.print_level) + " (expected an Ipopt print level in [0, 12])");
+  check(s.linear_solver != LinearSolver::Riccati || s.hessian == HessianMode::GaussNewton, f, "solver.linear_solver",
+        "'riccati' with solver.hessian other than gauss_newton (expected linear_solver: mumps for that Hessian)");
 }
 
 OcpSettings loadOcpSettings(const std::string& path) {
@@ -197,7 +199,13 @@ OcpSettings loadOcpSettings(const std::string& path) {
     r.onlyKeys(v, "solver",
                {"hessian", "max_iter", "cold_max_iter", "tol", "constr_viol_tol", "acceptable_tol", "warm_mu_init",
                 "warm_bound_push", "warm_mult_bound_push", "accept_infeasibility", "print_level",
-                "mumps_permuting_scaling"});
+                "mumps_permuting_scaling", "linear_solver"});
+    if (v["linear_solver"]) {
+      const std::string ls = r.string(v["linear_solver"], "solver.linear_solver");
+      if (ls == "riccati") s.linear_solver = LinearSolver::Riccati;
+      else if (ls == "mumps") s.linear_solver = LinearSolver::Mumps;
+      else r.fail(v["linear_solver"], "solver.linear_solver", "'" + ls + "' (expected one of: riccati, mumps)");
+    }
     if (v["hessian"]) {
       const std::string h = r.string(v["hessian"], "solver.hessian");
       if (h == "gauss_newton") s.hessian = HessianMode::GaussNewton;

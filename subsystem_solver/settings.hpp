@@ -17,6 +17,12 @@ enum class HessianMode {
                   // differentiation; eval_h allocates in this mode only, see ocp_nlp_hessian.cpp)
 };
 
+/// The linear solver under Ipopt's augmented system.
+enum class LinearSolver {
+  Riccati,  // the stage-wise Riccati recursion of kkt/ (StageKktSolver; Gauss-Newton Hessian only)
+  Mumps,    // Ipopt's MUMPS (general sparse LDL', symbolic analysis at every solve)
+};
+
 /// Weights of the least-squares cost 0.5 * sum_k r_k^T W r_k (diagonal W; units: 1/unit^2 of r).
 struct CostWeights {
   Eigen::Vector3d base_position{100.0, 100.0, 500.0};      // world x y z, 1/m^2
@@ -44,6 +50,7 @@ struct OcpSettings {
   CostWeights weights;
   // Solver.
   HessianMode hessian = HessianMode::GaussNewton;
+  LinearSolver linear_solver = LinearSolver::Riccati;
   int max_iter = 3;                  // Ipopt iterations per warm (MPC) solve
   int cold_max_iter = 200;           // Ipopt iterations of a cold solve
   double tol = 1e-6;                 // Ipopt tol (scaled NLP error)

@@ -20,12 +20,19 @@ SubsystemSolver::SubsystemSolver(const OcpProblem& problem) : problem_(problem) 
   // in Ipopt 3.11: 3.14's make_parameter returns multipliers for them, and once such a variable
   // is free again (touch-down, after the shift) they warm-start it far from complementarity.
   o.SetStringValue("fixed_variable_treatment", "make_parameter_nodual");
+  // Iterative refinement only when a solve's residual ratio is above residual_ratio_max (the
+  // Riccati recursion refines its own solves; Ipopt's default of one step doubles the solves).
+  o.SetIntegerValue("min_refinement_steps", 0);
   o.SetStringValue("hessian_approximation", s.hessian == HessianMode::LimitedMemory ? "limited-memory" : "exact");
   o.SetNumericValue("tol", s.tol);
   o.SetNumericValue("constr_viol_tol", s.constr_viol_tol);
   o.SetNumericValue("acceptable_tol", s.acceptable_tol);
   o.SetNumericValue("acceptable_constr_viol_tol", s.accept_infeasibility * 1e-2);
   if (app_->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("SubsystemSolver: Ipopt failed to initialize");
+  if (s.linear_solver == LinearSolver::Riccati) {
+    adapter_ = new Ipopt::TNLPAdapter(Ipopt::GetRawPtr(nlp_), Ipopt::ConstPtr(app_->Jnlst()));
+    builder_ = new StageKktBuilder(problem_, *adapter_);
+  }
   const int n = problem_.layout.numVariables(), m = problem_.layout.numConstraints();
   solution_ = Eigen::VectorXd::Zero(n);
   guess_x_ = Eigen::VectorXd::Zero(n);
@@ -103,7 +110,12 @@ SolveResult SubsystemSolver::solve(const Eigen::VectorXd& q0, const Eigen::Vecto
 
   nlp_->resetEvalTime();
   const auto t0 = std::chrono::steady_clock::now();
-  r.status = first_ ? app_->OptimizeTNLP(nlp_) : app_->ReOptimizeTNLP(nlp_);
+  if (Ipopt::IsValid(adapter_)) {
+    const Ipopt::SmartPtr<Ipopt::NLP> nlp = Ipopt::GetRawPtr(adapter_);
+    r.status = first_ ? app_->OptimizeNLP(nlp, builder_) : app_->ReOptimizeNLP(nlp);
+  } else {
+    r.status = first_ ? app_->OptimizeTNLP(nlp_) : app_->ReOptimizeTNLP(nlp_);
+  }
   r.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.eval_seconds = nlp_->evalSeconds();
   first_ = false;
@@ -141,6 +153,20 @@ void SubsystemSolver::shift() {
   shiftVars(guess_zu_);
   const int rows = L.rowStride();
   for (int i = 0; i < (L.N - 1) * rows; ++i) guess_lambda_[i] = guess_lambda_[i + rows];
+}
+
+const KktStatistics* SubsystemSolver::kktStatistics() const {
+  if (!Ipopt::IsValid(builder_)) return nullptr;
+  const StageKktSolver* k = static_cast<const StageKktBuilder&>(*builder_).solver();
+  return k ? &k->statistics() : nullptr;
+}
+
+StageKktSolver* SubsystemSolver::kktSolver() {
+  return Ipopt::IsValid(builder_) ? static_cast<StageKktBuilder&>(*builder_).solver() : nullptr;
+}
+
+void SubsystemSolver::setResidualCheck(bool on) {
+  if (Ipopt::IsValid(builder_)) static_cast<StageKktBuilder&>(*builder_).setResidualCheck(on);
 }
 
 void SubsystemSolver::planState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const {

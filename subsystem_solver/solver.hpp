@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <coin-or/IpIpoptApplication.hpp>
 
+#include "subsystem_solver/kkt_solver.hpp"
 #include "subsystem_solver/ocp_nlp.hpp"
 #include "subsystem_solver/problem.hpp"
 #include "subsystem_solver/reference.hpp"
@@ -69,12 +70,24 @@ class SubsystemSolver {
   OcpNlp& nlp() { return *nlp_; }
   Ipopt::IpoptApplication& application() { return *app_; }
 
+  /// What the Riccati path's linear solver did (settings.linear_solver riccati, after the first
+  /// solve; nullptr otherwise).
+  const KktStatistics* kktStatistics() const;
+  /// The Riccati path's augmented-system solver (after the first solve; nullptr otherwise).
+  StageKktSolver* kktSolver();
+  /// Tests: check the residual of every Riccati solve in Ipopt's system (KktStatistics).
+  void setResidualCheck(bool on);
+
  private:
   void coldGuess(const Eigen::VectorXd& x0, const Reference& reference);
 
   const OcpProblem& problem_;
   Ipopt::SmartPtr<OcpNlp> nlp_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  // Riccati path: Ipopt runs on the NLP through our own adapter, with an algorithm whose
+  // augmented-system solver is a StageKktSolver (kkt_solver.hpp).
+  Ipopt::SmartPtr<Ipopt::TNLPAdapter> adapter_;
+  Ipopt::SmartPtr<Ipopt::AlgorithmBuilder> builder_;
   bool first_ = true;
   bool has_solution_ = false;
   Eigen::VectorXd solution_;

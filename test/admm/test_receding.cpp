@@ -114,6 +114,72 @@ void receding(const std::string& robot_name, const std::string& partition, doubl
 
 }  // namespace
 
+namespace {
+
+/// The shipped closed loop's ADMM (config/admm.yaml, config/ocp.yaml, N = 50, the partition's
+/// iterations per cycle) on the Riccati and on the MUMPS path, side by side: a start-up to
+/// convergence and 40 receding cycles with every subsystem's Ipopt iterations equal and its plan
+/// equal to 1e-6 relative (both paths solve each Newton system to about 1e-9; the bound leaves
+/// room for the rounding of chained ADMM iterations and cycles), and no system of a local problem
+/// handed to MUMPS on the Riccati path.
+void linearSolversAgree(const std::string& robot_name, const std::string& partition) {
+  const model::RobotDescription robot = test::loadRobot(robot_name);
+  ocp::OcpSettings os = ocp::loadOcpSettings(std::string(SPLITMPC_CONFIG_DIR) + "/ocp.yaml");
+  admm::AdmmSettings as = test::admmSettings();
+  const std::vector<ocp::Subsystem> parts = ocp::loadPartition(ocp::partitionPath(partition), robot);
+  const ocp::CycleBudget budget = ocp::loadCycleBudget(ocp::partitionPath(partition));
+  if (budget.ipopt_iterations > 0) as.ipopt_iterations = budget.ipopt_iterations;
+  const int admm_per_cycle = std::max(1, budget.admm_iterations);
+  ocp::OcpSettings om = os, orc = os;
+  om.linear_solver = ocp::LinearSolver::Mumps;
+  orc.linear_solver = ocp::LinearSolver::Riccati;
+  admm::AdmmDriver dm(robot, parts, om, as), dr(robot, parts, orc, as);
+  const model::Model& md = dm.problem(0).model;
+  Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
+  const double t0 = 0.2;
+  ocp::Reference ref = ocp::trotReference(robot, md, os.nodes, os.dt, t0);
+  REQUIRE(dm.initialize(q, v, ref));
+  REQUIRE(dr.initialize(q, v, ref));
+  dm.run(q, v, ref);
+  dr.run(q, v, ref);
+  double worst = 0.0;
+  int solves = 0;
+  for (int i = 1; i <= 40; ++i) {
+    dm.mergedState(1, q, v);
+    ref = ocp::trotReference(robot, md, os.nodes, os.dt, t0 + i * os.dt);
+    dm.shift(ref);
+    dr.shift(ref);
+    for (int j = 0; j < admm_per_cycle; ++j) {
+    const admm::IterationRecord a = dm.iterate(q, v, ref), b = dr.iterate(q, v, ref);
+    for (int s = 0; s < dm.size(); ++s) {
+      INFO(robot_name << " " << partition << " cycle " << i << " subsystem " << s << " status mumps "
+                      << a.solves[static_cast<std::size_t>(s)].status << " riccati " << b.solves[static_cast<std::size_t>(s)].status
+                      << " viol " << a.solves[static_cast<std::size_t>(s)].primal_infeasibility << " / "
+                      << b.solves[static_cast<std::size_t>(s)].primal_infeasibility);
+      CHECK(b.solves[static_cast<std::size_t>(s)].iterations == a.solves[static_cast<std::size_t>(s)].iterations);
+      CHECK(b.solves[static_cast<std::size_t>(s)].accepted == a.solves[static_cast<std::size_t>(s)].accepted);
+      const Eigen::VectorXd& pm = dm.plan(s);
+      const Eigen::VectorXd& pr = dr.plan(s);
+      worst = std::max(worst, (pr - pm).cwiseAbs().maxCoeff() / std::max(1.0, pm.cwiseAbs().maxCoeff()));
+      ++solves;
+    }
+    }
+  }
+  WARN(robot_name << " " << partition << ": " << solves << " local solves, largest relative plan gap Riccati/MUMPS "
+                  << worst);
+  CHECK(worst <= 1e-6);
+}
+
+}  // namespace
+
+TEST_CASE("receding: the Riccati and MUMPS paths agree on every shipped partition", "[receding][kkt_solver]") {
+  linearSolversAgree("quadruped", "quadruped_front_hind");
+  linearSolversAgree("quadruped", "quadruped_left_right");
+  linearSolversAgree("quadruped", "quadruped_per_leg");
+  linearSolversAgree("quadruped_arm", "quadruped_arm_front_hind_arm");
+  linearSolversAgree("quadruped_arm", "quadruped_arm_per_leg_arm");
+}
+
 TEST_CASE("receding: quadruped front/hind, one ADMM iteration per cycle, stiff tail, residual <= 1e-2", "[receding]") {
   receding("quadruped", "quadruped_front_hind", 100.0, "tail100", 0.12, 0.10);
 }

@@ -9,6 +9,7 @@ add_executable(splitmpc_test_ocp
   test_arm.cpp
   test_no_alloc.cpp
   test_hessian.cpp
+  test_kkt_solver.cpp
 )
 target_link_libraries(splitmpc_test_ocp PRIVATE splitmpc_test_alloc_counter splitmpc_subsystem_solver Catch2::Catch2)
 target_include_directories(splitmpc_test_ocp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -60,6 +60,7 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
   }
   ocp::OcpSettings settings = test::settingsWithNodes(nodes);
   settings.hessian = ocp::HessianMode::Exact;
+  settings.linear_solver = ocp::LinearSolver::Mumps;  // the Riccati path takes the Gauss-Newton Hessian only
   settings.base_share = c.sharing;
   f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, settings);
   f.nlp = new ocp::OcpNlp(*f.problem);
@@ -264,6 +265,7 @@ TEST_CASE("standing: the exact Hessian reaches the Gauss-Newton plan", "[hessian
   auto solve = [&](ocp::HessianMode mode, ocp::SolveResult& r) {
     ocp::OcpSettings s = test::settingsWithNodes(nodes);
     s.hessian = mode;
+    if (mode != ocp::HessianMode::GaussNewton) s.linear_solver = ocp::LinearSolver::Mumps;
     s.tol = 1e-9;  // tight, so that both plans sit on the same optimum to well below the tolerance below
     const ocp::OcpProblem problem(robot, ocp::centralized(model), s);
     ocp::SubsystemSolver solver(problem);

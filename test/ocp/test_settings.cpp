@@ -46,6 +46,8 @@ TEST_CASE("config/ocp.yaml loads and matches the documented defaults", "[setting
   CHECK(s.weights.base_position == d.weights.base_position);
   CHECK(s.weights.swing_foot == d.weights.swing_foot);
   CHECK(s.hessian == ocp::HessianMode::GaussNewton);
+  CHECK(s.linear_solver == ocp::LinearSolver::Riccati);
+  CHECK(s.linear_solver == d.linear_solver);
   CHECK(s.max_iter == 3);
   CHECK(s.source == ocp::defaultOcpSettingsPath());
 }
@@ -55,7 +57,10 @@ TEST_CASE("every documented Hessian option is accepted", "[settings]") {
                                                               {"limited_memory", ocp::HessianMode::LimitedMemory},
                                                               {"exact", ocp::HessianMode::Exact}};
   for (const auto& [name, mode] : options) {
-    const std::string path = writeTemp(std::string("hessian_") + name, std::string("solver: {hessian: ") + name + "}\n");
+    // The Riccati path takes the Gauss-Newton Hessian only; the others run on MUMPS.
+    const std::string ls = mode == ocp::HessianMode::GaussNewton ? "riccati" : "mumps";
+    const std::string path = writeTemp(std::string("hessian_") + name,
+                                       std::string("solver: {hessian: ") + name + ", linear_solver: " + ls + "}\n");
     ocp::OcpSettings s;
     CHECK_NOTHROW(s = ocp::loadOcpSettings(path));
     std::remove(path.c_str());
@@ -73,6 +78,11 @@ TEST_CASE("bad OCP settings are refused naming file and key and value and expect
   e = loadError("hessian", "solver: {hessian: newton}\n");
   CHECK_THAT(e, Catch::Contains("solver.hessian") && Catch::Contains("'newton'") && Catch::Contains("gauss_newton") &&
                     Catch::Contains("exact"));
+  e = loadError("linear_solver", "solver: {linear_solver: ma57}\n");
+  CHECK_THAT(e, Catch::Contains("solver.linear_solver") && Catch::Contains("'ma57'") && Catch::Contains("riccati") &&
+                    Catch::Contains("mumps"));
+  e = loadError("riccati_exact", "solver: {hessian: exact, linear_solver: riccati}\n");
+  CHECK_THAT(e, Catch::Contains("solver.linear_solver") && Catch::Contains("gauss_newton") && Catch::Contains("mumps"));
   e = loadError("weights", "weights: {swing_foot: [1, 2]}\n");
   CHECK_THAT(e, Catch::Contains("weights.swing_foot") && Catch::Contains("list of 3"));
   e = loadError("negative", "weights: {joint_torque: -1}\n");

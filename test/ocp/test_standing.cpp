@@ -89,6 +89,7 @@ TEST_CASE("standing: the limited-memory Hessian option solves the same problem",
   const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
   ocp::OcpSettings settings = test::settingsWithNodes(20);
   settings.hessian = ocp::HessianMode::LimitedMemory;
+  settings.linear_solver = ocp::LinearSolver::Mumps;  // the Riccati path takes the Gauss-Newton Hessian only
   settings.cold_max_iter = 300;
   const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
   ocp::SubsystemSolver solver(problem);
