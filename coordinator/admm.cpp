@@ -320,10 +320,12 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   for (std::size_t b = 0; b < p.other_contacts.size(); ++b)
     out.other_forces.middleRows(3 * static_cast<Eigen::Index>(b), 3) = forces_.middleRows(3 * p.other_contacts[b], 3);
   out.twist_target = z_ - y_[static_cast<std::size_t>(i)];
-  out.rho = rho_;
+  // One subsystem (the centralized MPC) is the plain OCP of eq. (6): no consensus, no proximal term.
+  const bool single = size() == 1;
+  out.rho = single ? 0.0 : rho_;
   out.rho_tail_scale = settings_.rho_tail_scale;
   out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
-  out.sigma = settings_.sigma;
+  out.sigma = single ? 0.0 : settings_.sigma;
   out.sigma_terminal_scale = settings_.sigma_terminal_scale;
   out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
   out.force_share_fade = settings_.share_correction_fade;

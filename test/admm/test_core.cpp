@@ -237,6 +237,31 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   CHECK((c2.dual(0) - c3.dual(0) / ad.adaptive_tau).norm() <= 1e-12);
 }
 
+TEST_CASE("core: the centralized problem (one subsystem) carries neither the consensus nor the proximal term", "[core]") {
+  const model::RobotDescription robot = test::loadRobot("quadruped");
+  const ocp::OcpSettings os = test::ocpSettings(10);
+  const admm::AdmmSettings as = test::admmSettings();
+  REQUIRE(as.rho > 0.0);
+  REQUIRE(as.sigma > 0.0);
+  admm::AdmmDriver d(robot, {ocp::centralized(model::buildModel(robot))}, os, as);
+  const model::Model& md = d.problem(0).model;
+  const ocp::Reference ref = ocp::trotReference(robot, md, 10, os.dt, 0.2);
+  Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
+  REQUIRE(d.initialize(q, v, ref));
+  d.iterate(q, v, ref);
+  ocp::OcpParameters p = ocp::makeParameters(d.problem(0));
+  d.core().parameters(0, p);
+  CHECK(p.rho == 0.0);
+  CHECK(p.sigma == 0.0);
+  // The same core with two subsystems hands both terms on.
+  admm::AdmmDriver d2(robot, ocp::loadPartition(ocp::partitionPath("quadruped_front_hind"), robot), os, as);
+  REQUIRE(d2.initialize(q, v, ref));
+  ocp::OcpParameters p2 = ocp::makeParameters(d2.problem(0));
+  d2.core().parameters(0, p2);
+  CHECK(p2.rho == as.rho);
+  CHECK(p2.sigma == as.sigma);
+}
+
 TEST_CASE("core: the in-process driver is deterministic (bitwise equal iterates)", "[core]") {
   const model::RobotDescription robot = test::loadRobot("quadruped");
   const auto parts = ocp::loadPartition(ocp::partitionPath("quadruped_front_hind"), robot);
