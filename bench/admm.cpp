@@ -10,6 +10,7 @@
 // Figures per robot:
 //   <robot>.admm.iterations_to_1e-3          first ADMM iteration with ||r||_2 < 1e-3
 //   <robot>.admm.<subsystem>.iteration_ms    median local solve time per ADMM iteration
+//   <robot>.<subsystem>.ipopt_iteration_ms   the same: one Ipopt iteration per local solve
 //   <robot>.admm.subsystem_iteration_ms_max  median over ADMM iterations of the slowest subsystem
 //   <robot>.centralized.iteration_ms         median warm centralized solve of 1 Ipopt iteration
 //   <robot>.admm.{adaptive_rho, over_relaxation_1.5, coupling_relaxation_1,
@@ -102,8 +103,14 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
              "rho " + std::to_string(as.rho) + " (rho_tail_scale " + std::to_string(as.rho_tail_scale) +
                  "), 1 Ipopt iteration per ADMM iteration, N = 50; final ||r|| " +
                  std::to_string(base.final_residual) + (base.to_eps < 0 ? " (not reached within 40)" : ""));
-  for (std::size_t i = 0; i < parts.size(); ++i)
+  for (std::size_t i = 0; i < parts.size(); ++i) {
     report.add(p + "admm." + parts[i].name + ".iteration_ms", bench::summarize(base.ms[i]).p50, "ms", "median per ADMM iteration");
+    // One Ipopt iteration per local solve: the same median is the time of an Ipopt iteration of
+    // that subsystem's warm solve, its fixed part included.
+    report.add(p + parts[i].name + ".ipopt_iteration_ms", bench::summarize(base.ms[i]).p50, "ms",
+               std::string("median warm local solve of 1 Ipopt iteration, linear solver ") +
+                   (os.linear_solver == ocp::LinearSolver::Riccati ? "riccati" : "mumps"));
+  }
   report.add(p + "admm.subsystem_iteration_ms_max", bench::summarize(base.slowest).p50, "ms",
              "median over ADMM iterations of the slowest subsystem (sequential driver, 1 core)");
   report.add(p + "centralized.iteration_ms", bench::summarize(central_ms).p50, "ms", "median of 15 warm solves capped at 1 Ipopt iteration");
