@@ -97,6 +97,7 @@ LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& p
     st.kkt.wrong_inertia -= cold.wrong_inertia;
     st.kkt.factor_seconds -= cold.factor_seconds;
     st.kkt.solve_seconds -= cold.solve_seconds;
+    st.kkt.refinements -= cold.refinements;
   }
   return st;
 }
@@ -212,7 +213,8 @@ void benchRobot(const std::string& name, bench::Report& report) {
                    " factorizations, " + std::to_string(w3.kkt.wrong_inertia) + " wrong inertia, " +
                    std::to_string(w3.kkt.fallback_calls) + " systems to MUMPS over the warm loop)");
     report.add(p + "kkt_solve_ms", 1e3 * w3.kkt.solve_seconds / total_it, "ms",
-               "Riccati right-hand sides per Ipopt iteration (" + std::to_string(w3.kkt.solves) + " solves)");
+               "Riccati right-hand sides per Ipopt iteration (" + std::to_string(w3.kkt.solves) + " solves, " +
+                   std::to_string(w3.kkt.refinements) + " refinement steps)");
   }
   const double share = w3.eval_s / w3.solve_s;
   report.add(p + "eval_share", share, "fraction", std::string("goal <= 0.10: ") + (share <= 0.10 ? "met" : "not met"));

@@ -442,12 +442,15 @@ void Riccati::feedforward(const Stage& st, int nu, const Eigen::Ref<const Eigen:
   u.noalias() -= st.Z.topLeftCorner(nu, nw) * w;
 }
 
-void Riccati::solve(const StageQp& qp, StageSolution& out, double target) {
+void Riccati::solve(const StageQp& qp, StageSolution& out, double rhs_scale) {
   if (!factored_) throw std::logic_error("kkt::Riccati::solve: no successful factorization");
   solveFor(qp, qp.q, qp.r, qp.f, qp.c, out);
-  // Progress is judged on the largest residual entry; the stop on the target or the ratio.
+  // Progress is judged on the largest residual entry; the stop on the ratio.
   double ratio = residual(qp, out), res = last_residual_;
-  auto done = [&] { return target > 0.0 ? res <= target : ratio <= refinement_tolerance; };
+  auto done = [&] {
+    if (rhs_scale <= 0.0) return ratio <= refinement_tolerance;
+    return res <= refinement_tolerance * (std::min(last_solution_, 1e6 * rhs_scale) + rhs_scale);
+  };
   for (int step = 0; step < refinement_steps && !done(); ++step) {
     solveFor(qp, res_q_, res_r_, res_f_, res_c_, corr_);
     ++refinements_;

@@ -72,16 +72,16 @@ class Riccati {
   FactorStatus factor(const StageQp& qp);
   /// Solves for the vectors of qp (q, r, f, c) with the last successful factorization of the same
   /// matrices, then refines the solution with the residual in qp's system while that shrinks (at
-  /// most refinement_steps times) and is above `target` (largest entry of K z - rhs; 0: the
-  /// residual ratio below refinement_tolerance).
-  void solve(const StageQp& qp, StageSolution& out, double target = 0.0);
+  /// most refinement_steps times) and its ratio ||K z - rhs|| / (min(||z||, 1e6 r) + r) (max
+  /// norms) is above refinement_tolerance, with r = rhs_scale (0: qp's right-hand side's size).
+  void solve(const StageQp& qp, StageSolution& out, double rhs_scale = 0.0);
 
   /// The residual ratio of `sol` in qp's KKT system: ||K z - rhs||_inf / (min(||z||_inf,
   /// 1e6 ||rhs||_inf) + ||rhs||_inf) (Ipopt's measure of a linear solve).
   double residualRatio(const StageQp& qp, const StageSolution& sol);
 
   int refinement_steps = 3;
-  double refinement_tolerance = 1e-11;
+  double refinement_tolerance = 1e-10;
   /// Refinement steps taken since construction.
   long refinements() const { return refinements_; }
   /// Largest entry of K z - rhs after the last solve, and the largest entry of that solution.

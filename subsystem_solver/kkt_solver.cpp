@@ -330,15 +330,17 @@ bool StageKktSolver::solveOne(const Ipopt::Vector& rx, const Ipopt::Vector& rs, 
       if (r.node < N) qp_.r[ku].noalias() += a * J.segment(nx, nu).transpose();
     }
   }
-  // Refinement target: Ipopt's residual ratio (residual over the right-hand side's size, here
-  // without the solution's share) below 1e-11 in the original system, whose residual equals the
-  // reduced system's up to rounding.
+  // Refinement target: Ipopt's residual ratio below 1e-10 (its residual_ratio_max) with
+  // Ipopt's right-hand side; the original system's residual equals the reduced one's up to
+  // rounding.
   double rhs_max = 0.0;
   for (Index i = 0; i < n; ++i) rhs_max = std::max(rhs_max, std::abs(rx_[static_cast<std::size_t>(i)]));
   for (Index i = 0; i < mc; ++i) rhs_max = std::max(rhs_max, std::abs(rc_[static_cast<std::size_t>(i)]));
   for (Index i = 0; i < md; ++i)
     rhs_max = std::max({rhs_max, std::abs(rs_[static_cast<std::size_t>(i)]), std::abs(rd_[static_cast<std::size_t>(i)])});
-  riccati_.solve(qp_, sol_, 1e-11 * rhs_max);
+  const long refined = riccati_.refinements();
+  riccati_.solve(qp_, sol_, rhs_max);
+  stats_.refinements += riccati_.refinements() - refined;
   if (check_residuals_) stats_.max_reduced_residual = std::max(stats_.max_reduced_residual, riccati_.residualRatio(qp_, sol_));
   // A solve that refinement could not bring to Ipopt's ratio of 1e-9 is not handed on: the system
   // goes to the general solver (a nearly singular reduced Hessian, where the recursion's growth

@@ -43,6 +43,7 @@ struct KktStatistics {
   long wrong_inertia = 0;    // factorizations reported as wrong inertia
   long fallback_calls = 0;   // MultiSolve calls handed to the general solver
   long inaccurate = 0;       // of which because a Riccati solve stayed above the residual bound
+  long refinements = 0;      // refinement steps of the Riccati solves
   double factor_seconds = 0.0;  // assembling and factoring
   double solve_seconds = 0.0;   // right-hand sides, in and out of Ipopt's vectors
   /// With StageKktSolver::setResidualCheck(true) only: the largest residual ratio of a Riccati solve

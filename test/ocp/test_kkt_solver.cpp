@@ -4,11 +4,11 @@
 // solve each Newton system to about 1e-9 and Ipopt's filter line search takes the same steps; the
 // bound leaves room for the rounding of 40 chained cycles), and at most 1 % of the systems go to
 // the general solver (a reduced Hessian not positive definite, or a solve above the residual
-// bound: StageKktSolver). Every Riccati solve's residual in Ipopt's own augmented system, measured with Ipopt's
-// ratio ||K s - r|| / (min(||s||, 1e6 ||r||) + ||r||) (max norms), is at most 1e-8 and at most
-// twice the worst of MUMPS's own solves of the same kind of systems (10 further warm cycles with
-// every system handed to MUMPS): with barrier terms up to about 1e10 in K, rounding alone puts
-// MUMPS at about 8e-9 on this measure, so a bound of 1e-9 would fail the reference solver too.
+// bound: StageKktSolver). Every Riccati solve handed to Ipopt has a residual in Ipopt's own
+// augmented system below 1e-9 by Ipopt's ratio ||K s - r|| / (min(||s||, 1e6 ||r||) + ||r||) (max
+// norms; the solver refines to 1e-10); MUMPS's own solves of the same kind of systems (10 further
+// warm cycles with every system handed to it) are reported beside it (about 2e-9 to 7e-9: with
+// barrier terms up to about 1e10 in K, Ipopt refines them).
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -84,8 +84,7 @@ void comparePaths(const std::string& robot_name) {
   WARN(robot_name << ": largest residual ratio of MUMPS's solves " << st.max_fallback_residual);
   CHECK(worst_x <= 1e-6);
   CHECK(worst_dual <= 1e-6);
-  CHECK(riccati_residual <= 1e-8);
-  CHECK(riccati_residual <= 2.0 * st.max_fallback_residual);
+  CHECK(riccati_residual <= 1e-9);
   CHECK(st.solves > 0);
   CHECK(fallbacks * 100 <= st.factorizations);
 }
