@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <chrono>
 
 #include <coin-or/IpExpansionMatrix.hpp>
 #include <coin-or/IpTripletHelper.hpp>
+
+#include "subsystem_solver/scoped_timer.hpp"
 
 namespace splitmpc::ocp {
 
@@ -13,19 +14,6 @@ namespace {
 
 using Ipopt::Index;
 using Ipopt::TripletHelper;
-
-/// Adds the wall time of its scope to a counter.
-class ScopedSeconds {
- public:
-  explicit ScopedSeconds(double& acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
-  ~ScopedSeconds() { acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
-  ScopedSeconds(const ScopedSeconds&) = delete;
-  ScopedSeconds& operator=(const ScopedSeconds&) = delete;
-
- private:
-  double& acc_;
-  std::chrono::steady_clock::time_point t0_;
-};
 
 Ipopt::TaggedObject::Tag tagOf(const Ipopt::TaggedObject* o) { return o ? o->GetTag() : 0; }
 
@@ -405,9 +393,20 @@ Ipopt::ESymSolverStatus StageKktSolver::MultiSolve(
     std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_d, std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_x,
     std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_s, std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_c,
     std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_d, bool check_NegEVals, Ipopt::Index numberOfNegEVals) {
+  // The wrapped general solver, for the systems this one does not take.
   auto general = [&] {
-    return fallback(W, W_factor, D_x, delta_x, D_s, delta_s, J_c, D_c, delta_c, J_d, D_d, delta_d, rhs_x, rhs_s, rhs_c,
-                    rhs_d, sol_x, sol_s, sol_c, sol_d, check_NegEVals, numberOfNegEVals);
+    ++stats_.fallback_calls;
+    from_fallback_ = true;
+    const Ipopt::ESymSolverStatus st =
+        fallback_->MultiSolve(W, W_factor, D_x, delta_x, D_s, delta_s, J_c, D_c, delta_c, J_d, D_d, delta_d, rhs_x,
+                              rhs_s, rhs_c, rhs_d, sol_x, sol_s, sol_c, sol_d, check_NegEVals, numberOfNegEVals);
+    if (check_residuals_ && st == Ipopt::SYMSOLVER_SUCCESS && !D_c && !D_d && delta_c == 0.0 && delta_d == 0.0)
+      for (std::size_t i = 0; i < rhs_x.size(); ++i)
+        stats_.max_fallback_residual = std::max(
+            stats_.max_fallback_residual,
+            residualRatio(W_factor != 0.0 ? W : nullptr, W_factor, D_x, delta_x, D_s, delta_s, *J_c, *J_d, *rhs_x[i],
+                          *rhs_s[i], *rhs_c[i], *rhs_d[i], *sol_x[i], *sol_s[i], *sol_c[i], *sol_d[i]));
+    return st;
   };
   // Regularized rows (Ipopt's answer to a singular system) and the restoration phase's D_c, D_d.
   if (force_fallback_ || D_c || D_d || delta_c != 0.0 || delta_d != 0.0 || !J_c || !J_d) {
@@ -417,7 +416,7 @@ Ipopt::ESymSolverStatus StageKktSolver::MultiSolve(
   // W_factor 0 (Ipopt's least-square multipliers: H = D_x + delta_x I): W is not read.
   const Ipopt::SymMatrix* Wr = W_factor != 0.0 ? W : nullptr;
   if (systemChanged(Wr, W_factor, D_x, delta_x, D_s, delta_s, J_c, J_d)) {
-    ScopedSeconds timer(stats_.factor_seconds);
+    ScopedTimer timer(stats_.factor_seconds);
     have_system_ = true;
     system_to_fallback_ = false;
     if (J_c->OwnerSpace() != jc_space_ || J_d->OwnerSpace() != jd_space_) {
@@ -456,7 +455,7 @@ Ipopt::ESymSolverStatus StageKktSolver::MultiSolve(
     return general();
   }
   neg_evals_ = rows;
-  ScopedSeconds timer(stats_.solve_seconds);
+  ScopedTimer timer(stats_.solve_seconds);
   for (std::size_t i = 0; i < rhs_x.size(); ++i) {
     if (!solveOne(*rhs_x[i], *rhs_s[i], *rhs_c[i], *rhs_d[i], *sol_x[i], *sol_s[i], *sol_c[i], *sol_d[i])) {
       ++stats_.inaccurate;
@@ -505,28 +504,6 @@ double StageKktSolver::residualRatio(const Ipopt::SymMatrix* W, double W_factor,
   const double sol = std::max({sx.Amax(), ss.Amax(), sc.Amax(), sd.Amax()});
   if (rhs + sol == 0.0) return res;
   return res / (std::min(sol, 1e6 * rhs) + rhs);
-}
-
-Ipopt::ESymSolverStatus StageKktSolver::fallback(
-    const Ipopt::SymMatrix* W, double W_factor, const Ipopt::Vector* D_x, double delta_x, const Ipopt::Vector* D_s,
-    double delta_s, const Ipopt::Matrix* J_c, const Ipopt::Vector* D_c, double delta_c, const Ipopt::Matrix* J_d,
-    const Ipopt::Vector* D_d, double delta_d, std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_x,
-    std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_s, std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_c,
-    std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_d, std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_x,
-    std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_s, std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_c,
-    std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_d, bool check_NegEVals, Ipopt::Index numberOfNegEVals) {
-  ++stats_.fallback_calls;
-  from_fallback_ = true;
-  const Ipopt::ESymSolverStatus st =
-      fallback_->MultiSolve(W, W_factor, D_x, delta_x, D_s, delta_s, J_c, D_c, delta_c, J_d, D_d, delta_d, rhs_x, rhs_s,
-                            rhs_c, rhs_d, sol_x, sol_s, sol_c, sol_d, check_NegEVals, numberOfNegEVals);
-  if (check_residuals_ && st == Ipopt::SYMSOLVER_SUCCESS && !D_c && !D_d && delta_c == 0.0 && delta_d == 0.0)
-    for (std::size_t i = 0; i < rhs_x.size(); ++i)
-      stats_.max_fallback_residual = std::max(
-          stats_.max_fallback_residual,
-          residualRatio(W_factor != 0.0 ? W : nullptr, W_factor, D_x, delta_x, D_s, delta_s, *J_c, *J_d, *rhs_x[i],
-                        *rhs_s[i], *rhs_c[i], *rhs_d[i], *sol_x[i], *sol_s[i], *sol_c[i], *sol_d[i]));
-  return st;
 }
 
 Ipopt::Index StageKktSolver::NumberOfNegEVals() const {

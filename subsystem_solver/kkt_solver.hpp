@@ -122,19 +122,6 @@ class StageKktSolver : public Ipopt::AugSystemSolver {
   double& hessianEntry(int node, int a, int b);  // z_node's (a, b) entry of the QP's H
   bool systemChanged(const Ipopt::SymMatrix* W, double W_factor, const Ipopt::Vector* D_x, double delta_x,
                      const Ipopt::Vector* D_s, double delta_s, const Ipopt::Matrix* J_c, const Ipopt::Matrix* J_d);
-  Ipopt::ESymSolverStatus fallback(const Ipopt::SymMatrix* W, double W_factor, const Ipopt::Vector* D_x,
-                                   double delta_x, const Ipopt::Vector* D_s, double delta_s, const Ipopt::Matrix* J_c,
-                                   const Ipopt::Vector* D_c, double delta_c, const Ipopt::Matrix* J_d,
-                                   const Ipopt::Vector* D_d, double delta_d,
-                                   std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_x,
-                                   std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_s,
-                                   std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_c,
-                                   std::vector<Ipopt::SmartPtr<const Ipopt::Vector>>& rhs_d,
-                                   std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_x,
-                                   std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_s,
-                                   std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_c,
-                                   std::vector<Ipopt::SmartPtr<Ipopt::Vector>>& sol_d, bool check_NegEVals,
-                                   Ipopt::Index numberOfNegEVals);
 
   const OcpProblem& problem_;
   const Layout& L_;

@@ -1,7 +1,7 @@
 #include "subsystem_solver/ocp_nlp.hpp"
 #include "subsystem_solver/ocp_nlp_hessian.hpp"
+#include "subsystem_solver/scoped_timer.hpp"
 
-#include <chrono>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,19 +18,6 @@ namespace splitmpc::ocp {
 namespace {
 
 constexpr double kInf = 2e19;  // above Ipopt's nlp_upper_bound_inf (1e19): no bound
-
-/// Adds the wall time of its scope to a counter (steady_clock: no allocation).
-class ScopedTimer {
- public:
-  explicit ScopedTimer(double& acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
-  ~ScopedTimer() { acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
-  ScopedTimer(const ScopedTimer&) = delete;
-  ScopedTimer& operator=(const ScopedTimer&) = delete;
-
- private:
-  double& acc_;
-  std::chrono::steady_clock::time_point t0_;
-};
 
 using model::ReferenceFrame;
 
