@@ -210,7 +210,7 @@ void benchRobot(const std::string& name, bench::Report& report) {
   if (w3.kkt.factorizations > 0) {
     report.add(p + "kkt_factor_ms", 1e3 * w3.kkt.factor_seconds / total_it, "ms",
                "Riccati assembly + factorization per Ipopt iteration (" + std::to_string(w3.kkt.factorizations) +
-                   " factorizations, " + std::to_string(w3.kkt.wrong_inertia) + " wrong inertia, " +
+                   " factorizations, " + std::to_string(w3.kkt.wrong_inertia) + " not positive definite, " +
                    std::to_string(w3.kkt.fallback_calls) + " systems to MUMPS over the warm loop)");
     report.add(p + "kkt_solve_ms", 1e3 * w3.kkt.solve_seconds / total_it, "ms",
                "Riccati right-hand sides per Ipopt iteration (" + std::to_string(w3.kkt.solves) + " solves, " +

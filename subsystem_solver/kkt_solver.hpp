@@ -18,11 +18,12 @@
 //   - inequality rows of the friction and contact blocks are eliminated with their slacks into the
 //     Hessian of their node (D_s J'J);
 //   - W's entries must lie within one node (the Gauss-Newton Hessian).
-// The inertia is that of the Riccati recursion: a reduced Hessian that is not positive definite is
-// reported as wrong inertia with one negative eigenvalue too many, so that Ipopt's inertia
-// correction raises dx. A system outside this shape (restoration phase: D_c, D_d; regularized rows:
-// dc, dd > 0; a Hessian coupling nodes; dependent rows) goes to the wrapped general solver
-// (`fallback`, Ipopt's MUMPS), and is counted.
+// The inertia is that of the Riccati recursion: with every stage's reduced Hessian positive definite
+// it is the one Ipopt expects. A system where a stage's is not (MUMPS then gives the verdict and
+// Ipopt its inertia correction, as on the MUMPS path), a system outside this shape (restoration
+// phase: D_c, D_d; regularized rows: dc, dd > 0; a Hessian coupling nodes; dependent rows) and a
+// solve that stays above Ipopt's residual ratio of 1e-9 go to the wrapped general solver (Ipopt's
+// MUMPS), and are counted (docs/kkt.md).
 
 #include <vector>
 
@@ -40,7 +41,7 @@ namespace splitmpc::ocp {
 struct KktStatistics {
   long factorizations = 0;   // Riccati factorizations
   long solves = 0;           // right-hand sides solved by the Riccati recursion
-  long wrong_inertia = 0;    // factorizations reported as wrong inertia
+  long wrong_inertia = 0;    // factorizations with a reduced Hessian not positive definite (to MUMPS)
   long fallback_calls = 0;   // MultiSolve calls handed to the general solver
   long inaccurate = 0;       // of which because a Riccati solve stayed above the residual bound
   long refinements = 0;      // refinement steps of the Riccati solves
