@@ -578,19 +578,18 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
     out.x[ku + 1].noalias() += s.Bhat * out.u[ku];
   }
   // Multipliers of the pending rows, forward: mu_{k+1} = T_k' [eta_top; mu_k's rows left over].
-  auto topMultipliers = [&](const Stage& st, int nu, const Eigen::Ref<const Eigen::VectorXd>& gu,
+  auto topMultipliers = [&](const Stage& st, const Eigen::Ref<const Eigen::VectorXd>& gu,
                             Eigen::Ref<Eigen::VectorXd> eta) {
     const int r = st.rank;
     for (int i = 0; i < r; ++i) eta[i] = -gu[st.cols[static_cast<std::size_t>(i)]];
     st.U1.topLeftCorner(r, r).triangularView<Eigen::Upper>().transpose().solveInPlace(eta.head(r));
-    (void)nu;
   };
   {
     auto g = gu_.head(nx_);
     g.noalias() = s0.P * out.x[0];
     g -= p_[0];
     auto eta = eta_.head(s0.ng);
-    topMultipliers(first_, nx_, g, eta);
+    topMultipliers(first_, g, eta);
     mu_[0].head(s0.ng).noalias() = first_.T.topLeftCorner(s0.ng, s0.ng).transpose() * eta;
   }
   for (int k = 0; k < N_; ++k) {
@@ -603,7 +602,7 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
     g.noalias() += s.Sbar * out.x[ku];
     g -= rbar_stage_[ku];
     auto eta = eta_.head(ng);
-    topMultipliers(s, nu_, g, eta);
+    topMultipliers(s, g, eta);
     const int nc = qp.nc[ku];
     eta.segment(s.rank, s.nl) = mu_[ku].segment(nc, s.nl);
     mu_[ku + 1].head(ng).noalias() = s.T.topLeftCorner(ng, ng).transpose() * eta;

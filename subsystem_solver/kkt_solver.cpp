@@ -329,7 +329,6 @@ bool StageKktSolver::solveOne(const Ipopt::Vector& rx, const Ipopt::Vector& rs, 
   const long refined = riccati_.refinements();
   riccati_.solve(qp_, sol_, rhs_max);
   stats_.refinements += riccati_.refinements() - refined;
-  if (check_residuals_) stats_.max_reduced_residual = std::max(stats_.max_reduced_residual, riccati_.residualRatio(qp_, sol_));
   // A solve that refinement could not bring to Ipopt's ratio of 1e-9 is not handed on: the system
   // goes to the general solver (a nearly singular reduced Hessian, where the recursion's growth
   // outruns its accuracy).

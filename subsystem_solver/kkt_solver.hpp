@@ -52,7 +52,6 @@ struct KktStatistics {
   /// ratio of Ipopt's iterative refinement).
   double max_relative_residual = 0.0;
   double max_fallback_residual = 0.0;  // the same for the general solver's solves
-  double max_reduced_residual = 0.0;   // the residual ratio in the Riccati's own (reduced) system
   void reset() { *this = KktStatistics{}; }
 };
 
