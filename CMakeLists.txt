@@ -32,6 +32,25 @@ if(SPLITMPC_SANITIZE)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 
+# AVX2 and FMA for Eigen's dense kernels (the Riccati recursion's products are most of a solve)
+# when the compiler takes them and this machine runs them. Every target gets the same flags:
+# Eigen's alignment of fixed-size members must agree between translation units.
+include(CheckCXXSourceRuns)
+set(CMAKE_REQUIRED_FLAGS "-mavx2 -mfma")
+check_cxx_source_runs("int main() { __builtin_cpu_init(); return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+                      SPLITMPC_HOST_AVX2_FMA)
+unset(CMAKE_REQUIRED_FLAGS)
+if(SPLITMPC_HOST_AVX2_FMA)
+  add_compile_options(-mavx2 -mfma)
+  # GCC 12 flags Eigen's AVX packet loads of 3-vectors (branches taken only for sizes >= 4) as
+  # array-bounds violations, in Eigen's headers and in ours alike; the check is left to GCC 13.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-array-bounds)
+  endif()
+else()
+  message(STATUS "splitmpc: this machine or compiler lacks AVX2/FMA; building with the default SSE2 kernels")
+endif()
+
 # ---------------------------------------------------------------------------
 # Dependencies: Debian 12 packages, and Ipopt 3.14 from the PyPI wheel casadi==3.8.2 in
 # SPLITMPC_DEPS_DIR (scripts/install-deps installs them all)

@@ -125,31 +125,32 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
     t.unit_pivot = Eigen::VectorXd::Zero(nx_);
     t.Eu = Eigen::MatrixXd::Zero(nx_, nx_);
     t.lu = Eigen::MatrixXd::Zero(nx_, nx_);
-    s.Ahat = Eigen::MatrixXd::Zero(nx_, nx_);
-    s.Bhat = Eigen::MatrixXd::Zero(nx_, nu_);
+    s.AB = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
+    s.Hbar = Eigen::MatrixXd::Zero(nx_ + nu_, nx_ + nu_);
     s.P = Eigen::MatrixXd::Zero(nx_, nx_);
     s.G = Eigen::MatrixXd::Zero(ng_max_, nx_);
-    s.Rbar = Eigen::MatrixXd::Zero(nu, nu);
-    s.Sbar = Eigen::MatrixXd::Zero(nu, nx_);
     s.K = Eigen::MatrixXd::Zero(nu, nx_);
     s.T = Eigen::MatrixXd::Zero(ng_max_, ng_max_);
     s.U1 = Eigen::MatrixXd::Zero(ng_max_, ng_max_);
     s.cols.assign(static_cast<std::size_t>(nu), 0);
     s.Y = Eigen::MatrixXd::Zero(nu, nu);
     s.Z = Eigen::MatrixXd::Zero(nu, nu);
+    s.Zp = Eigen::MatrixXd::Zero(nu, nu);
+    s.Rp = Eigen::MatrixXd::Zero(nu, nu);
+    s.G1 = Eigen::MatrixXd::Zero(nu, nx_);
     s.L = Eigen::MatrixXd::Zero(nu, nu);
   };
   st_.resize(static_cast<std::size_t>(N_ + 1));
   for (auto& s : st_) make(s, nu_);
   make(first_, nx_);
   PA_ = Eigen::MatrixXd::Zero(nx_, nx_);
-  PB_ = Eigen::MatrixXd::Zero(nx_, nmax);
-  Du_ = Eigen::MatrixXd::Zero(ng_max_, nmax);
-  Dx_ = Eigen::MatrixXd::Zero(ng_max_, nx_);
+  PAB_ = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
+  D_ = Eigen::MatrixXd::Zero(ng_max_, nx_ + nu_);
   left_ = Eigen::MatrixXd::Zero(ng_max_, nx_);
   tmp_nu_nx_ = Eigen::MatrixXd::Zero(nmax, nmax);
   tmp_nu_nu_ = Eigen::MatrixXd::Zero(nmax, nmax);
   Du0_ = Eigen::MatrixXd::Zero(ng_max_, nx_);
+  for (auto* m : {&Sx_, &H_, &V_, &W_, &Kp_}) *m = Eigen::MatrixXd::Zero(nu_, nx_);
   Dx0_ = Eigen::MatrixXd::Zero(ng_max_, 0);
   chat_.assign(static_cast<std::size_t>(N_), Eigen::VectorXd::Zero(nx_));
   p_.assign(static_cast<std::size_t>(N_ + 1), Eigen::VectorXd::Zero(nx_));
@@ -254,8 +255,9 @@ void Riccati::solveTransitionTransposed(const Transition& t, Eigen::Ref<Eigen::V
   for (int u = 0; u < nu; ++u) y[t.unit_rows[static_cast<std::size_t>(u)]] = a[u];
 }
 
-bool Riccati::factorStage(Stage& st, int nu, int ng, Eigen::Ref<Eigen::MatrixXd> Du, Eigen::Ref<Eigen::MatrixXd> Dx,
-                          Eigen::MatrixXd& left, FactorStatus& status) {
+bool Riccati::factorStage(Stage& st, const Eigen::Ref<const Eigen::MatrixXd>& Rbar, int nu, int ng,
+                          Eigen::Ref<Eigen::MatrixXd> Du, Eigen::Ref<Eigen::MatrixXd> Dx, Eigen::MatrixXd& left,
+                          FactorStatus& status) {
   const int nxs = static_cast<int>(Dx.cols());
   auto T = st.T.topLeftCorner(ng, ng);
   T.setIdentity();
@@ -313,7 +315,8 @@ bool Riccati::factorStage(Stage& st, int nu, int ng, Eigen::Ref<Eigen::MatrixXd>
     }
     left.row(j - r) = Dx.row(j);
   }
-  // U1 (r x r, upper triangular in the pivot order), Y = P [U1^{-1}; 0], Z = P [-U1^{-1} U2; I].
+  // U1 (r x r, upper triangular in the pivot order), Y = P [U1^{-1}; 0], Z = P [Zp; I] with
+  // Zp = -U1^{-1} U2 (P: the column order st.cols).
   auto U1 = st.U1.topLeftCorner(r, r);
   for (int i = 0; i < r; ++i)
     for (int j = 0; j < r; ++j) U1(i, j) = j >= i ? Du(i, st.cols[static_cast<std::size_t>(j)]) : 0.0;
@@ -322,24 +325,30 @@ bool Riccati::factorStage(Stage& st, int nu, int ng, Eigen::Ref<Eigen::MatrixXd>
   auto Z = st.Z.topLeftCorner(nu, nw);
   Y.setZero();
   Z.setZero();
-  // Y's pivot rows: U1^{-1}.
   auto Ui = tmp_nu_nu_.topLeftCorner(r, r);
   Ui.setIdentity();
   U1.triangularView<Eigen::Upper>().solveInPlace(Ui);
   for (int i = 0; i < r; ++i) Y.row(st.cols[static_cast<std::size_t>(i)]) = Ui.row(i);
+  auto Zp = st.Zp.topLeftCorner(r, nw);
   if (nw > 0) {
-    auto U2 = tmp_nu_nx_.topLeftCorner(r, nw);
     for (int j = 0; j < nw; ++j)
-      for (int i = 0; i < r; ++i) U2(i, j) = -Du(i, st.cols[static_cast<std::size_t>(r + j)]);
-    U1.triangularView<Eigen::Upper>().solveInPlace(U2);
-    for (int i = 0; i < r; ++i) Z.row(st.cols[static_cast<std::size_t>(i)]) = U2.row(i);
+      for (int i = 0; i < r; ++i) Zp(i, j) = -Du(i, st.cols[static_cast<std::size_t>(r + j)]);
+    U1.triangularView<Eigen::Upper>().solveInPlace(Zp);
+    for (int i = 0; i < r; ++i) Z.row(st.cols[static_cast<std::size_t>(i)]) = Zp.row(i);
     for (int j = 0; j < nw; ++j) Z(st.cols[static_cast<std::size_t>(r + j)], j) = 1.0;
   }
-  // Reduced Hessian Z' Rbar Z and its Cholesky factor.
+  // Rbar in the pivot order, Rp = P' Rbar P, and the reduced Hessian Z' Rbar Z = Rp_ff + Zp' Rp_pf +
+  // Rp_fp Zp + Zp' Rp_pp Zp through RZ = Rp [Zp; I] (pivot rows p, free rows f).
+  auto Rp = st.Rp.topLeftCorner(nu, nu);
+  for (int j = 0; j < nu; ++j)
+    for (int i = 0; i < nu; ++i)
+      Rp(i, j) = Rbar(st.cols[static_cast<std::size_t>(i)], st.cols[static_cast<std::size_t>(j)]);
   auto RZ = tmp_nu_nx_.topLeftCorner(nu, nw);
-  RZ.noalias() = st.Rbar.topLeftCorner(nu, nu) * Z;
+  RZ = Rp.rightCols(nw);
+  if (r > 0) RZ.noalias() += Rp.leftCols(r) * Zp;
   auto Lw = st.L.topLeftCorner(nw, nw);
-  Lw.noalias() = Z.transpose() * RZ;
+  Lw = RZ.bottomRows(nw);
+  if (r > 0) Lw.noalias() += Zp.transpose() * RZ.topRows(r);
   if (!cholesky(st.L, nw)) {
     status = FactorStatus::NotPositiveDefinite;
     return false;
@@ -366,50 +375,65 @@ FactorStatus Riccati::factor(const StageQp& qp) {
     const Stage& nxt = st_[ku + 1];
     // Explicit transition: x_{k+1} = Ahat x_k + Bhat u_k + E^{-1} f_k.
     if (!factorTransition(qp.E[ku], s.tr)) return FactorStatus::Singular;
-    s.Ahat = qp.A[ku];
-    solveTransition(s.tr, s.Ahat, PA_);
-    s.Ahat = -s.Ahat;
-    s.Bhat = qp.B[ku];
-    solveTransition(s.tr, s.Bhat, PB_.leftCols(nu_));
-    s.Bhat = -s.Bhat;
-    // Stage Hessian with the cost-to-go of x_{k+1}.
-    PA_.noalias() = nxt.P * s.Ahat;
-    auto PB = PB_.leftCols(nu_);
-    PB.noalias() = nxt.P * s.Bhat;
-    s.Rbar = qp.R[ku];
-    symmetrizeFromLower(s.Rbar);
-    s.Rbar.noalias() += s.Bhat.transpose() * PB;
-    s.Sbar = qp.S[ku];
-    s.Sbar.noalias() += s.Bhat.transpose() * PA_;
-    s.P = qp.Q[ku];  // Qbar, completed to P_k below
-    symmetrizeFromLower(s.P);
-    s.P.noalias() += s.Ahat.transpose() * PA_;
-    // The rows pending on x_{k+1} in (x_k, u_k).
+    s.AB.leftCols(nx_) = -qp.A[ku];
+    s.AB.rightCols(nu_) = -qp.B[ku];
+    solveTransition(s.tr, s.AB, PAB_);
+    // Stage Hessian with the cost-to-go of x_{k+1} (lower triangle; Rbar made symmetric).
+    PAB_.noalias() = nxt.P * s.AB;
+    s.Hbar.topLeftCorner(nx_, nx_) = qp.Q[ku];
+    s.Hbar.bottomLeftCorner(nu_, nx_) = qp.S[ku];
+    s.Hbar.bottomRightCorner(nu_, nu_) = qp.R[ku];
+    s.Hbar.triangularView<Eigen::Lower>() += s.AB.transpose() * PAB_;
+    symmetrizeFromLower(s.Hbar.bottomRightCorner(nu_, nu_));
+    s.P = s.Hbar.topLeftCorner(nx_, nx_);  // Qbar (lower triangle), completed to P_k below
+    // The rows pending on x_{k+1} in (x_k, u_k): [Dx Du] = G_{k+1} AB.
     const int ng = nxt.ng;
-    auto Du = Du_.topLeftCorner(ng, nu_);
-    auto Dx = Dx_.topRows(ng);
-    Du.noalias() = nxt.G.topRows(ng) * s.Bhat;
-    Dx.noalias() = nxt.G.topRows(ng) * s.Ahat;
-    if (!factorStage(s, nu_, ng, Du_.topRows(ng), Dx_.topRows(ng), left_, status)) return status;
+    auto D = D_.topRows(ng);
+    D.noalias() = nxt.G.topRows(ng) * s.AB;
+    auto Dx = D.leftCols(nx_);
+    if (!factorStage(s, s.Rbar(), nu_, ng, D.rightCols(nu_), Dx, left_, status)) return status;
     const int r = s.rank, nw = nu_ - r;
-    // K = -Y F - Z (Z' Rbar Z)^{-1} Z' (Sbar - Rbar Y F), F the top rank rows of T Dx.
-    auto YF = tmp_nu_nx_.topLeftCorner(nu_, nx_);
-    YF.noalias() = s.Y.topLeftCorner(nu_, r) * Dx_.topRows(r);
-    s.K = s.Sbar;
-    s.K.noalias() -= s.Rbar * YF;
-    auto W = tmp_nu_nu_.topLeftCorner(nw, nx_);
-    W.noalias() = s.Z.topLeftCorner(nu_, nw).transpose() * s.K;
-    choleskySolve(s.L, nw, W);
-    s.K = -YF;
-    s.K.noalias() -= s.Z.topLeftCorner(nu_, nw) * W;
-    // P_k = Qbar + Sbar' K + K' Sbar + K' Rbar K.
-    auto RK = tmp_nu_nx_.topLeftCorner(nu_, nx_);
-    RK.noalias() = s.Rbar * s.K;
-    RK += s.Sbar;
-    s.P.noalias() += s.K.transpose() * RK;
-    s.P.noalias() += s.Sbar.transpose() * s.K;
-    for (int j = 0; j < nx_; ++j)
-      for (int i = 0; i < j; ++i) s.P(i, j) = s.P(j, i) = 0.5 * (s.P(i, j) + s.P(j, i));
+    // In the pivot order u = P [u_p; u_f] the feasible controls are u = -Y F x + Z w, i.e.
+    // u_p = -G1 x + Zp w, u_f = w, with G1 = U1^{-1} F (F: the top r rows of T Dx). With Sp, Rp
+    // (Sbar's rows and Rbar in that order): Sx = Sp - Rp [G1; 0] is u's cross term with x at w = 0,
+    // Stil = Z' Sx (in u's order) = Sx_f + Zp' Sx_p, V = L^{-1} Stil and W = (Z' Rbar Z)^{-1} Stil
+    // = L^{-T} V give w = -W x.
+    auto G1 = s.G1.topLeftCorner(r, nx_);
+    G1 = Dx.topRows(r);
+    s.U1.topLeftCorner(r, r).triangularView<Eigen::Upper>().solveInPlace(G1);
+    auto Sx = Sx_.topLeftCorner(nu_, nx_);
+    const auto Sbar = s.Sbar();
+    for (int i = 0; i < nu_; ++i) Sx.row(i) = Sbar.row(s.cols[static_cast<std::size_t>(i)]);
+    auto H = H_.topLeftCorner(r, nx_);  // Sp_p - Rp_pp G1 / 2, for the symmetric term of P below
+    H = Sx.topRows(r);
+    const auto Rp = s.Rp.topLeftCorner(nu_, nu_);
+    if (r > 0) {
+      Sx.noalias() -= Rp.leftCols(r) * G1;
+      H.noalias() -= 0.5 * Rp.topLeftCorner(r, r) * G1;
+    }
+    auto V = V_.topLeftCorner(nw, nx_);
+    V = Sx.bottomRows(nw);
+    if (r > 0 && nw > 0) V.noalias() += s.Zp.topLeftCorner(r, nw).transpose() * Sx.topRows(r);
+    const auto Lw = s.L.topLeftCorner(nw, nw);
+    Lw.triangularView<Eigen::Lower>().solveInPlace(V);
+    auto W = W_.topLeftCorner(nw, nx_);
+    W = V;
+    Lw.triangularView<Eigen::Lower>().transpose().solveInPlace(W);
+    // K in the pivot order: K_p = -G1 - Zp W, K_f = -W; then back to u's order.
+    auto Kp = Kp_.topLeftCorner(nu_, nx_);
+    Kp.topRows(r) = -G1;
+    if (r > 0 && nw > 0) Kp.topRows(r).noalias() -= s.Zp.topLeftCorner(r, nw) * W;
+    Kp.bottomRows(nw) = -W;
+    for (int i = 0; i < nu_; ++i) s.K.row(s.cols[static_cast<std::size_t>(i)]) = Kp.row(i);
+    // P_k = Qbar + Sbar' K + K' Sbar + K' Rbar K = Qbar - (G1' H + H' G1) - V' V (lower triangle).
+    if (r > 0) {
+      auto GH = PA_.topLeftCorner(nx_, nx_);
+      GH.noalias() = G1.transpose() * H;
+      for (int j = 0; j < nx_; ++j)
+        for (int i = j; i < nx_; ++i) s.P(i, j) -= GH(i, j) + GH(j, i);
+    }
+    if (nw > 0) s.P.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
+    symmetrizeFromLower(s.P);
     // Rows pending on x_k: its own state rows, then those left over.
     const int nc = qp.nc[ku];
     if (nc + s.nl > ng_max_) return FactorStatus::Singular;
@@ -419,21 +443,21 @@ FactorStatus Riccati::factor(const StageQp& qp) {
   }
   // The last problem in x_0: min 0.5 x' P_0 x - p_0' x s.t. G_0 x = g_0.
   const Stage& s0 = st_[0];
-  first_.Rbar = s0.P;
   Du0_.topRows(s0.ng) = s0.G.topRows(s0.ng);
-  if (!factorStage(first_, nx_, s0.ng, Du0_.topRows(s0.ng), Dx0_.topRows(s0.ng), left_, status)) return status;
+  if (!factorStage(first_, s0.P, nx_, s0.ng, Du0_.topRows(s0.ng), Dx0_.topRows(s0.ng), left_, status)) return status;
   if (first_.nl > 0) return FactorStatus::Singular;
   factored_ = true;
   return FactorStatus::Ok;
 }
 
-void Riccati::feedforward(const Stage& st, int nu, const Eigen::Ref<const Eigen::VectorXd>& e,
+void Riccati::feedforward(const Stage& st, const Eigen::Ref<const Eigen::MatrixXd>& Rbar, int nu,
+                          const Eigen::Ref<const Eigen::VectorXd>& e,
                           const Eigen::Ref<const Eigen::VectorXd>& rbar, Eigen::Ref<Eigen::VectorXd> u) {
   const int r = st.rank, nw = nu - r;
   auto up = tmp_nu_.head(nu);
   up.noalias() = st.Y.topLeftCorner(nu, r) * e.head(r);
   auto g = gu_.head(nu);
-  g.noalias() = st.Rbar.topLeftCorner(nu, nu) * up;
+  g.noalias() = Rbar * up;
   g -= rbar;
   auto w = w_.head(nw);
   w.noalias() = st.Z.topLeftCorner(nu, nw).transpose() * g;
@@ -539,10 +563,10 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
     tmp_nx_.noalias() -= nxt.P * chat_[ku];
     Eigen::VectorXd& rbar = rbar_stage_[ku];
     rbar = r[ku];
-    rbar.noalias() += s.Bhat.transpose() * tmp_nx_;
+    rbar.noalias() += s.Bhat().transpose() * tmp_nx_;
     Eigen::VectorXd& pk = p_[ku];
     pk = q[ku];
-    pk.noalias() += s.Ahat.transpose() * tmp_nx_;
+    pk.noalias() += s.Ahat().transpose() * tmp_nx_;
     const int ng = nxt.ng;
     auto d = d_.head(ng);
     d = g_[ku + 1].head(ng);
@@ -550,11 +574,11 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
     auto td = td_.head(ng);
     td.noalias() = s.T.topLeftCorner(ng, ng) * d;
     Eigen::VectorXd& kff = out.u[ku];
-    feedforward(s, nu_, td.head(s.rank), rbar, kff);
+    feedforward(s, s.Rbar(), nu_, td.head(s.rank), rbar, kff);
     // p_k = qbar - Sbar' k - K' (Rbar k - rbar).
-    pk.noalias() -= s.Sbar.transpose() * kff;
+    pk.noalias() -= s.Sbar().transpose() * kff;
     auto g = gu_.head(nu_);
-    g.noalias() = s.Rbar * kff;
+    g.noalias() = s.Rbar() * kff;
     g -= rbar;
     pk.noalias() -= s.K.transpose() * g;
     const int nc = qp.nc[ku];
@@ -566,7 +590,7 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
   {
     auto td = td_.head(s0.ng);
     td.noalias() = first_.T.topLeftCorner(s0.ng, s0.ng) * g_[0].head(s0.ng);
-    feedforward(first_, nx_, td.head(first_.rank), p_[0], out.x[0]);
+    feedforward(first_, s0.P, nx_, td.head(first_.rank), p_[0], out.x[0]);
   }
   // Forward: controls and states.
   for (int k = 0; k < N_; ++k) {
@@ -574,8 +598,8 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
     const Stage& s = st_[ku];
     out.u[ku].noalias() += s.K * out.x[ku];
     out.x[ku + 1] = chat_[ku];
-    out.x[ku + 1].noalias() += s.Ahat * out.x[ku];
-    out.x[ku + 1].noalias() += s.Bhat * out.u[ku];
+    out.x[ku + 1].noalias() += s.Ahat() * out.x[ku];
+    out.x[ku + 1].noalias() += s.Bhat() * out.u[ku];
   }
   // Multipliers of the pending rows, forward: mu_{k+1} = T_k' [eta_top; mu_k's rows left over].
   auto topMultipliers = [&](const Stage& st, const Eigen::Ref<const Eigen::VectorXd>& gu,
@@ -598,8 +622,8 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
     const Stage& nxt = st_[ku + 1];
     const int ng = nxt.ng;
     auto g = gu_.head(nu_);
-    g.noalias() = s.Rbar * out.u[ku];
-    g.noalias() += s.Sbar * out.x[ku];
+    g.noalias() = s.Rbar() * out.u[ku];
+    g.noalias() += s.Sbar() * out.x[ku];
     g -= rbar_stage_[ku];
     auto eta = eta_.head(ng);
     topMultipliers(s, g, eta);

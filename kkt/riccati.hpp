@@ -108,28 +108,34 @@ class Riccati {
   };
   struct Stage {
     Transition tr;             // E_k
-    Eigen::MatrixXd Ahat;      // nx x nx: -E^{-1} A
-    Eigen::MatrixXd Bhat;      // nx x nu: -E^{-1} B
+    Eigen::MatrixXd AB;        // nx x (nx + nu): [Ahat Bhat] = -E^{-1} [A B]
+    Eigen::MatrixXd Hbar;      // (nx + nu) square: [Qbar Sbar'; Sbar Rbar] = H_k + AB' P_{k+1} AB
     Eigen::MatrixXd P;         // nx x nx: cost-to-go Hessian of x_k
     Eigen::MatrixXd G;         // ng_max x nx: pending rows on x_k (C_k, then the rows left over)
     int ng = 0;                // active rows of G
     int nl = 0;                // of which left over from this stage (the last nl)
-    Eigen::MatrixXd Rbar;      // nu x nu
-    Eigen::MatrixXd Sbar;      // nu x nx
     Eigen::MatrixXd K;         // nu x nx: u_k = K x_k + k
     Eigen::MatrixXd T;         // ng_max x ng_max: row transform of the constraints of x_{k+1}
     Eigen::MatrixXd U1;        // ng_max x ng_max: upper triangular pivot block (rank x rank)
     std::vector<int> cols;     // nu: column order of the elimination (pivots first)
     int rank = 0;
     Eigen::MatrixXd Y, Z;      // nu x rank, nu x (nu - rank): particular and null-space maps
+    Eigen::MatrixXd Zp;        // rank x (nu - rank): Z's pivot rows, -U1^{-1} U2
+    Eigen::MatrixXd Rp;        // nu x nu: Rbar with rows and columns in the order cols
+    Eigen::MatrixXd G1;        // rank x nx: U1^{-1} F, the pivot controls' feedback (u_p = -G1 x at w = 0)
     Eigen::MatrixXd L;         // nu x nu: Cholesky factor of Z' Rbar Z ((nu - rank) square)
+    auto Ahat() const { return AB.leftCols(AB.rows()); }
+    auto Bhat() const { return AB.rightCols(AB.cols() - AB.rows()); }
+    auto Rbar() const { return Hbar.bottomRightCorner(Hbar.rows() - AB.rows(), Hbar.rows() - AB.rows()); }
+    auto Sbar() const { return Hbar.bottomLeftCorner(Hbar.rows() - AB.rows(), AB.rows()); }
   };
 
   /// Factors the problem of u (dimension nu) min 0.5 u' Rbar u + u' (Sbar x) - ... s.t. Du u + Dx x
   /// = ...: fills T, rank, U1, cols, Y, Z, L and the rows left over (st.nl of them, written to
   /// `left` (nl x nx)). Returns false (status set) on failure.
-  bool factorStage(Stage& st, int nu, int ng, Eigen::Ref<Eigen::MatrixXd> Du, Eigen::Ref<Eigen::MatrixXd> Dx,
-                   Eigen::MatrixXd& left, FactorStatus& status);
+  bool factorStage(Stage& st, const Eigen::Ref<const Eigen::MatrixXd>& Rbar, int nu, int ng,
+                   Eigen::Ref<Eigen::MatrixXd> Du, Eigen::Ref<Eigen::MatrixXd> Dx, Eigen::MatrixXd& left,
+                   FactorStatus& status);
   /// u = Y e + Z w with w the minimizer for the linear term rbar (u' Rbar u / 2 - rbar' u): the
   /// feedforward part of the stage (x = 0), e the top part of the transformed rhs.
   /// The recursion for right-hand sides q, r, f, c (qp's matrices).
@@ -139,7 +145,8 @@ class Riccati {
   /// last_residual_ (its largest entry).
   double residual(const StageQp& qp, const StageSolution& sol);
   double last_residual_ = 0.0, last_solution_ = 0.0;
-  void feedforward(const Stage& st, int nu, const Eigen::Ref<const Eigen::VectorXd>& e,
+  void feedforward(const Stage& st, const Eigen::Ref<const Eigen::MatrixXd>& Rbar, int nu,
+                   const Eigen::Ref<const Eigen::VectorXd>& e,
                    const Eigen::Ref<const Eigen::VectorXd>& rbar, Eigen::Ref<Eigen::VectorXd> u);
 
   int N_ = 0, nx_ = 0, nu_ = 0, ng_max_ = 0;
@@ -151,7 +158,8 @@ class Riccati {
   /// y <- E^{-T} y.
   void solveTransitionTransposed(const Transition& t, Eigen::Ref<Eigen::VectorXd> y) const;
   // Scratch.
-  Eigen::MatrixXd PA_, PB_, Du_, Dx_, left_, tmp_nu_nx_, tmp_nu_nu_, Du0_, Dx0_;
+  Eigen::MatrixXd PA_, PAB_, D_, left_, tmp_nu_nx_, tmp_nu_nu_, Du0_, Dx0_;
+  Eigen::MatrixXd Sx_, H_, V_, W_, Kp_;  // nu x nx: the stage's feedback terms (factor)
   std::vector<Eigen::VectorXd> chat_, p_, g_, mu_;  // per node: E^{-1} f, p_k, rhs of G_k, multipliers of G_k
   std::vector<Eigen::VectorXd> rbar_stage_;         // per stage: the linear term of u_k
   std::vector<Eigen::VectorXd> res_q_, res_r_, res_f_, res_c_;  // residual of a solution (refinement)
