@@ -139,7 +139,8 @@ void normalizeConfiguration(const Eigen::MatrixBase<D>& q_out) {
 }
 
 /// A random configuration for tests and benchmarks: base position uniform in [-1, 1]^3 m, a
-/// uniformly random orientation, joints uniform within their limits (allocates).
+/// uniformly random orientation, joints uniform within their limits, or in [-pi, pi] rad (every
+/// angle) for a joint without position limits (allocates).
 template <typename Rng>
 Eigen::VectorXd randomConfiguration(const Model& model, Rng& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -150,7 +151,8 @@ Eigen::VectorXd randomConfiguration(const Model& model, Rng& rng) {
   q.segment<4>(3) = quat.normalized();
   for (int j = 0; j < model.nj; ++j) {
     const JointLimits& l = model.limits[static_cast<std::size_t>(j)];
-    std::uniform_real_distribution<double> uj(l.lower, l.upper);
+    constexpr double kPi = 3.14159265358979323846;
+    std::uniform_real_distribution<double> uj(l.positionLimited() ? l.lower : -kPi, l.positionLimited() ? l.upper : kPi);
     q[7 + j] = uj(rng);
   }
   return q;

@@ -17,8 +17,10 @@ SE3 toSE3(const urdf::Pose& pose) {
 }
 
 /// Adds the inertial of `link` (placed at bMl in the body frame) to `body` (parallel axis theorem).
+/// Massless links (no <inertial>, or mass 0, whose inertia loadRobotDescription checked to be 0)
+/// add nothing.
 void foldInertia(BodyInertia& body, const urdf::Link& link, const SE3& bMl) {
-  if (!link.inertial) return;
+  if (!link.inertial || link.inertial->mass == 0.0) return;
   const urdf::Inertial& in = *link.inertial;
   const SE3 bMc = bMl * toSE3(in.origin);
   Eigen::Matrix3d Il;
@@ -95,7 +97,7 @@ Model buildModel(const RobotDescription& d) {
       const SE3 bMj = bMl * toSE3(j.parent_to_joint_origin_transform);
       if (j.type == urdf::Joint::FIXED) {
         visit(child, body, bMj);
-      } else {  // revolute (validated by loadRobotDescription)
+      } else {  // revolute or continuous, in `joints` (validated by loadRobotDescription)
         const Eigen::Vector3d axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
         const int nb = addBody(child.name, body, d.jointIndex(j.name), bMj, axis);
         visit(child, nb, SE3::Identity());

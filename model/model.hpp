@@ -4,7 +4,8 @@
 // buffer pre-sized so that the algorithms do not allocate).
 //
 // Tree: body 0 is the floating base (the URDF root link and every link fixed to it); each revolute
-// joint of `joints` adds one body. Bodies are numbered in topological order (parent < child); the
+// or continuous joint of `joints` adds one body (locked joints are fixed joints, see
+// RobotDescription::urdf). Bodies are numbered in topological order (parent < child); the
 // velocity index of joint j (YAML order) is 6 + j regardless of its place in the tree. Links
 // attached by fixed joints are folded into the body they hang from (mass, com and inertia merged)
 // and each URDF link is a Frame of its body.
@@ -32,7 +33,7 @@ struct Model {
   std::string name;
   int nq = 0;       // 7 + nj
   int nv = 0;       // 6 + nj
-  int nj = 0;       // revolute joints
+  int nj = 0;       // revolute and continuous joints of `joints`
   int nbodies = 0;  // 1 + nj
 
   // Per body (size nbodies, topological order, body 0 = floating base).

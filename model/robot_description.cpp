@@ -4,15 +4,18 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include "model/config_error.hpp"
+#include "model/model.hpp"
 
 namespace splitmpc::model {
 
@@ -182,29 +185,22 @@ urdf::ModelInterfaceSharedPtr parseUrdf(const YamlFile& yaml, const YAML::Node& 
   });
 }
 
-void checkInertial(const std::string& urdf_path, const urdf::Link& link, bool is_root) {
+/// Per-link rule (the bodies are checked after merging, in loadRobotDescription): a link without
+/// <inertial> is a massless frame; with one, finite origin, 0 <= mass <= kMaxMass kg (mass 0 only
+/// with all inertia entries 0), finite entries of magnitude <= kMaxInertia, inertia positive
+/// semi-definite with principal moments I1 + I2 >= I3.
+void checkInertial(const std::string& urdf_path, const urdf::Link& link) {
+  if (!link.inertial) return;
   const std::string element = "link '" + link.name + "' <inertial>";
-  if (!link.inertial) {
-    if (is_root)
-      throw configError(urdf_path, "link '" + link.name + "'",
-                        "the floating base has no <inertial> (expected a mass > 0 kg)");
-    const auto& pj = link.parent_joint;
-    if (pj && pj->type != urdf::Joint::FIXED)
-      throw configError(urdf_path, "link '" + link.name + "'",
-                        "has no <inertial> but is moved by " + std::string(jointTypeName(pj->type)) +
-                            " joint '" + pj->name +
-                            "' (expected a mass > 0 kg; only links attached by fixed joints may be "
-                            "massless)");
-    return;
-  }
   const urdf::Inertial& in = *link.inertial;
   if (!finitePose(in.origin))
     throw configError(urdf_path, element + "<origin>", "is not finite (expected finite xyz/rpy)");
   if (const std::string problem = offsetProblem(in.origin); !problem.empty())
     throw configError(urdf_path, element + "<origin>", problem);
-  if (!std::isfinite(in.mass) || in.mass <= 0.0)
+  if (!std::isfinite(in.mass) || in.mass < 0.0)
     throw configError(urdf_path, element + "<mass>",
-                      "value " + formatNumber(in.mass) + " (expected a finite mass > 0 kg)");
+                      "value " + formatNumber(in.mass) +
+                          " (expected a finite mass > 0 kg, or 0 kg with a zero inertia for a massless frame)");
   if (in.mass > kMaxMass)
     throw configError(urdf_path, element + "<mass>",
                       "value " + formatNumber(in.mass) + " (expected a mass <= " + formatNumber(kMaxMass) + " kg)");
@@ -221,23 +217,48 @@ void checkInertial(const std::string& urdf_path, const urdf::Link& link, bool is
     if (std::abs(v) > kMaxInertia)
       throw configError(urdf_path, element + "<inertia>",
                         values.str() + " (expected values of magnitude <= " + formatNumber(kMaxInertia) + " kg m^2)");
+  if (in.mass == 0.0) {
+    for (double v : c)
+      if (v != 0.0)
+        throw configError(urdf_path, element + "<mass>",
+                          "value 0 with a non-zero inertia " + values.str() +
+                              " (expected a mass > 0 kg, or all inertia entries 0 for a massless frame)");
+    return;
+  }
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I, Eigen::EigenvaluesOnly).eigenvalues();
   std::ostringstream moments;
   moments.precision(6);
   moments << e[0] << ", " << e[1] << ", " << e[2];
-  if (!(e[0] > 0.0))
+  // 1e-9 relative slack (here and below) accepts exactly degenerate bodies (point masses, thin
+  // rods, flat plates) written with rounded numbers.
+  if (!(e[0] >= -1e-9 * e[2]))
     throw configError(urdf_path, element + "<inertia>",
                       values.str() + " has principal moments " + moments.str() +
-                          " kg m^2 (expected a positive definite inertia)");
-  // A physical rigid body has I1 + I2 >= I3 for its principal moments (sorted ascending here);
-  // 1e-9 relative slack accepts exactly degenerate bodies (thin rods, flat plates) written with
-  // rounded numbers.
+                          " kg m^2 (expected a positive semi-definite inertia)");
+  // A physical rigid body has I1 + I2 >= I3 for its principal moments (sorted ascending here).
   if (e[0] + e[1] < e[2] * (1.0 - 1e-9))
     throw configError(urdf_path, element + "<inertia>",
                       values.str() + " has principal moments " + moments.str() +
                           " kg m^2 that violate the triangle inequality (expected I1 + I2 >= I3)");
+}
+
+/// Turns `j` (revolute, continuous or prismatic) into a fixed joint at `position` (rad or m): the
+/// child frame at that position, origin * motion(position), becomes the joint's <origin>.
+void lockJoint(urdf::Joint& j, double position) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z).normalized();
+  urdf::Pose& o = j.parent_to_joint_origin_transform;
+  const Eigen::Quaterniond r =
+      Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z).normalized();
+  if (j.type == urdf::Joint::PRISMATIC) {
+    const Eigen::Vector3d p = Eigen::Vector3d(o.position.x, o.position.y, o.position.z) + r * (position * axis);
+    o.position = urdf::Vector3(p.x(), p.y(), p.z());
+  } else {
+    const Eigen::Quaterniond q = (r * Eigen::Quaterniond(Eigen::AngleAxisd(position, axis))).normalized();
+    o.rotation = urdf::Rotation(q.x(), q.y(), q.z(), q.w());
+  }
+  j.type = urdf::Joint::FIXED;
 }
 
 }  // namespace
@@ -291,6 +312,18 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
     yaml.fail(base_node, "base_link",
               "'" + d.base_link + "' is not the root link of " + urdf_name + " (expected the root link '" +
                   root_name + "', which becomes the floating base)");
+  // urdfdom keeps only the last of several joints naming the same <child> as its parent joint, but
+  // lists the link under every parent: the link would be visited once per parent.
+  {
+    std::map<std::string, std::string> parent_joint;  // child link -> first joint naming it
+    for (const auto& kv : urdf.joints_) {
+      const auto [it, inserted] = parent_joint.emplace(kv.second->child_link_name, kv.first);
+      if (!inserted)
+        throw configError(d.urdf_path, "link '" + it->first + "'",
+                          "is the child of joints '" + it->second + "' and '" + kv.first +
+                              "' (expected one parent joint per link: kinematic loops are not supported)");
+    }
+  }
   // urdfdom takes the link without a parent joint as the root but does not check that every other
   // link hangs below it: joints that form a loop (e.g. a joint whose <parent> is its own child's
   // descendant) leave links that no walk from the root reaches, and the model would lack them.
@@ -311,6 +344,13 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
   }
 
   // ---- URDF joints and links -----------------------------------------------------------------
+  // Joints named in `locked_joints` (validated below) may be prismatic.
+  std::set<std::string> locked_names;
+  const YAML::Node locked_node = root["locked_joints"];
+  const bool has_locked = locked_node.IsDefined() && !locked_node.IsNull();
+  if (has_locked && locked_node.IsMap())
+    for (const auto& kv : locked_node)
+      if (kv.first.IsScalar()) locked_names.insert(kv.first.Scalar());
   for (const auto& kv : urdf.joints_) {
     const urdf::Joint& j = *kv.second;
     if (!finitePose(j.parent_to_joint_origin_transform))
@@ -318,18 +358,22 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
     if (const std::string problem = offsetProblem(j.parent_to_joint_origin_transform); !problem.empty())
       throw configError(d.urdf_path, "joint '" + j.name + "' <origin>", problem);
     if (j.type == urdf::Joint::FIXED) continue;
-    if (j.type != urdf::Joint::REVOLUTE)
+    const bool supported = j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS ||
+                           (j.type == urdf::Joint::PRISMATIC && locked_names.count(j.name));
+    if (!supported)
       throw configError(d.urdf_path, "joint '" + j.name + "'",
-                        "type '" + std::string(jointTypeName(j.type)) + "' is not supported (expected revolute or fixed)");
+                        "type '" + std::string(jointTypeName(j.type)) +
+                            "' is not supported (expected revolute, continuous or fixed; a prismatic "
+                            "joint only if locked with locked_joints in the robot YAML)");
     const double n = std::sqrt(j.axis.x * j.axis.x + j.axis.y * j.axis.y + j.axis.z * j.axis.z);
     if (!std::isfinite(n) || n < 1e-9)
       throw configError(d.urdf_path, "joint '" + j.name + "' <axis>",
                         "xyz=(" + formatNumber(j.axis.x) + ", " + formatNumber(j.axis.y) + ", " +
                             formatNumber(j.axis.z) + ") (expected a finite non-zero axis)");
-    if (!j.limits)
+    if (j.type != urdf::Joint::CONTINUOUS && !j.limits)
       throw configError(d.urdf_path, "joint '" + j.name + "'", "has no <limit> (expected lower, upper, effort, velocity)");
   }
-  for (const auto& kv : urdf.links_) checkInertial(d.urdf_path, *kv.second, kv.first == root_name);
+  for (const auto& kv : urdf.links_) checkInertial(d.urdf_path, *kv.second);
 
   // ---- joints (YAML order) -------------------------------------------------------------------
   const YAML::Node joints_node = yaml.require(root, "joints", "", "the list of actuated joints");
@@ -344,22 +388,112 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
     if (it == urdf.joints_.end())
       yaml.fail(joints_node[i], path,
                 "'" + j + "' is not a joint of " + urdf_name + " (expected one of: " + joinNames(moving_joint_names) + ")");
-    if (it->second->type != urdf::Joint::REVOLUTE)
+    if (it->second->type != urdf::Joint::REVOLUTE && it->second->type != urdf::Joint::CONTINUOUS)
       yaml.fail(joints_node[i], path,
-                "'" + j + "' is a " + jointTypeName(it->second->type) + " joint in " + urdf_name + " (expected a revolute joint)");
+                "'" + j + "' is a " + jointTypeName(it->second->type) + " joint in " + urdf_name +
+                    " (expected a revolute or continuous joint)");
     d.joints.push_back(j);
   }
+
+  // ---- locked joints: held at a position, then fixed -----------------------------------------
+  std::vector<std::pair<urdf::Joint*, double>> locks;
+  if (has_locked) {
+    if (!locked_node.IsMap())
+      yaml.fail(locked_node, "locked_joints", "is not a mapping (expected {JOINT: position in rad or m})");
+    for (const auto& kv : locked_node) {
+      const std::string j = yaml.string(kv.first, "locked_joints");
+      const std::string path = "locked_joints." + j;
+      const auto it = urdf.joints_.find(j);
+      if (it == urdf.joints_.end())
+        yaml.fail(kv.first, path,
+                  "'" + j + "' is not a joint of " + urdf_name + " (expected one of: " + joinNames(moving_joint_names) + ")");
+      urdf::Joint& joint = *it->second;
+      if (joint.type == urdf::Joint::FIXED)
+        yaml.fail(kv.first, path,
+                  "'" + j + "' is a fixed joint in " + urdf_name + " (expected a revolute, continuous or prismatic joint)");
+      if (seen.count(j))
+        yaml.fail(kv.first, path,
+                  "'" + j + "' is also in `joints` (expected each moving joint either in `joints` or in `locked_joints`)");
+      const bool prismatic = joint.type == urdf::Joint::PRISMATIC;
+      const std::string unit = prismatic ? "m" : "rad";
+      const double position = yaml.number(kv.second, path, unit);
+      if (joint.type != urdf::Joint::CONTINUOUS && (position < joint.limits->lower || position > joint.limits->upper))
+        yaml.fail(kv.second, path,
+                  "value " + formatNumber(position) + " " + unit + " is outside the <limit> of joint '" + j + "' in " +
+                      urdf_name + " (expected within [" + formatNumber(joint.limits->lower) + ", " +
+                      formatNumber(joint.limits->upper) + "])");
+      d.locked_joints.push_back({j, jointTypeName(joint.type), position});
+      locks.emplace_back(&joint, position);
+    }
+  }
   for (const std::string& mj : moving_joint_names)
-    if (!seen.count(mj))
+    if (!seen.count(mj) && !locked_names.count(mj)) {
+      const bool prismatic = urdf.joints_.at(mj)->type == urdf::Joint::PRISMATIC;
       yaml.fail(joints_node, "joints",
-                "the revolute joint '" + mj + "' of " + urdf_name +
-                    " is not listed (expected every moving joint of the URDF in `joints`)");
+                "the " + std::string(jointTypeName(urdf.joints_.at(mj)->type)) + " joint '" + mj + "' of " +
+                    urdf_name + " is not listed (expected every moving joint of the URDF in `joints`, or locked "
+                    "at a position in `locked_joints: {" + mj + ": " + (prismatic ? "m" : "rad") + "}`)");
+    }
+  for (const auto& [joint, position] : locks) {
+    lockJoint(*joint, position);
+    if (const std::string problem = offsetProblem(joint->parent_to_joint_origin_transform); !problem.empty())
+      throw configError(yaml_path, "locked_joints." + joint->name, "the locked joint's origin is at " + problem);
+  }
+
+  // ---- bodies: each link reached through a joint of `joints` (and the base), with the links
+  // fixed to it merged in, must have a mass and a positive definite inertia -----------------------
+  {
+    const Model model = buildModel(d);  // contacts and end-effectors are not needed here
+    for (int b = 0; b < model.nbodies; ++b) {
+      const auto bu = static_cast<std::size_t>(b);
+      const BodyInertia& in = model.inertias[bu];
+      std::vector<std::string> links;
+      for (const Frame& f : model.frames)
+        if (f.body == b) links.push_back(f.name);
+      const std::string& link = model.body_names[bu];
+      std::string element = "link '" + link + "'", remedy;
+      if (b == 0) {
+        element += " (the floating base)";
+        remedy = "an <inertial> with mass > 0 on the base link or on a link fixed to it";
+      } else {
+        const urdf::Joint& pj = *urdf.getLink(link)->parent_joint;
+        element += " (moved by " + std::string(jointTypeName(pj.type)) + " joint '" + pj.name + "')";
+        remedy = "an <inertial> with mass > 0 on the link or on a link fixed to it, or the joint locked "
+                 "with `locked_joints: {" + pj.name + ": rad}` in " + fileName(yaml_path);
+      }
+      const std::string merged =
+          links.size() > 1 ? " (merged from links " + joinNames(links) + " joined by fixed joints)" : "";
+      if (!(in.mass > 0.0))
+        throw configError(d.urdf_path, element,
+                          "body mass " + formatNumber(in.mass) + " kg" + merged +
+                              " (expected a moving body with a mass > 0 kg: " + remedy + ")");
+      const Eigen::Vector3d e =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(in.inertia_com, Eigen::EigenvaluesOnly).eigenvalues();
+      if (!(e[0] > 0.0)) {
+        std::ostringstream moments;
+        moments.precision(6);
+        moments << e[0] << ", " << e[1] << ", " << e[2];
+        throw configError(d.urdf_path, element,
+                          "body inertia about its centre of mass has principal moments " + moments.str() +
+                              " kg m^2" + merged + " (expected a positive definite inertia)");
+      }
+    }
+  }
 
   // ---- limits: URDF <limit>, optionally overridden ------------------------------------------
-  std::vector<bool> overridden(d.joints.size(), false);
-  for (const std::string& j : d.joints) {
-    const urdf::JointLimits& l = *urdf.joints_.at(j)->limits;
-    d.limits.push_back({l.lower, l.upper, l.velocity, l.effort});
+  // Continuous joints: no position limits (-inf, +inf), velocity/effort from a <limit> if any
+  // (NaN until the YAML gives them).
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  std::vector<bool> overridden(d.joints.size(), false), continuous(d.joints.size(), false);
+  std::vector<int> position_keys(d.joints.size(), 0);  // lower/upper given in the YAML
+  for (std::size_t i = 0; i < d.joints.size(); ++i) {
+    const urdf::Joint& j = *urdf.joints_.at(d.joints[i]);
+    continuous[i] = j.type == urdf::Joint::CONTINUOUS;
+    if (continuous[i])
+      d.limits.push_back({-kInf, kInf, j.limits ? j.limits->velocity : kNaN, j.limits ? j.limits->effort : kNaN});
+    else
+      d.limits.push_back({j.limits->lower, j.limits->upper, j.limits->velocity, j.limits->effort});
   }
   const YAML::Node limits_node = root["limits"];
   if (limits_node.IsDefined() && !limits_node.IsNull()) {
@@ -370,17 +504,26 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
       const int idx = d.jointIndex(j);
       if (idx < 0) yaml.fail(kv.first, path, "'" + j + "' is not in `joints` (expected one of: " + joinNames(d.joints) + ")");
       if (!kv.second.IsMap()) yaml.fail(kv.second, path, "is not a mapping (expected keys lower, upper, velocity, effort)");
-      JointLimits& lim = d.limits[static_cast<std::size_t>(idx)];
+      const auto iu = static_cast<std::size_t>(idx);
+      JointLimits& lim = d.limits[iu];
       for (const auto& f : kv.second) {
         const std::string key = yaml.string(f.first, path);
         const std::string fpath = path + "." + key;
-        if (key == "lower") lim.lower = yaml.number(f.second, fpath, "rad");
-        else if (key == "upper") lim.upper = yaml.number(f.second, fpath, "rad");
-        else if (key == "velocity") lim.velocity = yaml.number(f.second, fpath, "rad/s");
+        if (key == "lower") {
+          lim.lower = yaml.number(f.second, fpath, "rad");
+          ++position_keys[iu];
+        } else if (key == "upper") {
+          lim.upper = yaml.number(f.second, fpath, "rad");
+          ++position_keys[iu];
+        } else if (key == "velocity") lim.velocity = yaml.number(f.second, fpath, "rad/s");
         else if (key == "effort") lim.effort = yaml.number(f.second, fpath, "Nm");
         else yaml.fail(f.first, fpath, "unknown key '" + key + "' (expected one of: lower, upper, velocity, effort)");
       }
-      overridden[static_cast<std::size_t>(idx)] = true;
+      if (continuous[iu] && position_keys[iu] == 1)
+        yaml.fail(kv.second, path,
+                  "gives only one of lower/upper for the continuous joint '" + j +
+                      "' (expected both, to limit its position, or neither, for no position limits)");
+      overridden[iu] = true;
     }
   }
   for (std::size_t i = 0; i < d.joints.size(); ++i) {
@@ -388,7 +531,14 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
     const std::string file = overridden[i] ? yaml_path : d.urdf_path;
     const std::string element = overridden[i] ? "limits." + d.joints[i] + " (merged with the URDF <limit>)"
                                               : "joint '" + d.joints[i] + "' <limit>";
-    if (!std::isfinite(l.lower) || !std::isfinite(l.upper) || !(l.lower < l.upper))
+    if (continuous[i] && (std::isnan(l.velocity) || std::isnan(l.effort)))
+      throw configError(file, overridden[i] ? "limits." + d.joints[i] : "joint '" + d.joints[i] + "'",
+                        "the continuous joint has no " +
+                            std::string(std::isnan(l.velocity) ? "velocity" : "effort") + " limit (expected a <limit "
+                            "effort=\"Nm\" velocity=\"rad/s\"/> in " + urdf_name + " or limits." + d.joints[i] +
+                            ": {velocity: rad/s, effort: Nm} in " + fileName(yaml_path) + ")");
+    const bool unlimited = continuous[i] && position_keys[i] == 0;
+    if (!unlimited && (!std::isfinite(l.lower) || !std::isfinite(l.upper) || !(l.lower < l.upper)))
       throw configError(file, element,
                         "lower=" + formatNumber(l.lower) + " upper=" + formatNumber(l.upper) +
                             " rad (expected finite lower < upper)");

@@ -2,7 +2,42 @@
 // A robot as read from config/robots/<name>.yaml and the URDF it points to: joint order, contacts,
 // end-effectors, limits and nominal posture, validated once at load time. Everything downstream
 // (dynamics model, simulator MJCF, OCP sizes) derives its sizes from this description.
+//
+// Robot YAML schema (keys in any order; units rad, m, s, kg, N, Nm):
+//   name: NAME                  robot name
+//   urdf: FILE                  URDF path, relative to the YAML's folder (or absolute)
+//   base_link: LINK             root link of the URDF, the floating base
+//   joints: [JOINT, ...]        actuated joints, the order of q, v, tau; revolute or continuous
+//   locked_joints: {JOINT: POS} optional; joints held at POS (rad for revolute/continuous, m for
+//                               prismatic; within the URDF <limit> of a revolute/prismatic joint)
+//   contacts: [{name, frame: LINK, radius: m}, ...]   point feet, order of the contact forces
+//   end_effectors: [{name, frame: LINK}, ...]          optional
+//   limits: {JOINT: {lower, upper, velocity, effort}}  optional overrides of the URDF <limit>
+//   nominal: {base_height: m, posture: {JOINT: rad, ...}}  every joint of `joints`
+//
+// URDF rules (what a published vendor URDF may contain):
+//   * Every non-fixed joint is either in `joints` or in `locked_joints`; otherwise loading fails
+//     naming the YAML, the joint and both options. A joint is never in both.
+//   * A locked joint becomes a fixed joint at its position (see RobotDescription::urdf).
+//   * Links attached by fixed joints (chains included) are merged into the body they hang from:
+//     mass added, centre of mass averaged, rotational inertia moved by the parallel-axis theorem;
+//     each link stays a named frame. Such links may be massless (no <inertial>, or mass 0 with all
+//     inertia entries 0), e.g. sensor and camera frames, or point masses (inertia 0).
+//   * Each link's <inertial>: mass >= 0 kg; mass 0 only with a zero inertia; inertia symmetric
+//     positive semi-definite with principal moments I1 + I2 >= I3.
+//   * Each body (the base, or a link reached through a joint of `joints`, with the links merged
+//     into it) must have a mass > 0 kg and a positive definite inertia about its centre of mass.
+//   * A `continuous` joint is a revolute joint without position limits: lower = -inf, upper = +inf
+//     (the URDF's lower/upper are ignored, as the URDF specification says), unless the YAML
+//     `limits` gives both lower and upper. Its velocity and effort limits come from its URDF
+//     <limit> or the YAML `limits`; without either, loading fails. Consumers that need finite
+//     bounds treat an infinite position limit as "no bound".
+//   * <visual>/<collision> geometry is not needed by the dynamics; mesh file names (package://,
+//     relative, absolute) are never opened and the MJCF generator draws primitives only.
+//   * Kinematic loops (a link that is the child of two joints, or links not below the root) and
+//     moving joints of other types (prismatic unless locked, floating, planar) are refused.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -12,9 +47,21 @@
 
 namespace splitmpc::model {
 
-/// Limits of one revolute joint: lower/upper position (rad), velocity (rad/s), effort (Nm).
+/// Limits of one revolute or continuous joint: lower/upper position (rad), velocity (rad/s), effort
+/// (Nm). Velocity and effort are finite and > 0. Position limits are finite with lower < upper, or
+/// lower = -inf and upper = +inf for a continuous joint without position limits (positionLimited()
+/// false); code that needs finite bounds must test positionLimited().
 struct JointLimits {
   double lower, upper, velocity, effort;
+
+  bool positionLimited() const { return lower > -std::numeric_limits<double>::infinity() || upper < std::numeric_limits<double>::infinity(); }
+};
+
+/// A URDF joint held at a fixed position (YAML `locked_joints`).
+struct LockedJoint {
+  std::string name;
+  std::string type;  // URDF type before locking: "revolute", "continuous" or "prismatic"
+  double position;   // rad (revolute, continuous) or m (prismatic)
 };
 
 /// A point foot: `frame` is a URDF link placed at the centre of the foot sphere; radius in m.
@@ -31,9 +78,13 @@ struct EndEffectorSpec {
 struct RobotDescription {
   std::string name;
   std::string yaml_path, urdf_path;          // as resolved (urdf relative to the YAML's folder)
-  urdf::ModelInterfaceSharedPtr urdf;        // parsed once by urdfdom
+  // Parsed once by urdfdom, then with every locked joint turned into a fixed joint whose <origin>
+  // includes the locked position (origin * rotation about the axis, or origin * translation along
+  // it), so that every consumer walking the tree sees the robot as modelled.
+  urdf::ModelInterfaceSharedPtr urdf;
   std::string base_link;                     // root link of the URDF, the floating base
   std::vector<std::string> joints;           // YAML order = order of q, v, tau
+  std::vector<LockedJoint> locked_joints;    // YAML `locked_joints`, in file order
   std::vector<JointLimits> limits;           // per joint, YAML order (URDF <limit>, YAML override)
   std::vector<ContactSpec> contacts;         // YAML order = order of the contact forces
   std::vector<EndEffectorSpec> end_effectors;
@@ -55,12 +106,13 @@ struct RobotDescription {
 };
 
 /// Loads and validates a robot YAML and its URDF (path in the YAML relative to the YAML's folder).
-/// Throws splitmpc::ConfigError naming file, element, value and expectation on any problem:
-/// unreadable/unparsable files, missing keys, unknown or duplicate names, non-revolute or unlisted
-/// moving joints, non-positive masses, inertias that are not positive definite or violate the
-/// triangle inequality, links not below the root (joint loops), bad limits, postures outside the
-/// limits, non-finite numbers, <origin> offsets beyond 1e3 m, masses beyond 1e6 kg, inertia
-/// entries beyond 1e6 kg m^2.
+/// Throws splitmpc::ConfigError naming file, element, value and expectation on any problem (see
+/// the rules in the file comment): unreadable/unparsable files, missing keys, unknown or duplicate
+/// names, unsupported, unlisted or doubly listed moving joints, lock positions outside the limits,
+/// negative masses, link inertias that are not positive semi-definite or violate the triangle
+/// inequality, bodies without mass or with an inertia that is not positive definite, kinematic
+/// loops, bad limits, postures outside the limits, non-finite numbers, <origin> offsets beyond
+/// 1e3 m, masses beyond 1e6 kg, inertia entries beyond 1e6 kg m^2.
 RobotDescription loadRobotDescription(const std::string& yaml_path);
 
 /// Path of the YAML of the robot `name` in the source tree's config/robots/ folder (set at build

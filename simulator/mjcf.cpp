@@ -47,11 +47,11 @@ Isometry3d toIsometry(const urdf::Pose& p) {
   return T;
 }
 
-// One MuJoCo body: a link reached through a revolute joint (or the base), with the links hanging
+// One MuJoCo body: a link reached through a revolute or continuous joint (or the base), with the links hanging
 // from it through fixed joints folded in.
 struct Body {
   urdf::LinkConstSharedPtr link;
-  const urdf::Joint* joint = nullptr;        // revolute joint to the parent body (null for the base)
+  const urdf::Joint* joint = nullptr;        // moving joint to the parent body (null for the base)
   Isometry3d pose_in_parent = Isometry3d::Identity();
   std::vector<std::pair<urdf::LinkConstSharedPtr, Isometry3d>> links;  // folded links, pose in body
   std::vector<int> children;
@@ -105,7 +105,8 @@ class TreeBuilder {
       const Isometry3d T = T_body_link * toIsometry(j->parent_to_joint_origin_transform);
       if (j->type == urdf::Joint::FIXED) {
         visit(child, body, T);
-      } else if (j->type == urdf::Joint::REVOLUTE && robot_.jointIndex(j->name) >= 0) {
+      } else if ((j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS) &&
+                 robot_.jointIndex(j->name) >= 0) {
         Body b;
         b.link = child;
         b.joint = j.get();
@@ -116,8 +117,8 @@ class TreeBuilder {
         visit(child, id, Isometry3d::Identity());
       } else {
         throw configError(robot_.urdf_path, "joint '" + j->name + "'",
-                          "moving joint not supported by the MJCF generator (expected a revolute joint "
-                          "listed in `joints`, or a fixed joint)");
+                          "moving joint not supported by the MJCF generator (expected a revolute or "
+                          "continuous joint listed in `joints`, or a fixed joint)");
       }
     }
   }
@@ -168,7 +169,9 @@ std::string geometry(const urdf::Geometry& g) {
       return "type=\"cylinder\" size=\"" + num(c.radius) + " " + num(c.length / 2) + "\"";
     }
     default:
-      return "";  // meshes are not used (primitive geometry only); nothing to draw
+      // Meshes are not drawn (primitive geometry only): their file names (package://, relative or
+      // absolute) are never opened, so an unresolvable one cannot stop loading.
+      return "";
   }
 }
 
@@ -266,9 +269,12 @@ class Writer {
       const int j = robot_.jointIndex(b.joint->name);
       const auto& lim = robot_.limits[static_cast<std::size_t>(j)];
       const Vector3d axis(b.joint->axis.x, b.joint->axis.y, b.joint->axis.z);
+      // A joint without position limits (continuous) is an unlimited hinge.
+      const std::string range = lim.positionLimited()
+                                    ? "limited=\"true\" range=\"" + num(lim.lower) + " " + num(lim.upper) + "\""
+                                    : std::string("limited=\"false\"");
       o << ind << "  <joint name=\"" << b.joint->name << "\" type=\"hinge\" pos=\"0 0 0\" axis=\""
-        << vec(axis.normalized()) << "\" limited=\"true\" range=\"" << num(lim.lower) << " " << num(lim.upper)
-        << "\" damping=\"" << num(opt_.joint_damping) << "\" armature=\"" << num(opt_.joint_armature) << "\"/>\n";
+        << vec(axis.normalized()) << "\" " << range << " damping=\"" << num(opt_.joint_damping) << "\" armature=\"" << num(opt_.joint_armature) << "\"/>\n";
       hinge_order_.push_back(j);
     }
 

@@ -2,14 +2,15 @@
 // The simulator's MuJoCo model, generated from the same RobotDescription (URDF + YAML) as the
 // controller's dynamics model, at launch time, so the two cannot drift apart.
 //
-// Generated MJCF, per URDF link: links joined by revolute joints become MuJoCo bodies with a hinge;
+// Generated MJCF, per URDF link: links joined by revolute or continuous joints become MuJoCo bodies
+// with a hinge (unlimited for a joint without position limits); locked joints are fixed joints;
 // links joined by fixed joints are folded into their parent body (inertia merged, a site left at the
 // link frame). Every URDF link is a site named like the link (body frames included), so that any
 // frame can be looked up with mj_name2id(m, mjOBJ_SITE, link). The base gets a free joint named
 // "root"; motors are named like their joints and numbered in YAML joint order (ctrl[i] = tau_i);
 // each contact gets a sphere geom "<contact>_contact" at its frame, the only geoms (with the trunk,
 // if enabled) that touch the floor. Visual geoms come from the URDF <visual> (or <collision>)
-// primitives, group 1, no contacts.
+// primitives, group 1, no contacts; mesh geometry is skipped (mesh files are never opened).
 
 #include <memory>
 #include <string>

@@ -671,8 +671,10 @@ bool OcpNlp::get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Number* x_
     for (int a = 0; a < L_.nj; ++a) {
       const model::JointLimits& lim = md.limits[static_cast<std::size_t>(joints[static_cast<std::size_t>(a)])];
       if (k > 0) {
-        x_l[L_.jointPosition(k, a)] = lim.lower;
-        x_u[L_.jointPosition(k, a)] = lim.upper;
+        if (lim.positionLimited()) {  // else (continuous joint) no bound: the -kInf/kInf above
+          x_l[L_.jointPosition(k, a)] = lim.lower;
+          x_u[L_.jointPosition(k, a)] = lim.upper;
+        }
         x_l[L_.jointVelocity(k, a)] = -lim.velocity;
         x_u[L_.jointVelocity(k, a)] = lim.velocity;
       }

@@ -10,6 +10,8 @@ contacts:                        # point feet, in the order of the contact force
   - {name: RH, frame: RH_foot, radius: 0.0265}
 end_effectors: []
 limits: {}                       # joint limits come from the URDF <limit> tags
+locked_joints: {}                # {JOINT: rad (m if prismatic)}: URDF joints held at a position;
+                                 # every moving URDF joint is in `joints` or here, never both
 nominal:
   # Standing: feet straight under the HFE axes. Foot centre below the HFE axis:
   # 0.25 cos(0.78) + 0.25 cos(0.78 - 1.56) = 0.355457 m, plus the foot radius 0.0265 m.

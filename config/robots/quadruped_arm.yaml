@@ -13,6 +13,8 @@ contacts:                        # point feet, in the order of the contact force
 end_effectors:
   - {name: ee, frame: arm_ee}
 limits: {}                       # joint limits come from the URDF <limit> tags
+locked_joints: {}                # {JOINT: rad (m if prismatic)}: URDF joints held at a position;
+                                 # every moving URDF joint is in `joints` or here, never both
 nominal:
   # Legs as for `quadruped` (feet under the HFE axes); arm folded above the front of the trunk
   # (upper arm leaning back, forearm forward, end effector about 0.35 m above the base origin).

@@ -38,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
 #include "coordinator/admm.hpp"
@@ -456,7 +457,11 @@ std::string robotProblem(const model::RobotDescription& d) {
   if (d.limits.size() != d.joints.size() || d.nominal_posture.size() != d.nj()) p << "sizes differ; ";
   for (std::size_t i = 0; i < d.limits.size() && i < d.joints.size(); ++i) {
     const model::JointLimits& l = d.limits[i];
-    if (!(finite(l.lower) && finite(l.upper) && l.lower < l.upper)) p << d.joints[i] << " position limits; ";
+    // Finite lower < upper, or none at all for a continuous joint (-inf, +inf).
+    const bool unlimited = !l.positionLimited() && l.lower == -std::numeric_limits<double>::infinity() &&
+                           l.upper == std::numeric_limits<double>::infinity() &&
+                           d.urdf->getJoint(d.joints[i]) && d.urdf->getJoint(d.joints[i])->type == urdf::Joint::CONTINUOUS;
+    if (!unlimited && !(finite(l.lower) && finite(l.upper) && l.lower < l.upper)) p << d.joints[i] << " position limits; ";
     if (!(finite(l.velocity) && l.velocity > 0.0 && finite(l.effort) && l.effort > 0.0)) p << d.joints[i] << " velocity/effort; ";
     if (static_cast<Eigen::Index>(i) < d.nominal_posture.size()) {
       const double q = d.nominal_posture[static_cast<Eigen::Index>(i)];
@@ -469,12 +474,14 @@ std::string robotProblem(const model::RobotDescription& d) {
   for (const auto& kv : d.urdf->links_) {
     const auto& in = kv.second->inertial;
     if (!in) continue;
-    // Negative, zero or non-finite masses and inertias must have been refused by the loader.
-    if (!(finite(in->mass) && in->mass > 0.0)) p << "link " << kv.first << " mass " << in->mass << "; ";
-    for (double v : {in->ixx, in->ixy, in->ixz, in->iyy, in->iyz, in->izz})
+    // Negative or non-finite masses and inertias, and mass 0 with an inertia, must have been
+    // refused by the loader (massless frames: mass 0, inertia 0).
+    if (!(finite(in->mass) && in->mass >= 0.0)) p << "link " << kv.first << " mass " << in->mass << "; ";
+    for (double v : {in->ixx, in->ixy, in->ixz, in->iyy, in->iyz, in->izz}) {
       if (!finite(v)) p << "link " << kv.first << " inertia " << v << "; ";
-    if (!(finite(in->ixx) && in->ixx > 0.0 && finite(in->iyy) && in->iyy > 0.0 && finite(in->izz) && in->izz > 0.0))
-      p << "link " << kv.first << " diagonal inertia not positive; ";
+      if (in->mass == 0.0 && v != 0.0) p << "link " << kv.first << " mass 0 with inertia " << v << "; ";
+    }
+    if (!(in->ixx >= 0.0 && in->iyy >= 0.0 && in->izz >= 0.0)) p << "link " << kv.first << " diagonal inertia negative; ";
   }
   if (!p.str().empty()) return p.str();
   try {
@@ -483,6 +490,9 @@ std::string robotProblem(const model::RobotDescription& d) {
     for (const auto& b : md.inertias) {
       mass += b.mass;
       if (!(finite(b.mass) && b.com.allFinite() && b.inertia_com.allFinite())) p << "non-finite body inertia; ";
+      // Every body (links merged through fixed joints) has a mass and a positive definite inertia.
+      else if (!(b.mass > 0.0 && Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b.inertia_com).eigenvalues()[0] > 0.0))
+        p << "body mass " << b.mass << " or inertia not positive definite; ";
     }
     if (!(finite(mass) && mass > 0.0)) p << "total mass " << mass << "; ";
     model::Data data(md);
@@ -857,6 +867,23 @@ TEST_CASE("fuzz.yaml_robots: mutants of every robot YAML load a sane robot or th
   for (const std::string& file : files) {
     REQUIRE(robotProblem(model::loadRobotDescription(file)).empty());
     fuzzFile("robot", file, dir, kRobotMutants, seed++,
+             [](const std::string& path) { return robotProblem(model::loadRobotDescription(path)); });
+  }
+  // A robot with a locked joint (quadruped_arm with arm_j6 held at 0.3 rad), fuzzed the same way.
+  {
+    std::string text = readFile(model::robotYamlPath("quadruped_arm"));
+    const std::string joints = "arm_j5, arm_j6]", locks = "locked_joints: {}", posture = "arm_j5: 0.4, arm_j6: 0.0}";
+    REQUIRE(text.find(joints) != std::string::npos);
+    REQUIRE(text.find(locks) != std::string::npos);
+    REQUIRE(text.find(posture) != std::string::npos);
+    text = replaceAll(replaceAll(replaceAll(text, joints, "arm_j5]"), locks, "locked_joints: {arm_j6: 0.3}"), posture,
+                      "arm_j5: 0.4}");
+    const std::string locked = dir.file("quadruped_arm_locked.yaml");
+    writeFile(locked, text);
+    const model::RobotDescription d = model::loadRobotDescription(locked);
+    REQUIRE(d.nj() == 17);
+    REQUIRE(robotProblem(d).empty());
+    fuzzFile("robot", locked, dir, kRobotMutants, seed++,
              [](const std::string& path) { return robotProblem(model::loadRobotDescription(path)); });
   }
   // Sanity: a posture outside the limits is refused with the file named.

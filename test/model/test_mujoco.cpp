@@ -70,14 +70,18 @@ struct MujocoOracle {
 }  // namespace
 
 TEST_CASE("M, b, frame positions and Jacobians agree with MuJoCo on 100 random states", "[mujoco]") {
-  for (const std::string robot_name : {"quadruped", "quadruped_arm"}) {
-    DYNAMIC_SECTION(robot_name) {
-      const RobotDescription robot = loadRobotDescription(test::robotYaml(robot_name));
+  for (const std::string& yaml : {test::robotYaml("quadruped"), test::robotYaml("quadruped_arm"), test::vendorYaml()}) {
+    DYNAMIC_SECTION(yaml) {
+      const RobotDescription robot = loadRobotDescription(yaml);
       const Model model = buildModel(robot);
       Data data(model);
       MujocoOracle mj(robot);
       REQUIRE(mj.m->nv == model.nv);
       REQUIRE(mj.m->nq == model.nq);
+      // A joint without position limits (continuous) is an unlimited hinge, the others are limited.
+      for (int j = 0; j < model.nj; ++j)
+        CHECK((mj.m->jnt_limited[mj.map.joint_id[static_cast<std::size_t>(j)]] != 0) ==
+              robot.limits[static_cast<std::size_t>(j)].positionLimited());
       std::mt19937 rng(20240503);
       double worst_M = 0, worst_b = 0, worst_p = 0, worst_J = 0;
       Eigen::MatrixXd Jf(6, model.nv);
@@ -114,13 +118,13 @@ TEST_CASE("M, b, frame positions and Jacobians agree with MuJoCo on 100 random s
       // algorithms; 1e-8 (relative to the Frobenius norm, floor 1) leaves room for the ~1e-13
       // round-off of an 18-24-body tree while catching any modelling difference (a wrong inertia
       // term or frame shows up at 1e-3 or above).
-      INFO(robot_name << ": worst relative errors M " << worst_M << ", b " << worst_b << ", positions "
+      INFO(yaml << ": worst relative errors M " << worst_M << ", b " << worst_b << ", positions "
                       << worst_p << ", Jacobians " << worst_J);
       CHECK(worst_M < 1e-8);
       CHECK(worst_b < 1e-8);
       CHECK(worst_p < 1e-8);
       CHECK(worst_J < 1e-8);
-      WARN(robot_name << ": worst relative errors vs MuJoCo: M " << worst_M << ", b " << worst_b
+      WARN(yaml << ": worst relative errors vs MuJoCo: M " << worst_M << ", b " << worst_b
                       << ", positions " << worst_p << ", Jacobians " << worst_J);
     }
   }

@@ -4,14 +4,19 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
+
+#include <Eigen/Geometry>
 
 #include <unistd.h>
 
 #include "model/config_error.hpp"
+#include "model/model.hpp"
 #include "model/robot_description.hpp"
 #include "test_data.hpp"
 
@@ -37,13 +42,15 @@ std::string replaceOnce(std::string text, const std::string& from, const std::st
   return text;
 }
 
-/// Writes a robot variant into its own temporary folder and returns the YAML path.
-std::string writeVariant(const std::string& tag, const std::string& yaml, const std::string& urdf) {
+/// Writes a robot variant (files `stem`.yaml and `stem`.urdf) into its own temporary folder and
+/// returns the YAML path.
+std::string writeVariant(const std::string& tag, const std::string& yaml, const std::string& urdf,
+                         const std::string& stem = "toy") {
   const auto dir = std::filesystem::temp_directory_path() / ("splitmpc_test_model_" + std::to_string(::getpid()) + "_" + tag);
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "toy.urdf") << urdf;
-  std::ofstream(dir / "toy.yaml") << yaml;
-  return (dir / "toy.yaml").string();
+  std::ofstream(dir / (stem + ".urdf")) << urdf;
+  std::ofstream(dir / (stem + ".yaml")) << yaml;
+  return (dir / (stem + ".yaml")).string();
 }
 
 const std::string kYaml = readFile(splitmpc::test::toyYaml());
@@ -78,6 +85,32 @@ std::string yamlError(const std::string& tag, const std::string& from, const std
 }
 std::string urdfError(const std::string& tag, const std::string& from, const std::string& to) {
   return variantError(writeVariant(tag, kYaml, replaceOnce(kUrdf, from, to)));
+}
+
+const std::string kVendorYaml = readFile(splitmpc::test::vendorYaml());
+const std::string kVendorUrdf = readFile(splitmpc::test::vendorUrdf());
+
+std::string vendorYamlError(const std::string& tag, const std::string& from, const std::string& to) {
+  return variantError(writeVariant(tag, replaceOnce(kVendorYaml, from, to), kVendorUrdf, "vendor"));
+}
+std::string vendorUrdfError(const std::string& tag, const std::string& from, const std::string& to) {
+  return variantError(writeVariant(tag, kVendorYaml, replaceOnce(kVendorUrdf, from, to), "vendor"));
+}
+
+/// Loads a variant written by writeVariant and removes its folder.
+splitmpc::model::RobotDescription loadVariant(const std::string& yaml_path) {
+  struct Remove {
+    std::string dir;
+    ~Remove() { std::filesystem::remove_all(dir); }
+  } remove{std::filesystem::path(yaml_path).parent_path().string()};
+  return loadRobotDescription(yaml_path);
+}
+
+Eigen::Matrix3d rotZ(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+/// Parallel-axis theorem: inertia of a point mass m at offset d from the reference point.
+Eigen::Matrix3d shifted(double m, const Eigen::Vector3d& d) {
+  return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
 }
 
 }  // namespace
@@ -141,16 +174,18 @@ TEST_CASE("joint list errors name the YAML entry and the URDF", "[robot_descript
 
   const std::string e2 = yamlError("joint_fixed", "arm_yaw, R_hip", "arm_yaw, L_foot_fixed, R_hip");
   CHECK_THAT(e2, Contains("joints[3]") && Contains("'L_foot_fixed' is a fixed joint") &&
-                     Contains("expected a revolute joint"));
+                     Contains("expected a revolute or continuous joint"));
 
   const std::string e3 = yamlError("joint_unlisted", ", R_knee]", "]");
-  CHECK_THAT(e3, Contains("toy.yaml: joints") && Contains("revolute joint 'R_knee' of toy.urdf is not listed"));
+  CHECK_THAT(e3, Contains("toy.yaml: joints") && Contains("revolute joint 'R_knee' of toy.urdf is not listed") &&
+                     Contains("`locked_joints: {R_knee: rad}`"));
 
   const std::string e4 = yamlError("joint_twice", "R_hip, R_knee]", "R_hip, R_knee, L_hip]");
   CHECK_THAT(e4, Contains("joints[5]") && Contains("'L_hip' is listed twice"));
 
   const std::string e5 = urdfError("joint_prismatic", "name=\"arm_yaw\" type=\"revolute\"", "name=\"arm_yaw\" type=\"prismatic\"");
-  CHECK_THAT(e5, Contains("toy.urdf: joint 'arm_yaw': type 'prismatic' is not supported"));
+  CHECK_THAT(e5, Contains("toy.urdf: joint 'arm_yaw': type 'prismatic' is not supported") &&
+                     Contains("a prismatic joint only if locked"));
 
   const std::string e6 = yamlError("base_unknown", "base_link: trunk", "base_link: torso");
   CHECK_THAT(e6, Contains("toy.yaml: base_link (line 4): 'torso' is not a link of toy.urdf"));
@@ -161,14 +196,15 @@ TEST_CASE("joint list errors name the YAML entry and the URDF", "[robot_descript
 
 TEST_CASE("mass and inertia errors name the link and the values", "[robot_description]") {
   const std::string e1 = urdfError("mass_zero", "<mass value=\"0.4\"/>", "<mass value=\"0\"/>");
-  CHECK_THAT(e1, Contains("toy.urdf: link 'L_shank' <inertial><mass>: value 0 (expected a finite mass > 0 kg)"));
+  CHECK_THAT(e1, Contains("toy.urdf: link 'L_shank' <inertial><mass>: value 0 with a non-zero inertia") &&
+                     Contains("(expected a mass > 0 kg, or all inertia entries 0 for a massless frame)"));
 
   const std::string e2 = urdfError("mass_negative", "<mass value=\"5.0\"/>", "<mass value=\"-5\"/>");
   CHECK_THAT(e2, Contains("link 'trunk' <inertial><mass>: value -5"));
 
   const std::string e3 = urdfError("inertia_not_pd", "ixx=\"0.05\"", "ixx=\"-0.05\"");
   CHECK_THAT(e3, Contains("link 'trunk' <inertial><inertia>: ixx=-0.05") &&
-                     Contains("expected a positive definite inertia"));
+                     Contains("expected a positive semi-definite inertia"));
 
   // Positive definite but not a physical body: 0.01 + 0.01 < 0.1.
   const std::string e4 = urdfError("inertia_triangle",
@@ -181,7 +217,9 @@ TEST_CASE("mass and inertia errors name the link and the values", "[robot_descri
                                    "      <mass value=\"0.4\"/>\n      <inertia ixx=\"0.002\" ixy=\"0\" ixz=\"0\" "
                                    "iyy=\"0.002\" iyz=\"0\" izz=\"0.0002\"/>\n    </inertial>\n  </link>",
                                    "<link name=\"R_shank\"/>");
-  CHECK_THAT(e5, Contains("link 'R_shank': has no <inertial> but is moved by revolute joint 'R_knee'"));
+  CHECK_THAT(e5, Contains("toy.urdf: link 'R_shank' (moved by revolute joint 'R_knee'): body mass 0 kg "
+                              "(merged from links R_shank, R_foot joined by fixed joints)") &&
+                     Contains("expected a moving body with a mass > 0 kg") && Contains("locked_joints: {R_knee: rad}"));
 }
 
 TEST_CASE("contact and end-effector errors name the entry and the frame", "[robot_description]") {
@@ -232,4 +270,211 @@ TEST_CASE("limit and posture errors name the joint and the values", "[robot_desc
 
   const std::string e9 = yamlError("posture_unknown", "L_hip: 0.3,", "L_hip: 0.3, L_toe: 0.1,");
   CHECK_THAT(e9, Contains("nominal.posture.L_toe") && Contains("'L_toe' is not in `joints`"));
+}
+
+// =============================================================================================
+// Vendor-style URDFs (vendor.urdf): massless frames, fixed chains, locked and continuous joints,
+// package:// meshes. Composition tolerances: 1e-12 (absolute, in kg m, kg m^2 and m; the values
+// are O(1e-3..1), so this is round-off of a handful of operations, far below any modelling error).
+// =============================================================================================
+
+TEST_CASE("vendor robot loads: massless frames merged, continuous joint unlimited, gripper locked", "[robot_description]") {
+  using splitmpc::model::buildModel;
+  const auto d = loadRobotDescription(splitmpc::test::vendorYaml());
+  REQUIRE(d.nj() == 10);  // 8 leg joints, arm_yaw, lidar_spin; the two fingers are locked
+  CHECK(d.nq() == 17);
+  CHECK(d.nv() == 16);
+  REQUIRE(d.locked_joints.size() == 2);
+  CHECK(d.locked_joints[0].name == "finger_right_joint");  // file order
+  CHECK(d.locked_joints[0].type == "revolute");
+  CHECK(d.locked_joints[0].position == 0.4);
+  CHECK(d.locked_joints[1].name == "finger_left_joint");
+  CHECK(d.locked_joints[1].type == "prismatic");
+  CHECK(d.locked_joints[1].position == 0.02);
+  CHECK(d.urdf->getJoint("finger_right_joint")->type == urdf::Joint::FIXED);
+  CHECK(d.urdf->getJoint("finger_left_joint")->type == urdf::Joint::FIXED);
+
+  // Continuous joint: no position limits, velocity/effort from its URDF <limit>, any posture.
+  const int lidar = d.jointIndex("lidar_spin");
+  REQUIRE(lidar == 9);
+  const auto& l = d.limits[static_cast<std::size_t>(lidar)];
+  CHECK(l.lower == -std::numeric_limits<double>::infinity());
+  CHECK(l.upper == std::numeric_limits<double>::infinity());
+  CHECK_FALSE(l.positionLimited());
+  CHECK(l.velocity == 30.0);
+  CHECK(l.effort == 2.0);
+  CHECK(d.nominal_posture[lidar] == 10.0);
+  CHECK(d.limits[0].positionLimited());
+
+  const auto model = buildModel(d);
+  REQUIRE(model.nbodies == 11);
+  CHECK(model.frames.size() == d.urdf->links_.size());  // every link, merged or not, is a frame
+
+  // Body 0 = trunk + imu_link (mass 0) + camera chain (massless) + payload_a + payload_b, composed
+  // by hand. payload_mount: Rz(pi/2) at (-0.1, 0, 0.05); payload_stack: Rx(pi/2) at (0, 0, 0.04) in
+  // payload_a. payload_a com: (-0.1, 0, 0.05) + Rz (0.02, 0, 0) = (-0.1, 0.02, 0.05), inertia
+  // Rz diag(1, 2, 3)e-3 Rz^T = diag(2, 1, 3)e-3. payload_b frame: R = Rz Rx maps its x, y, z to the
+  // trunk's y, z, x; com (-0.1, 0, 0.09) + R (0, 0.01, 0) = (-0.1, 0, 0.10), inertia
+  // diag(Izz, Ixx, Iyy) = diag(0.6, 0.5, 0.4)e-3.
+  {
+    const double m0 = 4.0, ma = 1.0, mb = 0.5, m = m0 + ma + mb;
+    const Eigen::Vector3d c0(0, 0, 0), ca(-0.1, 0.02, 0.05), cb(-0.1, 0.0, 0.10);
+    const Eigen::Vector3d c = (m0 * c0 + ma * ca + mb * cb) / m;
+    const Eigen::Matrix3d I = Eigen::Vector3d(0.04, 0.06, 0.08).asDiagonal().toDenseMatrix() + shifted(m0, c0 - c) +
+                              Eigen::Vector3d(0.002, 0.001, 0.003).asDiagonal().toDenseMatrix() + shifted(ma, ca - c) +
+                              Eigen::Vector3d(0.0006, 0.0005, 0.0004).asDiagonal().toDenseMatrix() + shifted(mb, cb - c);
+    const auto& b = model.inertias[0];
+    CHECK(std::abs(b.mass - 5.5) <= 1e-12);
+    CHECK((b.com - Eigen::Vector3d(-0.15 / 5.5, 0.02 / 5.5, 0.1 / 5.5)).cwiseAbs().maxCoeff() <= 1e-12);
+    CHECK((b.com - c).cwiseAbs().maxCoeff() <= 1e-12);
+    CHECK((b.inertia_com - I).cwiseAbs().maxCoeff() <= 1e-12);
+  }
+
+  // Massless frames stay named frames of the trunk at their fixed placements.
+  const auto& imu = model.frames[static_cast<std::size_t>(model.frameIndex("imu_link"))];
+  CHECK(imu.body == 0);
+  CHECK((imu.placement.p - Eigen::Vector3d(0.05, 0, 0.02)).norm() <= 1e-12);
+  CHECK((imu.placement.R - rotZ(0.5)).cwiseAbs().maxCoeff() <= 1e-12);
+  const auto& cam = model.frames[static_cast<std::size_t>(model.frameIndex("camera_optical"))];
+  CHECK(cam.body == 0);
+  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  CHECK((cam.placement.p - (Eigen::Vector3d(0.25, 0, 0.05) + Ry * Eigen::Vector3d(0.01, 0, 0))).norm() <= 1e-12);
+  REQUIRE(model.end_effector_frames.size() == 2);
+  CHECK(model.end_effector_frames[1] == model.frameIndex("camera_optical"));
+
+  // Locked gripper: the fingers are frames of the arm body at the locked placements.
+  const int arm = model.body_of_joint[static_cast<std::size_t>(d.jointIndex("arm_yaw"))];
+  const auto& fr = model.frames[static_cast<std::size_t>(model.frameIndex("finger_right"))];
+  CHECK(fr.body == arm);
+  CHECK((fr.placement.p - Eigen::Vector3d(0.2, -0.01, 0)).norm() <= 1e-12);
+  CHECK((fr.placement.R - rotZ(0.4)).cwiseAbs().maxCoeff() <= 1e-12);
+  const auto& fl = model.frames[static_cast<std::size_t>(model.frameIndex("finger_left"))];
+  CHECK(fl.body == arm);
+  CHECK((fl.placement.p - Eigen::Vector3d(0.2, 0.03, 0)).norm() <= 1e-12);  // 0.01 + 0.02 m along y
+  // Arm body mass and com by hand: arm_link 0.6 kg at (0.1, 0, 0); finger_left 0.04 kg at
+  // (0.23, 0.03, 0); finger_right 0.05 kg at (0.2, -0.01, 0) + Rz(0.4) (0.03, 0.005, 0).
+  const Eigen::Vector3d cr = Eigen::Vector3d(0.2, -0.01, 0) + rotZ(0.4) * Eigen::Vector3d(0.03, 0.005, 0);
+  const Eigen::Vector3d c_arm = (0.6 * Eigen::Vector3d(0.1, 0, 0) + 0.04 * Eigen::Vector3d(0.23, 0.03, 0) + 0.05 * cr) / 0.69;
+  CHECK(std::abs(model.inertias[static_cast<std::size_t>(arm)].mass - 0.69) <= 1e-12);
+  CHECK((model.inertias[static_cast<std::size_t>(arm)].com - c_arm).cwiseAbs().maxCoeff() <= 1e-12);
+
+  // ... and the whole model equals the one where the fingers are fixed joints at those positions.
+  std::string fixed_urdf = replaceOnce(kVendorUrdf,
+                                       "<joint name=\"finger_right_joint\" type=\"revolute\">\n    <parent link=\"arm_link\"/>\n"
+                                       "    <child link=\"finger_right\"/>\n    <origin xyz=\"0.2 -0.01 0\" rpy=\"0 0 0\"/>",
+                                       "<joint name=\"finger_right_joint\" type=\"fixed\">\n    <parent link=\"arm_link\"/>\n"
+                                       "    <child link=\"finger_right\"/>\n    <origin xyz=\"0.2 -0.01 0\" rpy=\"0 0 0.4\"/>");
+  fixed_urdf = replaceOnce(fixed_urdf,
+                           "<joint name=\"finger_left_joint\" type=\"prismatic\">\n    <parent link=\"arm_link\"/>\n"
+                           "    <child link=\"finger_left\"/>\n    <origin xyz=\"0.2 0.01 0\" rpy=\"0 0 0\"/>",
+                           "<joint name=\"finger_left_joint\" type=\"fixed\">\n    <parent link=\"arm_link\"/>\n"
+                           "    <child link=\"finger_left\"/>\n    <origin xyz=\"0.2 0.03 0\" rpy=\"0 0 0\"/>");
+  const std::string fixed_yaml = replaceOnce(kVendorYaml, "locked_joints: {finger_right_joint: 0.4, finger_left_joint: 0.02}", "");
+  const auto fixed = buildModel(loadVariant(writeVariant("vendor_fixed_fingers", fixed_yaml, fixed_urdf, "vendor")));
+  REQUIRE(fixed.nbodies == model.nbodies);
+  CHECK(fixed.body_names == model.body_names);
+  for (std::size_t b = 0; b < static_cast<std::size_t>(model.nbodies); ++b) {
+    INFO("body " << model.body_names[b]);
+    CHECK(std::abs(fixed.inertias[b].mass - model.inertias[b].mass) <= 1e-12);
+    CHECK((fixed.inertias[b].com - model.inertias[b].com).cwiseAbs().maxCoeff() <= 1e-12);
+    CHECK((fixed.inertias[b].inertia_com - model.inertias[b].inertia_com).cwiseAbs().maxCoeff() <= 1e-12);
+  }
+  // The locked fingers changed the arm body: without them it is arm_link alone.
+  CHECK(std::abs(model.inertias[static_cast<std::size_t>(arm)].mass - 0.6) > 0.05);
+}
+
+TEST_CASE("continuous joints take velocity/effort from the YAML and optional position limits", "[robot_description]") {
+  const std::string no_limit_urdf = replaceOnce(kVendorUrdf, "<limit effort=\"2\" velocity=\"30\"/>", "");
+  const std::string e1 = variantError(writeVariant("continuous_no_limit", kVendorYaml, no_limit_urdf, "vendor"));
+  CHECK_THAT(e1, Contains("vendor.urdf: joint 'lidar_spin': the continuous joint has no velocity limit") &&
+                     Contains("limits.lidar_spin: {velocity: rad/s, effort: Nm} in vendor.yaml"));
+
+  const auto d = loadVariant(writeVariant("continuous_yaml_limit",
+                                          replaceOnce(kVendorYaml, "limits: {}", "limits: {lidar_spin: {velocity: 25, effort: 1.5}}"),
+                                          no_limit_urdf, "vendor"));
+  const auto& l = d.limits[static_cast<std::size_t>(d.jointIndex("lidar_spin"))];
+  CHECK(l.velocity == 25.0);
+  CHECK(l.effort == 1.5);
+  CHECK_FALSE(l.positionLimited());
+
+  const std::string e2 = vendorYamlError("continuous_one_bound", "limits: {}", "limits: {lidar_spin: {lower: -1}}");
+  CHECK_THAT(e2, Contains("vendor.yaml: limits.lidar_spin") && Contains("gives only one of lower/upper"));
+
+  // Both bounds given: the joint is limited, and the nominal 10 rad is outside.
+  const std::string e3 = vendorYamlError("continuous_two_bounds", "limits: {}", "limits: {lidar_spin: {lower: -1, upper: 1}}");
+  CHECK_THAT(e3, Contains("nominal.posture.lidar_spin") && Contains("outside the limits (expected within [-1, 1])"));
+}
+
+TEST_CASE("locked joint errors name the YAML entry, the joint and the expectation", "[robot_description]") {
+  const std::string e1 = vendorYamlError("lock_missing", "finger_right_joint: 0.4, ", "");
+  CHECK_THAT(e1, Contains("vendor.yaml: joints (line 6): the revolute joint 'finger_right_joint' of vendor.urdf is not "
+                          "listed (expected every moving joint of the URDF in `joints`, or locked at a position in "
+                          "`locked_joints: {finger_right_joint: rad}`)"));
+
+  const std::string e2 = vendorYamlError("lock_missing_prismatic", ", finger_left_joint: 0.02", "");
+  CHECK_THAT(e2, Contains("vendor.urdf: joint 'finger_left_joint': type 'prismatic' is not supported"));
+
+  const std::string e3 = vendorYamlError("lock_range", "finger_right_joint: 0.4", "finger_right_joint: 0.9");
+  CHECK_THAT(e3, Contains("vendor.yaml: locked_joints.finger_right_joint (line 7): value 0.9 rad is outside the "
+                          "<limit> of joint 'finger_right_joint' in vendor.urdf (expected within [-0.1, 0.8])"));
+
+  const std::string e4 = vendorYamlError("lock_listed", "arm_yaw, lidar_spin]", "arm_yaw, lidar_spin, finger_right_joint]");
+  CHECK_THAT(e4, Contains("locked_joints.finger_right_joint") && Contains("is also in `joints`"));
+
+  const std::string e5 = vendorYamlError("lock_fixed", "finger_left_joint: 0.02}", "finger_left_joint: 0.02, imu_joint: 0}");
+  CHECK_THAT(e5, Contains("locked_joints.imu_joint") && Contains("'imu_joint' is a fixed joint in vendor.urdf") &&
+                     Contains("expected a revolute, continuous or prismatic joint"));
+
+  const std::string e6 = vendorYamlError("lock_unknown", "finger_left_joint: 0.02}", "finger_left_joint: 0.02, thumb: 0}");
+  CHECK_THAT(e6, Contains("locked_joints.thumb") && Contains("'thumb' is not a joint of vendor.urdf"));
+
+  const std::string e7 = vendorYamlError("lock_text", "finger_left_joint: 0.02", "finger_left_joint: open");
+  CHECK_THAT(e7, Contains("locked_joints.finger_left_joint") && Contains("'open' is not a number (expected a number in m)"));
+}
+
+TEST_CASE("bodies without mass or positive definite inertia and kinematic loops are refused", "[robot_description]") {
+  const std::string e1 = vendorUrdfError(
+      "massless_moving",
+      "<mass value=\"0.3\"/>\n      <inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.001\" iyz=\"0\" izz=\"0.0001\"/>",
+      "<mass value=\"0\"/>\n      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
+  CHECK_THAT(e1, Contains("vendor.urdf: link 'LF_shank' (moved by revolute joint 'LF_knee'): body mass 0 kg (merged "
+                          "from links LF_shank, LF_foot joined by fixed joints) (expected a moving body with a mass > 0 kg"));
+
+  // A point mass alone on a moving body: mass but no rotational inertia.
+  const std::string e2 = vendorUrdfError("point_mass_moving",
+                                         "<inertia ixx=\"0.0003\" ixy=\"0\" ixz=\"0\" iyy=\"0.0003\" iyz=\"0\" izz=\"0.0004\"/>",
+                                         "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>");
+  CHECK_THAT(e2, Contains("vendor.urdf: link 'lidar' (moved by continuous joint 'lidar_spin'): body inertia about its "
+                          "centre of mass has principal moments 0, 0, 0 kg m^2 (expected a positive definite inertia)"));
+
+  // ... whereas a point mass on a fixed joint is merged into a body that has inertia.
+  const auto d = loadVariant(writeVariant(
+      "point_mass_fixed",
+      kVendorYaml,
+      replaceOnce(kVendorUrdf, "<inertia ixx=\"0.0005\" ixy=\"0\" ixz=\"0\" iyy=\"0.0004\" iyz=\"0\" izz=\"0.0006\"/>",
+                  "<inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>"),
+      "vendor"));
+  CHECK(d.nj() == 10);
+
+  // A link with two parent joints (a loop through the gripper).
+  const std::string e3 = vendorUrdfError("two_parents", "<link name=\"arm_ee\"/>",
+                                         "<link name=\"arm_ee\"/>\n  <joint name=\"finger_glue\" type=\"fixed\">\n"
+                                         "    <parent link=\"arm_ee\"/>\n    <child link=\"finger_left\"/>\n  </joint>");
+  CHECK_THAT(e3, Contains("vendor.urdf: link 'finger_left': is the child of joints 'finger_glue' and 'finger_left_joint'") &&
+                     Contains("expected one parent joint per link"));
+
+  // Massless trunk: the battery (1.2 kg, fixed to it) keeps the base massive; without it the
+  // floating base is refused.
+  const std::string trunk_inertial =
+      "<mass value=\"5.0\"/>\n      <inertia ixx=\"0.05\" ixy=\"0.001\" ixz=\"-0.002\" iyy=\"0.08\" iyz=\"0.0005\" izz=\"0.1\"/>";
+  const std::string massless = "<mass value=\"0\"/>\n      <inertia ixx=\"0\" ixy=\"0\" ixz=\"0\" iyy=\"0\" iyz=\"0\" izz=\"0\"/>";
+  const std::string massless_trunk = replaceOnce(kUrdf, trunk_inertial, massless);
+  const auto toy = loadVariant(writeVariant("massless_trunk", kYaml, massless_trunk));
+  CHECK(std::abs(splitmpc::model::buildModel(toy).inertias[0].mass - 1.2) <= 1e-12);
+  const std::string e4 = variantError(writeVariant(
+      "massless_base", kYaml,
+      replaceOnce(massless_trunk, "<mass value=\"1.2\"/>\n      <inertia ixx=\"0.002\" ixy=\"0\" ixz=\"0\" iyy=\"0.003\" iyz=\"0\" izz=\"0.004\"/>",
+                  massless)));
+  CHECK_THAT(e4, Contains("toy.urdf: link 'trunk' (the floating base): body mass 0 kg (merged from links trunk, ") &&
+                     Contains("on the base link or on a link fixed to it"));
 }

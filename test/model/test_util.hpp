@@ -38,7 +38,7 @@ inline double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, 
 
 /// The robots of the project plus the toy test robot, as YAML paths.
 inline std::vector<std::string> allRobotYamls() {
-  return {toyYaml(), robotYaml("quadruped"), robotYaml("quadruped_arm")};
+  return {toyYaml(), vendorYaml(), robotYaml("quadruped"), robotYaml("quadruped_arm")};
 }
 
 }  // namespace splitmpc::test
