@@ -116,9 +116,17 @@ int serve(const Run& run, const ServiceOptions& options) {
     link.postResponse();
     ++served;
   }
-  if (options.log)
+  if (options.log) {
     *options.log << "splitmpc_subsystem_solver: " << options.subsystem << ": " << served << " requests served, " << failed
-                 << " failed; exiting" << std::endl;
+                 << " failed";
+    if (const ocp::KktStatistics* k = solver.kktStatistics())
+      *options.log << "; Riccati KKT solver: " << k->factorizations << " factorizations, " << k->solves << " solves, "
+                   << k->refinements << " refinement steps, " << k->fallback_calls << " calls to MUMPS ("
+                   << k->wrong_inertia << " reduced Hessians not positive definite, " << k->inaccurate
+                   << " solves above the residual bound), " << 1e3 * k->factor_seconds << " ms factoring, "
+                   << 1e3 * k->solve_seconds << " ms solving";
+    *options.log << "; exiting" << std::endl;
+  }
   return kServiceDone;
 }
 
