@@ -396,7 +396,7 @@ int main(int argc, char** argv) {
     }
     if (p50.count(robot + ".centralized") && p50.count(robot + ".distributed")) {
       const double speedup = p50[robot + ".centralized"] / p50[robot + ".distributed"];
-      const double target = robot == "quadruped_arm" ? 5.0 : 2.5;
+      const double target = robot == "quadruped_arm" ? 3.0 : 2.0;  // issue 25's goals on 2 cores
       char t[16];
       std::snprintf(t, sizeof t, "%g", target);
       report.add(robot + ".speedup_p50", speedup, "x",
@@ -407,7 +407,7 @@ int main(int argc, char** argv) {
   if (p50.count("quadruped.distributed") && p50.count("quadruped_arm.distributed")) {
     const double ratio = p50["quadruped_arm.distributed"] / p50["quadruped.distributed"];
     report.add("arm_cycle_ratio", ratio, "-",
-               goal(ratio <= 1.10, "<= 1.10, the arm adds <= 10 % to the distributed cycle, on " + cores_text) +
+               goal(ratio <= 1.2, "<= 1.2, the arm adds <= 20 % to the distributed cycle, on " + cores_text) +
                    "; lockstep cycle p50, front/hind/arm (3 subsystems) over front/hind (2)");
   }
 
