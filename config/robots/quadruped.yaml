@@ -1,4 +1,4 @@
-# splitmpc robot: 12-DoF Aliengo-class quadruped (about 20.4 kg). Schema: see the shared conventions.
+# splitmpc robot: 12-DoF Aliengo-class quadruped (about 20.4 kg). Schema: model/robot_description.hpp.
 name: quadruped
 urdf: quadruped.urdf             # relative to this YAML file
 base_link: trunk                 # floating base link of the URDF

@@ -1,5 +1,5 @@
 # splitmpc robot: the quadruped with a 6-DoF arm on the trunk (about 23.4 kg, arm 3.05 kg incl. its
-# mounting plate, 0.62 m from the shoulder pitch axis to the end effector). Schema: see the shared conventions.
+# mounting plate, 0.62 m from the shoulder pitch axis to the end effector). Schema: model/robot_description.hpp.
 name: quadruped_arm
 urdf: quadruped_arm.urdf         # relative to this YAML file
 base_link: trunk                 # floating base link of the URDF
