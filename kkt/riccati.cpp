@@ -135,9 +135,6 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
     s.cols.assign(static_cast<std::size_t>(nu), 0);
     s.Y = Eigen::MatrixXd::Zero(nu, nu);
     s.Z = Eigen::MatrixXd::Zero(nu, nu);
-    s.Zp = Eigen::MatrixXd::Zero(nu, nu);
-    s.Rp = Eigen::MatrixXd::Zero(nu, nu);
-    s.G1 = Eigen::MatrixXd::Zero(nu, nx_);
     s.L = Eigen::MatrixXd::Zero(nu, nu);
   };
   st_.resize(static_cast<std::size_t>(N_ + 1));
@@ -150,7 +147,9 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
   tmp_nu_nx_ = Eigen::MatrixXd::Zero(nmax, nmax);
   tmp_nu_nu_ = Eigen::MatrixXd::Zero(nmax, nmax);
   Du0_ = Eigen::MatrixXd::Zero(ng_max_, nx_);
-  for (auto* m : {&Sx_, &H_, &V_, &W_, &Kp_}) *m = Eigen::MatrixXd::Zero(nu_, nx_);
+  for (auto* m : {&Sx_, &H_, &V_, &W_, &Kp_, &G1_}) *m = Eigen::MatrixXd::Zero(nu_, nx_);
+  Zp_ = Eigen::MatrixXd::Zero(nmax, nmax);
+  Rp_ = Eigen::MatrixXd::Zero(nmax, nmax);
   Dx0_ = Eigen::MatrixXd::Zero(ng_max_, 0);
   chat_.assign(static_cast<std::size_t>(N_), Eigen::VectorXd::Zero(nx_));
   p_.assign(static_cast<std::size_t>(N_ + 1), Eigen::VectorXd::Zero(nx_));
@@ -329,7 +328,7 @@ bool Riccati::factorStage(Stage& st, const Eigen::Ref<const Eigen::MatrixXd>& Rb
   Ui.setIdentity();
   U1.triangularView<Eigen::Upper>().solveInPlace(Ui);
   for (int i = 0; i < r; ++i) Y.row(st.cols[static_cast<std::size_t>(i)]) = Ui.row(i);
-  auto Zp = st.Zp.topLeftCorner(r, nw);
+  auto Zp = Zp_.topLeftCorner(r, nw);
   if (nw > 0) {
     for (int j = 0; j < nw; ++j)
       for (int i = 0; i < r; ++i) Zp(i, j) = -Du(i, st.cols[static_cast<std::size_t>(r + j)]);
@@ -339,7 +338,7 @@ bool Riccati::factorStage(Stage& st, const Eigen::Ref<const Eigen::MatrixXd>& Rb
   }
   // Rbar in the pivot order, Rp = P' Rbar P, and the reduced Hessian Z' Rbar Z = Rp_ff + Zp' Rp_pf +
   // Rp_fp Zp + Zp' Rp_pp Zp through RZ = Rp [Zp; I] (pivot rows p, free rows f).
-  auto Rp = st.Rp.topLeftCorner(nu, nu);
+  auto Rp = Rp_.topLeftCorner(nu, nu);
   for (int j = 0; j < nu; ++j)
     for (int i = 0; i < nu; ++i)
       Rp(i, j) = Rbar(st.cols[static_cast<std::size_t>(i)], st.cols[static_cast<std::size_t>(j)]);
@@ -398,7 +397,7 @@ FactorStatus Riccati::factor(const StageQp& qp) {
     // (Sbar's rows and Rbar in that order): Sx = Sp - Rp [G1; 0] is u's cross term with x at w = 0,
     // Stil = Z' Sx (in u's order) = Sx_f + Zp' Sx_p, V = L^{-1} Stil and W = (Z' Rbar Z)^{-1} Stil
     // = L^{-T} V give w = -W x.
-    auto G1 = s.G1.topLeftCorner(r, nx_);
+    auto G1 = G1_.topLeftCorner(r, nx_);
     G1 = Dx.topRows(r);
     s.U1.topLeftCorner(r, r).triangularView<Eigen::Upper>().solveInPlace(G1);
     auto Sx = Sx_.topLeftCorner(nu_, nx_);
@@ -406,14 +405,15 @@ FactorStatus Riccati::factor(const StageQp& qp) {
     for (int i = 0; i < nu_; ++i) Sx.row(i) = Sbar.row(s.cols[static_cast<std::size_t>(i)]);
     auto H = H_.topLeftCorner(r, nx_);  // Sp_p - Rp_pp G1 / 2, for the symmetric term of P below
     H = Sx.topRows(r);
-    const auto Rp = s.Rp.topLeftCorner(nu_, nu_);
+    const auto Rp = Rp_.topLeftCorner(nu_, nu_);
     if (r > 0) {
       Sx.noalias() -= Rp.leftCols(r) * G1;
       H.noalias() -= 0.5 * Rp.topLeftCorner(r, r) * G1;
     }
     auto V = V_.topLeftCorner(nw, nx_);
     V = Sx.bottomRows(nw);
-    if (r > 0 && nw > 0) V.noalias() += s.Zp.topLeftCorner(r, nw).transpose() * Sx.topRows(r);
+    const auto Zp = Zp_.topLeftCorner(r, nw);
+    if (r > 0 && nw > 0) V.noalias() += Zp.transpose() * Sx.topRows(r);
     const auto Lw = s.L.topLeftCorner(nw, nw);
     Lw.triangularView<Eigen::Lower>().solveInPlace(V);
     auto W = W_.topLeftCorner(nw, nx_);
@@ -422,7 +422,7 @@ FactorStatus Riccati::factor(const StageQp& qp) {
     // K in the pivot order: K_p = -G1 - Zp W, K_f = -W; then back to u's order.
     auto Kp = Kp_.topLeftCorner(nu_, nx_);
     Kp.topRows(r) = -G1;
-    if (r > 0 && nw > 0) Kp.topRows(r).noalias() -= s.Zp.topLeftCorner(r, nw) * W;
+    if (r > 0 && nw > 0) Kp.topRows(r).noalias() -= Zp * W;
     Kp.bottomRows(nw) = -W;
     for (int i = 0; i < nu_; ++i) s.K.row(s.cols[static_cast<std::size_t>(i)]) = Kp.row(i);
     // P_k = Qbar + Sbar' K + K' Sbar + K' Rbar K = Qbar - (G1' H + H' G1) - V' V (lower triangle).

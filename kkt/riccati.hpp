@@ -120,9 +120,6 @@ class Riccati {
     std::vector<int> cols;     // nu: column order of the elimination (pivots first)
     int rank = 0;
     Eigen::MatrixXd Y, Z;      // nu x rank, nu x (nu - rank): particular and null-space maps
-    Eigen::MatrixXd Zp;        // rank x (nu - rank): Z's pivot rows, -U1^{-1} U2
-    Eigen::MatrixXd Rp;        // nu x nu: Rbar with rows and columns in the order cols
-    Eigen::MatrixXd G1;        // rank x nx: U1^{-1} F, the pivot controls' feedback (u_p = -G1 x at w = 0)
     Eigen::MatrixXd L;         // nu x nu: Cholesky factor of Z' Rbar Z ((nu - rank) square)
     auto Ahat() const { return AB.leftCols(AB.rows()); }
     auto Bhat() const { return AB.rightCols(AB.cols() - AB.rows()); }
@@ -160,6 +157,9 @@ class Riccati {
   // Scratch.
   Eigen::MatrixXd PA_, PAB_, D_, left_, tmp_nu_nx_, tmp_nu_nu_, Du0_, Dx0_;
   Eigen::MatrixXd Sx_, H_, V_, W_, Kp_;  // nu x nx: the stage's feedback terms (factor)
+  Eigen::MatrixXd G1_;       // nu x nx: U1^{-1} F, the pivot controls' feedback (u_p = -G1 x at w = 0)
+  Eigen::MatrixXd Zp_, Rp_;  // of the stage being factored: Z's pivot rows -U1^{-1} U2 (rank x (nu -
+                             // rank)), Rbar with rows and columns in the order cols (nu x nu)
   std::vector<Eigen::VectorXd> chat_, p_, g_, mu_;  // per node: E^{-1} f, p_k, rhs of G_k, multipliers of G_k
   std::vector<Eigen::VectorXd> rbar_stage_;         // per stage: the linear term of u_k
   std::vector<Eigen::VectorXd> res_q_, res_r_, res_f_, res_c_;  // residual of a solution (refinement)
