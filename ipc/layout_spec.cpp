@@ -80,6 +80,7 @@ void LayoutSpec::validate() const {
     requirePositive(at + ".primal_size", s.primal_size);
     requireNonNegative(at + ".dual_size", s.dual_size);
     requireNonNegative(at + ".parameter_size", s.parameter_size);
+    requireNonNegative(at + ".price_size", s.price_size);
   }
 }
 
@@ -96,6 +97,7 @@ std::uint64_t specHash(const LayoutSpec& spec) {
     f.integer(s.primal_size);
     f.integer(s.dual_size);
     f.integer(s.parameter_size);
+    f.integer(s.price_size);
   }
   return f.h;
 }
@@ -126,6 +128,7 @@ SegmentLayout computeLayout(const LayoutSpec& spec) {
     slot.primal = take(doubles(s.primal_size));
     slot.dual = take(doubles(s.dual_size));
     slot.twist = take(doubles(spec.baseTwistSize()));
+    slot.prices = take(doubles(s.price_size));
     L.slots.push_back(slot);
   }
   L.total_size = at;

@@ -15,7 +15,7 @@
 namespace splitmpc::ipc {
 
 /// Layout version of the segment; bump it whenever a shared struct or the offset rules change.
-inline constexpr std::uint32_t kLayoutVersion = 2;
+inline constexpr std::uint32_t kLayoutVersion = 3;
 
 /// Longest names the segment stores (fixed char arrays, NUL included).
 inline constexpr std::size_t kMaxRunIdLength = 63;
@@ -39,6 +39,8 @@ struct SubsystemSpec {
   std::int64_t dual_size = 0;       ///< NLP constraint count (doubles, multipliers), solver -> coordinator
   std::int64_t parameter_size = 0;  ///< doubles the coordinator sends each iteration (the other
                                     ///< subsystems' trajectories, consensus target, scaled duals)
+  std::int64_t price_size = 0;      ///< doubles of the coupling prices of its last accepted plan,
+                                    ///< solver -> coordinator (0: the OCP computes none)
 };
 
 /// Sizes of a run. Base-twist trajectories (one per subsystem and the consensus one) are
@@ -73,10 +75,10 @@ std::uint64_t specHash(const LayoutSpec& spec);
 
 /// Byte offsets (from the start of the segment) of everything in the segment, 64-byte aligned.
 /// Order: header, subsystem records, consensus header, consensus arrays, then one slot per
-/// subsystem (slot header, parameters, primal, dual, base twist).
+/// subsystem (slot header, parameters, primal, dual, base twist, prices).
 struct SegmentLayout {
   struct Slot {
-    std::size_t header = 0, parameters = 0, primal = 0, dual = 0, twist = 0;
+    std::size_t header = 0, parameters = 0, primal = 0, dual = 0, twist = 0, prices = 0;
   };
   std::size_t header = 0;
   std::size_t records = 0;            ///< SubsystemRecord[subsystems]

@@ -93,6 +93,8 @@ CoordinatorSlot::CoordinatorSlot(const Segment& s, int index)
       dual(s.at<const double>(s.layout().slots[static_cast<std::size_t>(index)].dual),
            s.spec().subsystems[static_cast<std::size_t>(index)].dual_size),
       twist(s.at<const double>(s.layout().slots[static_cast<std::size_t>(index)].twist), 6, s.spec().horizon + 1),
+      prices(s.at<const double>(s.layout().slots[static_cast<std::size_t>(index)].prices),
+             s.spec().subsystems[static_cast<std::size_t>(index)].price_size),
       name_(s.spec().subsystems[static_cast<std::size_t>(index)].name),
       slot_(&s.slotHeader(index)),
       header_(&s.header()) {}
@@ -166,6 +168,7 @@ SolverLink::SolverLink(const std::string& run_id, const LayoutSpec& spec, const 
       primal(segment_.at<double>(slotLayout(segment_, index_).primal), subsystemOf(segment_, index_).primal_size),
       dual(segment_.at<double>(slotLayout(segment_, index_).dual), subsystemOf(segment_, index_).dual_size),
       twist(segment_.at<double>(slotLayout(segment_, index_).twist), 6, spec.horizon + 1),
+      prices(segment_.at<double>(slotLayout(segment_, index_).prices), subsystemOf(segment_, index_).price_size),
       consensus_(makeConsensusViews<false>(segment_)) {
   // Claim the slot: free (0), or left by a solver that died.
   const pid_t me = ::getpid();

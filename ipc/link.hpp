@@ -78,6 +78,7 @@ class CoordinatorSlot {
   ConstVectorView primal;  ///< primal_size doubles (the NLP variables)
   ConstVectorView dual;    ///< dual_size doubles (constraint multipliers)
   ConstTwistView twist;    ///< the subsystem's base-twist trajectory, 6 x (N+1)
+  ConstVectorView prices;  ///< price_size doubles: coupling prices of its last accepted plan
 
   /// Publishes a request (command, ADMM iteration, MPC tick, Ipopt cap: < 0 the solver's
   /// settings) and wakes the solver.
@@ -154,13 +155,15 @@ class SolverLink {
   const Request& request() const { return request_; }
   /// Fill before postResponse (the error field stays as set until overwritten).
   Status& status() { return slot_->status; }
-  /// Publishes primal, dual, twist and status() as the answer to request() and wakes the coordinator.
+  /// Publishes primal, dual, twist, prices and status() as the answer to request() and wakes the
+  /// coordinator.
   void postResponse();
 
   ConstVectorView parameters;  ///< parameter_size doubles of request()
   VectorView primal;           ///< primal_size doubles
   VectorView dual;             ///< dual_size doubles
   TwistView twist;             ///< this subsystem's base-twist trajectory, 6 x (N+1)
+  VectorView prices;           ///< price_size doubles (written with an accepted plan)
   const ConsensusViews<false>& consensus() const { return consensus_; }
 
   Mode mode() const;

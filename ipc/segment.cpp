@@ -97,7 +97,8 @@ LayoutSpec storedSpec(const detail::SegmentHeader& h, const detail::SubsystemRec
   s.reference_size = h.reference_size;
   for (int i = 0; i < h.num_subsystems; ++i) {
     const detail::SubsystemRecord& r = records[i];
-    s.subsystems.push_back({textOf(r.name, sizeof r.name), r.primal_size, r.dual_size, r.parameter_size});
+    s.subsystems.push_back({textOf(r.name, sizeof r.name), r.primal_size, r.dual_size, r.parameter_size,
+                             r.price_size});
   }
   return s;
 }
@@ -121,6 +122,7 @@ std::string sizeDifferences(const LayoutSpec& have, const LayoutSpec& want) {
     compare("subsystem '" + a.name + "' primal_size", a.primal_size, b.primal_size);
     compare("subsystem '" + a.name + "' dual_size", a.dual_size, b.dual_size);
     compare("subsystem '" + a.name + "' parameter_size", a.parameter_size, b.parameter_size);
+    compare("subsystem '" + a.name + "' price_size", a.price_size, b.price_size);
   }
   return out;
 }
@@ -269,6 +271,7 @@ Segment Segment::create(const std::string& run_id, const LayoutSpec& spec) {
     r.primal_size = sub.primal_size;
     r.dual_size = sub.dual_size;
     r.parameter_size = sub.parameter_size;
+    r.price_size = sub.price_size;
   }
   new (s.at<void>(s.layout_.consensus_header)) detail::ConsensusHeader();
   for (const SegmentLayout::Slot& slot : s.layout_.slots) new (s.at<void>(slot.header)) detail::SlotHeader();

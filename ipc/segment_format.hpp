@@ -87,7 +87,7 @@ struct SegmentHeader {
 /// The spec of one subsystem as stored (so that an attacher can describe a mismatch).
 struct SubsystemRecord {
   char name[32];
-  std::int64_t primal_size, dual_size, parameter_size;
+  std::int64_t primal_size, dual_size, parameter_size, price_size;
 };
 
 /// Written by the coordinator before it posts requests of a tick or iteration.

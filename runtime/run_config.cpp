@@ -54,6 +54,7 @@ ipc::LayoutSpec layoutSpec(const std::vector<const ocp::OcpProblem*>& problems) 
     s.primal_size = p->layout.numVariables();
     s.dual_size = p->layout.numConstraints();
     s.parameter_size = ocp::packedParameterSize(*p);
+    s.price_size = ocp::packedPriceSize(*p);
     spec.subsystems.push_back(s);
   }
   spec.validate();

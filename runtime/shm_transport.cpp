@@ -40,13 +40,12 @@ ShmTransport::ShmTransport(const std::vector<const ocp::OcpProblem*>& problems, 
   for (int i = 0; i < size(); ++i) {
     const ocp::OcpProblem& p = *problems_[static_cast<std::size_t>(i)];
     if (link_.slot(i).name() != p.subsystem.name || link_.slot(i).primal.size() != p.layout.numVariables() ||
-        link_.slot(i).parameters.size() != ocp::packedParameterSize(p))
+        link_.slot(i).parameters.size() != ocp::packedParameterSize(p) ||
+        link_.slot(i).prices.size() != ocp::packedPriceSize(p))
       throw std::invalid_argument("ShmTransport: slot " + std::to_string(i) + " (" + link_.slot(i).name() +
                                   ") was not made for subsystem " + p.subsystem.name);
     plans_.push_back(Eigen::VectorXd::Zero(p.layout.numVariables()));
     prices_.push_back(ocp::makeCouplingPrices(p));
-    price_nlps_.push_back(p.settings.coupling_prices ? std::make_unique<ocp::OcpNlp>(p) : nullptr);
-    job_parameters_.push_back(ocp::makeParameters(p));
   }
   results_.resize(problems_.size());
   jobs_.assign(problems_.size(), admm::Job::Warm);
@@ -86,10 +85,7 @@ void ShmTransport::start(int i, admm::Job job, const ocp::OcpParameters& paramet
   const auto ui = static_cast<std::size_t>(i);
   if (pending_[ui]) throw std::logic_error("ShmTransport: a job of subsystem " + link_.slot(i).name() + " is pending");
   ipc::CoordinatorSlot& slot = link_.slot(i);
-  if (job != admm::Job::Shift) {
-    ocp::packParameters(*problems_[ui], parameters, slot.parameters.data());
-    if (price_nlps_[ui]) job_parameters_[ui] = parameters;  // same sizes: no allocation
-  }
+  if (job != admm::Job::Shift) ocp::packParameters(*problems_[ui], parameters, slot.parameters.data());
   *link_.consensus().iteration = iteration;
   jobs_[ui] = job;
   pending_[ui] = true;
@@ -143,10 +139,8 @@ const ocp::SolveResult& ShmTransport::finish(int i) {
   r.solve_seconds = st.solve_time_s;
   r.eval_seconds = st.eval_time_s;
   plans_[ui] = slot.primal;
-  if (price_nlps_[ui] && r.accepted && jobs_[ui] != admm::Job::Shift) {
-    price_nlps_[ui]->setParameters(job_parameters_[ui]);
-    price_nlps_[ui]->couplingPrices(plans_[ui], slot.dual, prices_[ui]);
-  }
+  if (slot.prices.size() > 0 && r.accepted && jobs_[ui] != admm::Job::Shift)
+    ocp::unpackPrices(*problems_[ui], slot.prices.data(), prices_[ui]);
   return r;
 }
 

@@ -6,14 +6,13 @@
 // allocation-free except the error paths.
 
 #include <chrono>
-#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "coordinator/transport.hpp"
 #include "ipc/link.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
+#include "subsystem_solver/problem.hpp"
 
 namespace splitmpc::runtime {
 
@@ -46,12 +45,8 @@ class ShmTransport : public admm::SubsystemTransport {
   std::chrono::microseconds timeout_, cold_timeout_;
   std::uint64_t tick_ = 0;
   std::vector<Eigen::VectorXd> plans_;
-  // Coupling prices (when the OCP settings ask for them) are evaluated here, from the plan and the
-  // constraint multipliers the solver publishes and the parameters of the job, by the same code
-  // as in the solver's process (OcpNlp::couplingPrices), so the iterates match the in-process ones.
+  // Coupling prices of each subsystem's last accepted plan, as its solver published them.
   std::vector<ocp::CouplingPrices> prices_;
-  std::vector<std::unique_ptr<ocp::OcpNlp>> price_nlps_;
-  std::vector<ocp::OcpParameters> job_parameters_;
   std::vector<ocp::SolveResult> results_;
   std::vector<admm::Job> jobs_;
   std::vector<bool> pending_;

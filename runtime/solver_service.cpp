@@ -101,6 +101,7 @@ int serve(const Run& run, const ServiceOptions& options) {
         st.accepted = res.accepted ? 1 : 0;
         st.warm = res.warm ? 1 : 0;
         link.dual = solver.nlp().result().lambda;
+        if (link.prices.size() > 0) ocp::packPrices(problem, solver.prices(), link.prices.data());
       } else {
         throw std::runtime_error("unknown command " + std::to_string(static_cast<unsigned>(r.command)));
       }

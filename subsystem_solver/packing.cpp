@@ -57,6 +57,21 @@ void walkParameters(P& par, C& c) {
   c.scalar(par.share_weight);
 }
 
+template <typename P, typename C>
+void walkPrices(P& pr, C& c) {
+  for (auto* m : {&pr.q, &pr.v, &pr.a, &pr.forces, &pr.base_q, &pr.base_v, &pr.base_a}) c.matrix(*m);
+}
+
+void checkPrices(const OcpProblem& problem, const CouplingPrices& pr, const char* who) {
+  const int N = problem.layout.N;
+  const Eigen::Index nj = problem.model.nj, nf = 3 * static_cast<Eigen::Index>(problem.model.contact_frames.size());
+  auto is = [](const Eigen::MatrixXd& m, Eigen::Index r, Eigen::Index c) { return m.rows() == r && m.cols() == c; };
+  if (!(is(pr.q, nj, N + 1) && is(pr.v, nj, N + 1) && is(pr.a, nj, N) && is(pr.forces, nf, N) &&
+        is(pr.base_q, 7, N + 1) && is(pr.base_v, 6, N + 1) && is(pr.base_a, 6, N)))
+    throw std::invalid_argument(std::string(who) + ": the prices' sizes differ from makeCouplingPrices' for subsystem " +
+                                problem.subsystem.name);
+}
+
 void requireReferenceSizes(const model::Model& md, int N, const Reference& r, const char* who) {
   const Eigen::Index cols = N + 1;
   bool ok = r.nodes == N && r.base_position.cols() == cols && r.base_orientation.cols() == cols &&
@@ -91,6 +106,26 @@ void unpackParameters(const OcpProblem& problem, const double* in, OcpParameters
   checkParameters(problem, parameters);
   Cursor<false> c{in};
   walkParameters(parameters, c);
+}
+
+std::int64_t packedPriceSize(const OcpProblem& problem) {
+  if (!problem.settings.coupling_prices) return 0;
+  CouplingPrices p = makeCouplingPrices(problem);
+  Counter c;
+  walkPrices(p, c);
+  return c.n;
+}
+
+void packPrices(const OcpProblem& problem, const CouplingPrices& prices, double* out) {
+  checkPrices(problem, prices, "packPrices");
+  Cursor<true> c{out};
+  walkPrices(const_cast<CouplingPrices&>(prices), c);  // Pack only reads
+}
+
+void unpackPrices(const OcpProblem& problem, const double* in, CouplingPrices& prices) {
+  checkPrices(problem, prices, "unpackPrices");
+  Cursor<false> c{in};
+  walkPrices(prices, c);
 }
 
 std::int64_t packedReferenceSize(const model::Model& md, int N) {

@@ -1,7 +1,7 @@
 #pragma once
-// Flat double layouts of the per-solve inputs, for the run's shared-memory segment (issue 6): a
-// subsystem's OcpParameters and the tick's Reference (without the contact schedule, which the
-// segment carries as bytes). Pack and unpack allocate nothing: the unpacked objects are sized once
+// Flat double layouts of what crosses the run's shared-memory segment: a subsystem's
+// OcpParameters and the tick's Reference (without the contact schedule, which the segment carries
+// as bytes) in, its CouplingPrices out. Pack and unpack allocate nothing: the unpacked objects are sized once
 // (makeParameters, referenceLike) and only their values are written. Values are copied bitwise, so
 // a solve in another process sees exactly the inputs of an in-process solve.
 
@@ -23,6 +23,15 @@ std::int64_t packedParameterSize(const OcpProblem& problem);
 void packParameters(const OcpProblem& problem, const OcpParameters& parameters, double* out);
 /// Reads what packParameters wrote into `parameters`, which must have makeParameters' sizes.
 void unpackParameters(const OcpProblem& problem, const double* in, OcpParameters& parameters);
+
+/// Doubles of packPrices: 0 unless problem.settings.coupling_prices (the solver computes none), else
+/// q, v (nj x (N+1) each), a (nj x N), forces (3 nc x N), base_q (7 x (N+1)), base_v (6 x (N+1)),
+/// base_a (6 x N), column-major one after the other (sizes as makeCouplingPrices).
+std::int64_t packedPriceSize(const OcpProblem& problem);
+/// Writes `prices` (sizes as makeCouplingPrices(problem), checked) to out[0 .. packedPriceSize).
+void packPrices(const OcpProblem& problem, const CouplingPrices& prices, double* out);
+/// Reads what packPrices wrote into `prices`, which must have makeCouplingPrices' sizes.
+void unpackPrices(const OcpProblem& problem, const double* in, CouplingPrices& prices);
 
 /// Doubles of packReference for `model` and horizon N: base position 3, orientation 4, twist 6,
 /// posture nj, foot positions 3 per contact, end-effector positions 3 per end-effector (each per

@@ -56,6 +56,7 @@ inline ipc::LayoutSpec specFor(const std::string& robot_name, const std::vector<
     s.name = part.name;
     s.primal_size = (N + 1) * (13 + 2 * n) + N * (n + 3 * c);
     s.dual_size = N * ((6 + n) + (7 + n) + 8 * c);
+    s.price_size = (N + 1) * (2 * robot.nj() + 13) + N * (robot.nj() + 6 + 3 * static_cast<std::int64_t>(robot.contacts.size()));
     spec.subsystems.push_back(s);
   }
   std::int64_t total_primal = 0;

@@ -73,6 +73,7 @@ TEST_CASE("the spec hash changes with every field", "[layout]") {
   add("primal", [](ipc::LayoutSpec& s) { s.subsystems[1].primal_size += 1; });
   add("dual", [](ipc::LayoutSpec& s) { s.subsystems[1].dual_size += 1; });
   add("parameter", [](ipc::LayoutSpec& s) { s.subsystems[0].parameter_size += 1; });
+  add("price", [](ipc::LayoutSpec& s) { s.subsystems[1].price_size += 1; });
   add("order", [](ipc::LayoutSpec& s) { std::swap(s.subsystems[0], s.subsystems[1]); });
   add("count", [](ipc::LayoutSpec& s) { s.subsystems.pop_back(); });
   for (const auto& [what, spec] : changed) {
@@ -105,6 +106,7 @@ TEST_CASE("layout offsets are aligned, ordered, disjoint and cover every array",
       regions.emplace_back(L.slots[i].primal, doubles(spec.subsystems[i].primal_size));
       regions.emplace_back(L.slots[i].dual, doubles(spec.subsystems[i].dual_size));
       regions.emplace_back(L.slots[i].twist, doubles(spec.baseTwistSize()));
+      regions.emplace_back(L.slots[i].prices, doubles(spec.subsystems[i].price_size));
     }
     INFO(spec.describe());
     CHECK(regions.front().first == 0);

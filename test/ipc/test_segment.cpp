@@ -153,6 +153,11 @@ TEST_CASE("a layout mismatch is refused with a message naming what differs", "[s
     CHECK_THROWS_WITH(ipc::Segment::attach(id, refs),
                       Contains("has other sizes: reference_size: segment " +
                                std::to_string(quadrupedSpec().reference_size) + ", this process 7"));
+    ipc::LayoutSpec no_prices = quadrupedSpec();
+    no_prices.subsystems[1].price_size = 0;
+    CHECK_THROWS_WITH(ipc::Segment::attach(id, no_prices),
+                      Contains("subsystem 'hind' price_size: segment " +
+                               std::to_string(quadrupedSpec().subsystems[1].price_size) + ", this process 0"));
   }
   SECTION("other layout version") {
     poke<std::uint32_t>(id, offsetof(ipc::detail::Preamble, layout_version), ipc::kLayoutVersion + 1);

@@ -83,3 +83,33 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
     CHECK_THROWS_AS(ocp::unpackReference(md, 7, buf.data(), wrong), std::invalid_argument);
   }
 }
+
+TEST_CASE("packed coupling prices round-trip bitwise, and a run without prices ships none", "[packing]") {
+  std::mt19937_64 rng(11);
+  const runtime::Run run = runtime::loadRun(test::runConfig("quadruped_arm", "quadruped_arm_front_hind_arm", 7));
+  const std::vector<ocp::OcpProblem> problems = runtime::buildProblems(run);
+  for (const ocp::OcpProblem& shipped : problems) {
+    INFO(shipped.subsystem.name);
+    ocp::OcpProblem p = shipped;
+    p.settings.coupling_prices = true;
+    const ocp::CouplingPrices zero = ocp::makeCouplingPrices(p);
+    ocp::CouplingPrices a = zero, b = zero;
+    for (auto* m : {&a.q, &a.v, &a.a, &a.forces, &a.base_q, &a.base_v, &a.base_a}) randomize(*m, rng);
+    const std::int64_t n = a.q.size() + a.v.size() + a.a.size() + a.forces.size() + a.base_q.size() +
+                           a.base_v.size() + a.base_a.size();
+    REQUIRE(ocp::packedPriceSize(p) == n);
+    std::vector<double> buf(static_cast<std::size_t>(n), -1.0);
+    ocp::packPrices(p, a, buf.data());
+    ocp::unpackPrices(p, buf.data(), b);
+    // Exact: the values are copied, never computed.
+    for (const auto& [x, y] : {std::pair{&a.q, &b.q}, {&a.v, &b.v}, {&a.a, &b.a}, {&a.forces, &b.forces},
+                               {&a.base_q, &b.base_q}, {&a.base_v, &b.base_v}, {&a.base_a, &b.base_a}})
+      CHECK(*x == *y);
+    ocp::CouplingPrices bad = zero;
+    bad.forces.resize(3, 7);
+    CHECK_THROWS_AS(ocp::packPrices(p, bad, buf.data()), std::invalid_argument);
+    CHECK_THROWS_AS(ocp::unpackPrices(p, buf.data(), bad), std::invalid_argument);
+    p.settings.coupling_prices = false;
+    CHECK(ocp::packedPriceSize(p) == 0);
+  }
+}
