@@ -5,9 +5,15 @@ gait: trot                # trot | pace | crawl | stand (phase patterns by conta
 duty_factor: 0.65         # stance share of a period, in (0, 1) (crawl needs > 0.75 for 3 feet down)
 step_frequency: 1.35      # Hz, in (0, 10]
 step_height: 0.1          # m, swing-foot apex above its stance height, in [0, 0.5]
-velocity: [0.0, 0.0]      # forward, lateral in the heading frame, m/s, each in [-2, 2]
-yaw_rate: 0.0             # rad/s, in [-3, 3]
-base_height: 0.0          # m above the ground, in [0, 1]; 0 keeps the robot's nominal height
+velocity: [0.0, 0.0]      # forward, lateral in the heading frame, m/s, each within max_velocity
+yaw_rate: 0.0             # rad/s, within max_yaw_rate
+base_height: 0.0          # m above the ground, within base_height_limits; 0 keeps the robot's nominal height
+# Limits of every command (this file's, the coordinator's command line, lcmt_user_command on
+# USER_COMMAND): the coordinator refuses a command outside them, and the keyboard controller
+# (scripts/teleop) steps within them.
+max_velocity: [2.0, 2.0]  # m/s, largest |forward|, |lateral|, each >= 0
+max_yaw_rate: 3.0         # rad/s, largest |yaw rate|, >= 0
+base_height_limits: [0.0, 1.0]  # m, [min, max] of a base_height other than 0, 0 <= min <= max
 ee_task: none             # none | spiral: the end-effector follows a triangular spiral in the world
 spiral_radius: 0.08       # m, corners of the spiral's triangle from its centre, in [0, 0.5]
 spiral_period: 2.0        # s per lap of the triangle, in (0.1, 100]

@@ -58,9 +58,22 @@ void validateGaitSettings(const GaitSettings& s) {
   if (!(s.step_frequency > 0.0 && s.step_frequency <= 10.0)) bad("step_frequency", s.step_frequency, "Hz in (0, 10]");
   if (!(s.step_height >= 0.0 && s.step_height <= 0.5)) bad("step_height", s.step_height, "m in [0, 0.5]");
   for (int i = 0; i < 2; ++i)
-    if (!(std::abs(s.velocity[i]) <= 2.0)) bad(i == 0 ? "velocity[0]" : "velocity[1]", s.velocity[i], "m/s in [-2, 2]");
-  if (!(std::abs(s.yaw_rate) <= 3.0)) bad("yaw_rate", s.yaw_rate, "rad/s in [-3, 3]");
-  if (!(s.base_height >= 0.0 && s.base_height <= 1.0)) bad("base_height", s.base_height, "m in [0, 1] (0: nominal)");
+    if (!(s.max_velocity[i] >= 0.0 && std::isfinite(s.max_velocity[i])))
+      bad(i == 0 ? "max_velocity[0]" : "max_velocity[1]", s.max_velocity[i], "a finite number of m/s >= 0");
+  if (!(s.max_yaw_rate >= 0.0 && std::isfinite(s.max_yaw_rate))) bad("max_yaw_rate", s.max_yaw_rate, "a finite number of rad/s >= 0");
+  if (!(s.min_base_height >= 0.0 && std::isfinite(s.max_base_height) && s.min_base_height <= s.max_base_height))
+    throw ConfigError(s.source + ": base_height_limits: [" + formatNumber(s.min_base_height) + ", " +
+                      formatNumber(s.max_base_height) + "] (expected [min, max] in m with 0 <= min <= max)");
+  const auto range = [](double lo, double hi) { return "[" + formatNumber(lo) + ", " + formatNumber(hi) + "]"; };
+  for (int i = 0; i < 2; ++i)
+    if (!(std::abs(s.velocity[i]) <= s.max_velocity[i]))
+      bad(i == 0 ? "velocity[0]" : "velocity[1]", s.velocity[i],
+          "m/s in " + range(-s.max_velocity[i], s.max_velocity[i]) + ", max_velocity");
+  if (!(std::abs(s.yaw_rate) <= s.max_yaw_rate))
+    bad("yaw_rate", s.yaw_rate, "rad/s in " + range(-s.max_yaw_rate, s.max_yaw_rate) + ", max_yaw_rate");
+  if (!(s.base_height == 0.0 || (s.base_height >= s.min_base_height && s.base_height <= s.max_base_height)))
+    bad("base_height", s.base_height,
+        "0 (nominal) or m in " + range(s.min_base_height, s.max_base_height) + ", base_height_limits");
   if (s.ee_task != "none" && s.ee_task != "spiral")
     throw ConfigError(s.source + ": ee_task: '" + s.ee_task + "' (expected none or spiral)");
   if (!(s.spiral_radius >= 0.0 && s.spiral_radius <= 0.5)) bad("spiral_radius", s.spiral_radius, "m in [0, 0.5]");
@@ -81,7 +94,7 @@ GaitSettings loadGaitSettings(const std::string& path) {
   if (root.IsNull()) return s;
   using namespace yaml;
   onlyKeys(path, root, "", {"gait", "duty_factor", "step_frequency", "step_height", "velocity", "yaw_rate", "base_height",
-                           "ee_task", "spiral_radius", "spiral_period"});
+                           "ee_task", "spiral_radius", "spiral_period", "max_velocity", "max_yaw_rate", "base_height_limits"});
   auto text = [&](const char* key) {
     const YAML::Node n = root[key];
     if (!n.IsScalar()) throw configError(path, at(n, key), "is not a scalar (expected a name)");
@@ -96,12 +109,18 @@ GaitSettings loadGaitSettings(const std::string& path) {
   if (root["base_height"]) s.base_height = number(path, root["base_height"], "base_height");
   if (root["spiral_radius"]) s.spiral_radius = number(path, root["spiral_radius"], "spiral_radius");
   if (root["spiral_period"]) s.spiral_period = number(path, root["spiral_period"], "spiral_period");
-  if (const YAML::Node v = root["velocity"]) {
+  if (root["max_yaw_rate"]) s.max_yaw_rate = number(path, root["max_yaw_rate"], "max_yaw_rate");
+  auto pair = [&](const char* key, const char* expected, double& a, double& b) {
+    const YAML::Node v = root[key];
+    if (!v) return;
     if (!v.IsSequence() || v.size() != 2)
-      throw configError(path, at(v, "velocity"), "is not a list of 2 numbers (expected [forward, lateral] in m/s)");
-    s.velocity[0] = number(path, v[0], "velocity[0]");
-    s.velocity[1] = number(path, v[1], "velocity[1]");
-  }
+      throw configError(path, at(v, key), std::string("is not a list of 2 numbers (expected ") + expected + ")");
+    a = number(path, v[0], std::string(key) + "[0]");
+    b = number(path, v[1], std::string(key) + "[1]");
+  };
+  pair("velocity", "[forward, lateral] in m/s", s.velocity[0], s.velocity[1]);
+  pair("max_velocity", "[forward, lateral] in m/s", s.max_velocity[0], s.max_velocity[1]);
+  pair("base_height_limits", "[min, max] in m", s.min_base_height, s.max_base_height);
   validateGaitSettings(s);
   return s;
 }

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -90,6 +91,9 @@ double number(const std::string& flag, const std::string& text, double lo, doubl
   return v;
 }
 
+/// Bounds of number() for a value whose range another check owns.
+constexpr double kAny = std::numeric_limits<double>::max();
+
 bool fileExists(const std::string& path) {
   struct stat st {};
   return ::stat(path.c_str(), &st) == 0;
@@ -112,7 +116,15 @@ struct Loop {
   int64_t last_seq = -1;
   std::string failure;
   splitmpc::lcmt_robot_state state_msg;    // decoded in place (sizes settle after the first state)
-  splitmpc::lcmt_user_command user_msg;
+  splitmpc::lcmt_user_command user_msg, last_taken;
+  double last_sim_time = 0.0;  // s, of the last state answered
+  static bool sameCommand(const splitmpc::lcmt_user_command& a, const splitmpc::lcmt_user_command& b) {
+    return a.base_velocity[0] == b.base_velocity[0] && a.base_velocity[1] == b.base_velocity[1] &&
+           a.yaw_rate == b.yaw_rate && a.base_height == b.base_height && a.gait == b.gait &&
+           a.has_ee_target == b.has_ee_target &&
+           (!a.has_ee_target || (a.ee_target[0] == b.ee_target[0] && a.ee_target[1] == b.ee_target[1] &&
+                                 a.ee_target[2] == b.ee_target[2]));
+  }
   /// Raw handlers: a packet that does not decode is counted and dropped, never handed on.
   void onStateRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), state_msg) < 0) {
@@ -133,6 +145,18 @@ struct Loop {
     std::string why;
     if (mpc->applyUserCommand(*c, &why)) {
       ++user_commands;
+      // One line per change of the command in force (a sender repeats its command), with the
+      // simulated time of the last state answered.
+      if (user_commands == 1 || !sameCommand(*c, last_taken)) {
+        std::cout << "splitmpc_coordinator: user command taken after state seq " << last_seq << " (sim time "
+                  << last_sim_time << " s): velocity " << c->base_velocity[0] << ", " << c->base_velocity[1]
+                  << " m/s, yaw rate " << c->yaw_rate << " rad/s, base height " << c->base_height << " m, gait '"
+                  << c->gait << "'";
+        if (c->has_ee_target)
+          std::cout << ", end-effector target " << c->ee_target[0] << ", " << c->ee_target[1] << ", " << c->ee_target[2] << " m";
+        std::cout << std::endl;
+      }
+      last_taken = *c;
     } else if (++user_refused <= 10) {
       std::cerr << "splitmpc_coordinator: user command refused: " << why << "\n";
     }
@@ -158,6 +182,7 @@ struct Loop {
       return;
     }
     last_seq = state->seq;
+    last_sim_time = state->sim_time;
     lcm.publish(splitmpc::lcm_net::kJointCommandChannel, mpc ? &mpc->command() : &stand->command());
     if (mpc) lcm.publish(splitmpc::lcm_net::kTelemetryChannel, &mpc->telemetry());
     ++answered;
@@ -198,8 +223,9 @@ int main(int argc, char** argv) {
       else if (a == "--velocity") {
         const auto comma = v.find(',');
         if (comma == std::string::npos) throw splitmpc::ConfigError("--velocity: '" + v + "' (expected VX,VY in m/s)");
-        velocity = {number(a, v.substr(0, comma), -2, 2), number(a, v.substr(comma + 1), -2, 2)};
-      } else if (a == "--yaw-rate") yaw_rate = number(a, v, -3, 3);
+        // Range: the gait settings' limits (validateGaitSettings below).
+        velocity = {number(a, v.substr(0, comma), -kAny, kAny), number(a, v.substr(comma + 1), -kAny, kAny)};
+      } else if (a == "--yaw-rate") yaw_rate = number(a, v, -kAny, kAny);
       else if (a == "--ee-task") ee_task = v;
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;

@@ -145,6 +145,10 @@ TEST_CASE("bad gait settings and commands are refused naming the key and value",
   CHECK_THROWS_WITH(gen.setCommand({std::nan(""), 0.0}, 0.0, 0.0, ""), Contains("velocity[0]"));
   CHECK_THROWS_WITH(gen.setCommand({0.1, 0.0}, 0.0, 0.0, "gallop"), Contains("gallop"));
   CHECK(gen.settings().velocity[0] == 0.0);  // the previous command stays
+  // A command outside the settings' limits is refused naming the limit.
+  CHECK_THROWS_WITH(gen.setCommand({g.max_velocity[0] + 0.1, 0.0}, 0.0, 0.0, ""), Contains("max_velocity"));
+  CHECK_THROWS_WITH(gen.setCommand({0.1, 0.0}, -g.max_yaw_rate - 0.1, 0.0, ""), Contains("max_yaw_rate"));
+  CHECK_THROWS_WITH(gen.setCommand({0.1, 0.0}, 0.0, g.max_base_height + 0.1, ""), Contains("base_height_limits"));
   gen.setCommand({0.2, 0.0}, 0.1, 0.0, "pace");
   CHECK(gen.settings().gait == "pace");
   CHECK(gen.settings().velocity[0] == 0.2);
@@ -210,6 +214,14 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
   CHECK_THAT(refused("velocity: 0.3\n"), Contains("velocity") && Contains("list of 2 numbers"));
   CHECK_THAT(refused("velocity: [0.3, nan]\n"), Contains("velocity[1]"));
   CHECK_THAT(refused("ee_task: wave\n"), Contains("ee_task: 'wave' (expected none or spiral)"));
+  // The command's limits come from the file and bound the file's own command.
+  CHECK_THAT(refused("max_velocity: [0.5, 0.2]\nvelocity: [0.6, 0.0]\n"),
+             Contains("velocity[0]: 0.6") && Contains("m/s in [-0.5, 0.5], max_velocity"));
+  CHECK_THAT(refused("max_yaw_rate: -1\n"), Contains("max_yaw_rate: -1"));
+  CHECK_THAT(refused("base_height_limits: [0.4, 0.2]\n"), Contains("base_height_limits: [0.4, 0.2]") && Contains("0 <= min <= max"));
+  CHECK_THAT(refused("base_height_limits: [0.2, 0.4]\nbase_height: 0.5\n"),
+             Contains("base_height: 0.5") && Contains("0 (nominal) or m in [0.2, 0.4]"));
+  CHECK(refused("base_height_limits: [0.2, 0.4]\nbase_height: 0\n") == "accepted");  // 0: nominal
   CHECK(refused("gait: crawl\nduty_factor: 0.8\nvelocity: [0.2, 0.0]\n") == "accepted");
   const coordinator::GaitSettings c = coordinator::loadGaitSettings(f);
   CHECK(c.gait == "crawl");

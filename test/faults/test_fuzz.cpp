@@ -1084,12 +1084,14 @@ TEST_CASE("fuzz.lcm_user_command: random and corrupted USER_COMMAND packets neve
   coordinator::MpcController mpc(driver, robot, coordinator::MpcSettings{});
   std::map<std::string, long> verdicts;
   auto check = [&](const lcmt_user_command& c, const Bytes& packet) {
-    // What applyUserCommand must refuse (gait.cpp validateGaitSettings): velocity outside
-    // [-2, 2] m/s, yaw rate outside [-3, 3] rad/s, base height outside [0, 1] m, non-finite values,
-    // an unknown gait (empty keeps the current one), a non-finite end-effector target when set.
-    const bool velocity = std::abs(c.base_velocity[0]) <= 2.0 && std::abs(c.base_velocity[1]) <= 2.0;
-    const bool yaw = std::abs(c.yaw_rate) <= 3.0;
-    const bool height = c.base_height >= 0.0 && c.base_height <= 1.0;
+    // What applyUserCommand must refuse (gait.cpp validateGaitSettings): velocity, yaw rate or
+    // base height outside the gait settings' limits (max_velocity, max_yaw_rate,
+    // base_height_limits; 0 is the nominal height), non-finite values, an unknown gait (empty keeps
+    // the current one), a non-finite end-effector target when set.
+    const coordinator::GaitSettings& lim = mpc.references().settings();
+    const bool velocity = std::abs(c.base_velocity[0]) <= lim.max_velocity[0] && std::abs(c.base_velocity[1]) <= lim.max_velocity[1];
+    const bool yaw = std::abs(c.yaw_rate) <= lim.max_yaw_rate;
+    const bool height = c.base_height == 0.0 || (c.base_height >= lim.min_base_height && c.base_height <= lim.max_base_height);
     const bool gait = c.gait.empty() || c.gait == "trot" || c.gait == "pace" || c.gait == "crawl" || c.gait == "stand";
     const bool target = !c.has_ee_target || (std::isfinite(c.ee_target[0]) && std::isfinite(c.ee_target[1]) && std::isfinite(c.ee_target[2]));
     const bool good = velocity && yaw && height && gait && target;
