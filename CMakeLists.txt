@@ -103,6 +103,7 @@ add_subdirectory(kkt)
 add_subdirectory(subsystem_solver)
 add_subdirectory(coordinator)
 add_subdirectory(runtime)
+add_subdirectory(operator)
 add_subdirectory(bench)
 
 if(SPLITMPC_BUILD_TESTS)
