@@ -48,6 +48,14 @@ struct Renderer::Impl {
   bool left = false, right = false;
   double last_x = 0.0, last_y = 0.0;
   double scroll = 0.0;
+  char caption[384] = "";
+  bool target_active = false;
+  mjtNum target[3] = {0, 0, 0};
+  // Trails: per site a ring of the last `trail_points` positions (m, world), one per frame.
+  int trail_points = 0;
+  std::vector<mjtNum> trail;     // trail_sites x trail_points x 3
+  std::vector<int> trail_count;  // per site: points stored (<= trail_points)
+  long trail_next = 0;           // frames added so far (ring index = trail_next mod trail_points)
 };
 
 namespace {
@@ -80,6 +88,8 @@ Renderer::Renderer(const mjModel& m, const RenderOptions& options) : impl_(std::
 
   mjv_defaultCamera(&r.cam);
   mjv_defaultOption(&r.vopt);
+  r.vopt.flags[mjVIS_CONTACTFORCE] = 1;  // the ground's forces on the feet
+  r.vopt.flags[mjVIS_PERTFORCE] = 1;     // applied forces (xfrc_applied): the pushes on the trunk
   mjv_defaultScene(&r.scn);
   mjr_defaultContext(&r.con);
   mjv_makeScene(&m, &r.scn, 2000);
@@ -92,6 +102,10 @@ Renderer::Renderer(const mjModel& m, const RenderOptions& options) : impl_(std::
   r.cam.azimuth = 135.0;
   r.cam.elevation = -20.0;
 
+  if (!(r.opt.trail_seconds > 0.0)) throw std::runtime_error("render: trail_seconds must be > 0");
+  r.trail_points = std::max(2, static_cast<int>(r.opt.trail_seconds * r.opt.fps));
+  r.trail.assign(r.opt.trail_sites.size() * static_cast<std::size_t>(r.trail_points) * 3, 0.0);
+  r.trail_count.assign(r.opt.trail_sites.size(), 0);
   if (!r.opt.record_dir.empty()) {
     r.rec_w = std::min(r.opt.width, m.vis.global.offwidth);
     r.rec_h = std::min(r.opt.height, m.vis.global.offheight);
@@ -108,6 +122,52 @@ Renderer::~Renderer() {
 }
 
 long Renderer::framesWritten() const { return impl_->frames; }
+
+void Renderer::setCaption(const char* caption) { std::snprintf(impl_->caption, sizeof impl_->caption, "%s", caption); }
+
+void Renderer::setTarget(bool active, const double target[3]) {
+  impl_->target_active = active;
+  for (int k = 0; k < 3; ++k) impl_->target[k] = target[k];
+}
+
+namespace {
+
+/// Appends a geom to the scene unless it is full (then it is left out of the frame).
+mjvGeom* addGeom(mjvScene& scn, int type, const mjtNum size[3], const mjtNum pos[3], const float rgba[4]) {
+  if (scn.ngeom >= scn.maxgeom) return nullptr;
+  mjvGeom* g = scn.geoms + scn.ngeom++;
+  mjv_initGeom(g, type, size, pos, nullptr, rgba);
+  g->category = mjCAT_DECOR;
+  return g;
+}
+
+/// The trails (capsules between consecutive points) and the target (a sphere) into the scene.
+void addMarkers(Renderer::Impl& r, const mjData& d) {
+  const auto P = static_cast<std::size_t>(r.trail_points);
+  const std::size_t slot = static_cast<std::size_t>(r.trail_next % r.trail_points);
+  for (std::size_t i = 0; i < r.opt.trail_sites.size(); ++i) {
+    mjtNum* ring = r.trail.data() + i * P * 3;
+    for (int k = 0; k < 3; ++k) ring[slot * 3 + k] = d.site_xpos[3 * r.opt.trail_sites[i] + k];
+    r.trail_count[i] = std::min(r.trail_count[i] + 1, r.trail_points);
+    const float rgba[4] = {1.0f, 0.6f, 0.1f, 0.8f};
+    for (int n = 1; n < r.trail_count[i]; ++n) {  // from the newest point back
+      const std::size_t a = (slot + P - static_cast<std::size_t>(n) + 1) % P, b = (slot + P - static_cast<std::size_t>(n)) % P;
+      const mjtNum zero[3] = {0, 0, 0};
+      mjvGeom* g = addGeom(r.scn, mjGEOM_CAPSULE, zero, zero, rgba);
+      if (!g) break;
+      mjv_makeConnector(g, mjGEOM_CAPSULE, 0.004, ring[a * 3], ring[a * 3 + 1], ring[a * 3 + 2], ring[b * 3],
+                        ring[b * 3 + 1], ring[b * 3 + 2]);
+    }
+  }
+  ++r.trail_next;
+  if (r.target_active) {
+    const mjtNum size[3] = {0.02, 0.02, 0.02};
+    const float rgba[4] = {0.1f, 0.9f, 0.2f, 0.7f};
+    addGeom(r.scn, mjGEOM_SPHERE, size, r.target, rgba);
+  }
+}
+
+}  // namespace
 
 bool Renderer::frame(const mjModel& m, mjData& d) {
   Impl& r = *impl_;
@@ -136,12 +196,13 @@ bool Renderer::frame(const mjModel& m, mjData& d) {
     r.last_y = y;
   }
   mjv_updateScene(&m, &d, &r.vopt, nullptr, &r.cam, mjCAT_ALL, &r.scn);
+  addMarkers(r, d);
+  char label[512];  // the time, then the caption's lines (cut at the buffer's end)
+  std::snprintf(label, sizeof label, "t = %.2f s%s%s", d.time, r.caption[0] ? "\n" : "", r.caption);
   if (!r.opt.record_dir.empty()) {
     mjr_setBuffer(mjFB_OFFSCREEN, &r.con);
     const mjrRect viewport = {0, 0, r.rec_w, r.rec_h};
     mjr_render(viewport, &r.scn, &r.con);
-    char label[64];
-    std::snprintf(label, sizeof label, "t = %.2f s", d.time);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, label, nullptr, &r.con);
     mjr_readPixels(r.rgb.data(), nullptr, viewport, &r.con);
     char name[64];
@@ -156,8 +217,6 @@ bool Renderer::frame(const mjModel& m, mjData& d) {
     glfwGetFramebufferSize(r.window, &fw, &fh);
     const mjrRect viewport = {0, 0, fw, fh};
     mjr_render(viewport, &r.scn, &r.con);
-    char label[64];
-    std::snprintf(label, sizeof label, "t = %.2f s", d.time);
     mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, label, nullptr, &r.con);
     glfwSwapBuffers(r.window);
   }

@@ -1,10 +1,13 @@
 #pragma once
-// Watching a run: a GLFW window (--viewer) and/or PNG frames rendered offscreen (--record DIR).
+// Watching a run: a GLFW window (--viewer) and/or PNG frames rendered offscreen (--record DIR),
+// both showing the robot, the floor, the contact forces, the pushes on the trunk (arrows of
+// xfrc_applied), the end-effectors' trails and the operator's end-effector target, and a caption.
 // Both need an X display (a real one or Xvfb: `xvfb-run -a splitmpc_simulator --record out/`);
 // the simulator itself stays headless by default and does not link this library's GL code.
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -16,6 +19,8 @@ struct RenderOptions {
   double fps = 30.0;           // frames per simulated second
   int width = 1280;            // px; recorded frames are at most the model's offscreen buffer size
   int height = 720;            // px
+  std::vector<int> trail_sites;  // MuJoCo site ids whose path is drawn (the end-effectors)
+  double trail_seconds = 3.0;    // s of simulated time a trail shows, > 0
 };
 
 /// GLFW + MuJoCo renderer following the robot's base with the model's "track" camera view.
@@ -31,6 +36,12 @@ class Renderer {
   bool frame(const mjModel& m, mjData& d);
   /// PNG frames written so far.
   long framesWritten() const;
+  /// Text shown under the time in the top left corner from the next frame on (lines separated
+  /// by '\n', cut at 383 bytes; copied without allocating); e.g. the robot, the controller's mode
+  /// and the command in force.
+  void setCaption(const char* caption);
+  /// The operator's end-effector target (world, m), drawn as a sphere while `active`.
+  void setTarget(bool active, const double target[3]);
 
   struct Impl;  // GLFW window, MuJoCo scene and context (opaque)
 

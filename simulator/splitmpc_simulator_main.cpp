@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <chrono>
@@ -13,7 +14,10 @@
 
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
+#include "lcmtypes/decode_checked.hpp"
 #include "simulator/render.hpp"
+#include "splitmpc/lcmt_mpc_telemetry.hpp"
+#include "splitmpc/lcmt_user_command.hpp"
 #include "simulator/simulator.hpp"
 
 namespace {
@@ -29,6 +33,35 @@ void onMujocoError(const char* msg) {
   std::_Exit(3);
 }
 
+/// The viewer's caption: the robot, the controller's mode (MPC_TELEMETRY) and the command in force
+/// (USER_COMMAND, else the --caption text), formatted into fixed buffers as messages arrive.
+struct Caption {
+  splitmpc::sim::Renderer* renderer = nullptr;
+  char robot[64] = "", mode[48] = "no MPC telemetry (stand mode, or not yet)", command[160] = "", text[384] = "";
+  splitmpc::lcmt_mpc_telemetry telemetry;  // decoded in place
+  splitmpc::lcmt_user_command user;
+  void show() {
+    std::snprintf(text, sizeof text, "%s, %s\ncommand: %s", robot, mode, command);
+    renderer->setCaption(text);
+  }
+  void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), telemetry) < 0) return;
+    char next[48];
+    std::snprintf(next, sizeof next, "mode %s", telemetry.mode.c_str());
+    if (std::strcmp(next, mode) == 0) return;
+    std::snprintf(mode, sizeof mode, "%s", next);
+    show();
+  }
+  void onUserCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), user) < 0) return;
+    std::snprintf(command, sizeof command, "%s, forward %.2f m/s, lateral %.2f m/s, yaw rate %.2f rad/s%s",
+                  user.gait.c_str(), user.base_velocity[0], user.base_velocity[1], user.yaw_rate,
+                  user.has_ee_target ? ", end-effector target (green)" : "");
+    show();
+    renderer->setTarget(user.has_ee_target, user.ee_target);
+  }
+};
+
 const char* kUsage =
     "usage: splitmpc_simulator [options]\n"
     "  --robot NAME        robot config/robots/NAME.yaml (default quadruped)\n"
@@ -43,6 +76,8 @@ const char* kUsage =
     "  --viewer            open a MuJoCo window (GLFW; needs a display); paces the run to real time\n"
     "  --record DIR        write rendered frames DIR/frame_NNNNNN.png (headless: xvfb-run -a ...)\n"
     "  --fps F             frames per simulated second for --viewer/--record (default 30)\n"
+    "  --caption TEXT      --viewer/--record: the command shown until a USER_COMMAND arrives (the\n"
+    "                      caption also shows the robot and the MPC_TELEMETRY mode)\n"
     "  --summary FILE      also write the closing summary as JSON (fell, mean_velocity, ...)\n"
     "  --lcm-url URL       LCM URL (default: the config's lcm_url, udpm://239.255.76.67:7667?ttl=0;\n"
     "                      udpm:// only inside a private network namespace, see scripts/netns-run)\n";
@@ -55,7 +90,7 @@ int main(int argc, char** argv) {
   double duration = -1.0;
   long long seed = -1;
   bool no_push = false;
-  std::string lcm_url, clock, record_dir, summary_path;
+  std::string lcm_url, clock, record_dir, summary_path, caption_text = "as the coordinator was started";
   bool viewer = false;
   double fps = 30.0;
   std::optional<double> state_rate;
@@ -81,6 +116,7 @@ int main(int argc, char** argv) {
       else if (a == "--viewer") viewer = true;
       else if (a == "--record") record_dir = value();
       else if (a == "--fps") fps = std::stod(value());
+      else if (a == "--caption") caption_text = value();
       else if (a == "--summary") summary_path = value();
       else if (a == "--help" || a == "-h") {
         std::cout << kUsage;
@@ -113,13 +149,21 @@ int main(int argc, char** argv) {
     splitmpc::sim::Simulator sim(robot, config, lcm, &std::cout);
     g_simulator = &sim;
     std::unique_ptr<splitmpc::sim::Renderer> renderer;
+    Caption caption;  // subscribed below; LCM is handled only inside sim.run()
     if (viewer || !record_dir.empty()) {
       if (!(fps > 0.0)) throw splitmpc::ConfigError("--fps: " + std::to_string(fps) + " (expected > 0)");
       splitmpc::sim::RenderOptions ro;
       ro.window = viewer;
       ro.record_dir = record_dir;
       ro.fps = fps;
+      ro.trail_sites = sim.map().end_effector_site;
       renderer = std::make_unique<splitmpc::sim::Renderer>(sim.mujocoModel(), ro);
+      caption.renderer = renderer.get();
+      std::snprintf(caption.robot, sizeof caption.robot, "%s", robot.name.c_str());
+      std::snprintf(caption.command, sizeof caption.command, "%s", caption_text.c_str());
+      caption.show();
+      lcm.subscribe(splitmpc::lcm_net::kTelemetryChannel, &Caption::onTelemetry, &caption);
+      lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Caption::onUserCommand, &caption);
       const auto wall0 = std::chrono::steady_clock::now();
       const double sim0 = sim.simTime();
       sim.setFrameHook(
