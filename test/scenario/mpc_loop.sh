@@ -30,6 +30,8 @@ logs=$(mktemp -d)
 trap 'rm -rf "$logs"' EXIT
 cd "$src"
 fail() { echo "FAILED: $*"; exit 1; }
+# shellcheck source=scenario_lib.sh
+source "$src/test/scenario/scenario_lib.sh"
 
 run() {  # NAME ROBOT DURATION STATES COORDINATOR-ARGS...
   local name=$1 robot=$2 duration=$3 states=$4
@@ -40,19 +42,7 @@ run() {  # NAME ROBOT DURATION STATES COORDINATOR-ARGS...
     --duration "$duration" --seed 3 --clock lockstep > "$dir/out.txt" 2>&1 || { cat "$dir/out.txt"; fail "$name: launcher failed"; }
   [ -s "$dir/joints.csv" ] || fail "$name: no joints.csv from --joint-csv"
   cat "$dir/out.txt"
-  grep -q "published $states states; received $states commands ($states accepted, 0 refused, 0 late)" "$dir/out.txt" \
-    || fail "$name: not every state was answered once"
-  grep -q "splitmpc_coordinator: $states states received, $states commands sent, 0 states refused" "$dir/out.txt" \
-    || fail "$name: coordinator summary"
-  grep -q "ended: completed" "$dir/out.txt" || fail "$name: simulator did not complete"
-  grep -q "splitmpc_coordinator: solver processes ended, segment removed" "$dir/out.txt" || fail "$name: shutdown line"
-  [ ! -e "/dev/shm/splitmpc_$id" ] || fail "$name: segment /dev/shm/splitmpc_$id left behind"
-  # The solver pids the coordinator printed, and every pid the launcher started, must be gone.
-  grep -oE "^  solver [a-z_]+: pid [0-9]+" "$dir/coordinator.log" | awk '{print $4}' >> "$dir/pids"
-  [ "$(grep -cE '^  solver ' "$dir/coordinator.log")" -ge 1 ] || fail "$name: no solver process was started"
-  while read -r pid; do
-    if kill -0 "$pid" 2>/dev/null; then fail "$name: process $pid ($(tr '\0' ' ' < /proc/$pid/cmdline)) outlived the run"; fi
-  done < "$dir/pids"
+  check_run "$name" "$dir" "$id" "$states"
 }
 
 # Fig. 5 in numbers: per joint, the RMS difference of q and qdot between two runs' joints.csv
