@@ -188,7 +188,7 @@ TEST_CASE("no key sequence makes a command the coordinator refuses", "[operator]
   }
 }
 
-TEST_CASE("teleop settings load from YAML; bad files are refused naming file, key and value", "[operator]") {
+TEST_CASE("teleop settings load from YAML, bad files are refused naming file, key and value", "[operator]") {
   const teleop::TeleopSettings d = shippedTeleop();
   CHECK(d.velocity_step == 0.1);
   CHECK(d.publish_rate == 10.0);
