@@ -176,6 +176,7 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
   telemetry_.state_seq = state.seq;
   telemetry_.admm_iterations = static_cast<int32_t>(telemetry_.residual_norm.size());
   telemetry_.cycle_wall_ms = 1e3 * wall;
+  if (wall > settings_.period) ++telemetry_.deadline_misses;
   cycle_s_.push_back(wall);
   residual_.push_back(telemetry_.residual_norm.empty() ? 0.0 : telemetry_.residual_norm.back());
   if (rec_sim_time_.size() < rec_capacity_) {  // within the reserved capacity: no allocation

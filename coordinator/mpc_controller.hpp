@@ -37,6 +37,8 @@ struct MpcSettings {
                                ///< MPC's trunk roll chattering at 25 Hz (docs/distributed.md)
   double physics_dt = kDefaultPhysicsDt;  ///< s, the step at which the PD is applied
   std::string mode = "distributed";  ///< telemetry's mode ("distributed" or "centralized")
+  double period = 0.02;        ///< s, the MPC period: a cycle (answer()) longer is a deadline miss
+                               ///< (telemetry's deadline_misses), > 0
   // Fallbacks (issue 10): a subsystem without an accepted solve in a cycle is commanded from its
   // previous plan shifted by the time elapsed ("fallback"); more than max_failed_cycles such cycles
   // in a row, or a plan older than max_plan_age nodes, switch to the safe stand ("safe_stand": PD

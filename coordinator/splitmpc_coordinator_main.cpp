@@ -258,6 +258,7 @@ int main(int argc, char** argv) {
       splitmpc::coordinator::validateGaitSettings(mpc_settings.gait);
     }
     mpc_settings.mode = mode;
+    mpc_settings.period = period;
     if (kp_set) stand.kp = mpc_settings.kp = kp;
     if (kd_set) stand.kd = mpc_settings.kd = kd;
     splitmpc::lcm_net::requireSafeLcmUrl(url);
@@ -353,8 +354,7 @@ int main(int argc, char** argv) {
     if (mpc && !mpc->cycleSeconds().empty()) {
       double mean = 0.0;
       for (double r : mpc->residuals()) mean += r / static_cast<double>(mpc->residuals().size());
-      long misses = 0;
-      for (double c : mpc->cycleSeconds()) misses += c > period ? 1 : 0;
+      const long misses = static_cast<long>(mpc->telemetry().deadline_misses);
       if (!summary_path.empty()) {
         std::ofstream f(summary_path);
         f << std::setprecision(6) << "{\n  \"robot\": \"" << robot.name << "\",\n  \"mode\": \"" << mode << "\",\n"

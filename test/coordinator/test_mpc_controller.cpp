@@ -56,8 +56,10 @@ TEST_CASE("the MPC controller commands the merged plan and shifts by the elapsed
   coordinator::MpcSettings ms;
   ms.gait.gait = "trot";
   ms.admm_iterations = 2;
+  ms.period = 1e-9;  // s: every cycle is longer, so each counts as a deadline miss
   coordinator::MpcController mpc(driver, robot, ms);
   mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+  CHECK(mpc.telemetry().deadline_misses == 0);  // the start-up is not a cycle
   CHECK(mpc.startupIterations() >= 1);
   CHECK(driver.tick() == 0);
 
@@ -90,9 +92,11 @@ TEST_CASE("the MPC controller commands the merged plan and shifts by the elapsed
   CHECK(t.subsystem_name[0] == "front");
   CHECK(t.ipopt_iterations[0] >= 2);
   CHECK(mpc.cycleSeconds().size() == 1u);
+  CHECK(t.deadline_misses == 1);
 
   // A second state one control period later: two more shifts; the command answers it.
   REQUIRE(mpc.answer(stateAt(robot, 8, 0.04), 6000) == coordinator::StateCheck::kOk);
+  CHECK(mpc.telemetry().deadline_misses == 2);  // cumulative
   CHECK(driver.tick() == 4);
   CHECK(mpc.command().mpc_tick == 1);
   CHECK(mpc.command().state_seq == 8);
