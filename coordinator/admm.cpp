@@ -66,14 +66,7 @@ void validateAdmmSettings(const AdmmSettings& s) {
 }
 
 AdmmSettings loadAdmmSettings(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw configError(path, "file", "cannot be read (expected an ADMM settings YAML)");
-  } catch (const YAML::Exception& e) {
-    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = coordinator::yaml::loadFile(path, "an ADMM settings YAML");
   AdmmSettings s;
   s.source = path;
   if (root.IsNull()) return s;

@@ -81,14 +81,7 @@ void validateGaitSettings(const GaitSettings& s) {
 }
 
 GaitSettings loadGaitSettings(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw configError(path, "file", "cannot be read (expected a gait settings YAML)");
-  } catch (const YAML::Exception& e) {
-    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = yaml::loadFile(path, "a gait settings YAML");
   GaitSettings s;
   s.source = path;
   if (root.IsNull()) return s;

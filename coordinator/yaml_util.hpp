@@ -17,6 +17,18 @@ inline std::string at(const YAML::Node& node, const std::string& key) {
   return key;
 }
 
+/// The YAML document of `path`; ConfigError naming the file when it cannot be read ("expected
+/// `expected`", e.g. "a gait settings YAML") or the line where it is not valid YAML.
+inline YAML::Node loadFile(const std::string& path, const std::string& expected) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw configError(path, "file", "cannot be read (expected " + expected + ")");
+  } catch (const YAML::Exception& e) {
+    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
+  }
+}
+
 inline void onlyKeys(const std::string& file, const YAML::Node& map, const std::string& prefix, const std::vector<std::string>& known) {
   if (!map.IsMap())
     throw configError(file, prefix.empty() ? "document" : at(map, prefix), "is not a mapping (expected keys " + joinNames(known) + ")");

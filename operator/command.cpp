@@ -28,14 +28,7 @@ void validateTeleopSettings(const TeleopSettings& s) {
 }
 
 TeleopSettings loadTeleopSettings(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw configError(path, "file", "cannot be read (expected a teleop settings YAML)");
-  } catch (const YAML::Exception& e) {
-    throw configError(path, "line " + std::to_string(e.mark.line + 1), "is not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = coordinator::yaml::loadFile(path, "a teleop settings YAML");
   TeleopSettings s;
   s.source = path;
   if (root.IsNull()) return s;
