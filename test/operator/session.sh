@@ -12,8 +12,8 @@
 #   8.5 s  q      quit (the teleop sends a stop and restores the terminal)
 # Checks, per phase (from its key to the next):
 #   USER_COMMAND: every message from 0.1 s after the key carries the phase's command exactly (the
-#     teleop publishes within milliseconds of a key; 0.1 s simulated is at least 0.1 s of wall
-#     time in lockstep), and at least 5 messages per phase (10 Hz repeat);
+#     teleop publishes within milliseconds of a key; 0.1 s simulated is 5 lockstep cycles, each a
+#     distributed MPC solve), and at least 5 messages per phase (10 Hz repeat);
 #   the coordinator's accepted commands (its "user command taken" lines): each phase's command
 #     taken within [-0.02, 0.1] s of its key (one 20 ms cycle before: the coordinator logs the
 #     last state it answered), no other command taken, none refused;
