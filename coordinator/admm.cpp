@@ -209,6 +209,21 @@ void forEachPair(ocp::CouplingPrices& a, const ocp::CouplingPrices& b, F&& f) {
   f(a.base_v, b.base_v);
   f(a.base_a, b.base_a);
 }
+/// Adds to `cost` the prices of one coordinate over the horizon, node after node: pq(k) on its
+/// position variable q_index(k) and pv(k) on its velocity variable v_index(k) (nodes 0..N), and
+/// pa(k) on the acceleration of interval k, (v_{k+1} - v_k) / dt (k < N).
+template <typename QIndex, typename VIndex, typename PQ, typename PV, typename PA>
+void addCoordinatePrices(Eigen::VectorXd& cost, int N, double inv_dt, QIndex q_index, VIndex v_index, PQ pq, PV pv,
+                         PA pa) {
+  for (int k = 0; k <= N; ++k) {
+    cost[q_index(k)] += pq(k);
+    cost[v_index(k)] += pv(k);
+    if (k == N) break;
+    const double a = pa(k) * inv_dt;
+    cost[v_index(k + 1)] += a;
+    cost[v_index(k)] -= a;
+  }
+}
 /// Columns k <- k + 1 for k < cols - 1; the last column kept.
 void shiftColumns(Eigen::Ref<Eigen::MatrixXd> m) {
   for (Eigen::Index k = 0; k + 1 < m.cols(); ++k) m.col(k) = m.col(k + 1);
@@ -342,30 +357,23 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   out.linear_cost.setZero();
   for (int a = 0; a < L.nj; ++a) {
     const int j = p.subsystem.joints[static_cast<std::size_t>(a)];
-    for (int k = 0; k <= N_; ++k) {
-      out.linear_cost[L.jointPosition(k, a)] += jp(M.q, mine.q, j, k);
-      out.linear_cost[L.jointVelocity(k, a)] += jp(M.v, mine.v, j, k);
-      if (k == N_) break;
-      const double pa = jp(M.a, mine.a, j, k) * inv_dt;
-      out.linear_cost[L.jointVelocity(k + 1, a)] += pa;
-      out.linear_cost[L.jointVelocity(k, a)] -= pa;
-    }
+    addCoordinatePrices(
+        out.linear_cost, N_, inv_dt, [&](int k) { return L.jointPosition(k, a); }, [&](int k) { return L.jointVelocity(k, a); },
+        [&](int k) { return jp(M.q, mine.q, j, k); }, [&](int k) { return jp(M.v, mine.v, j, k); },
+        [&](int k) { return jp(M.a, mine.a, j, k); });
   }
   // Base: a subsystem with base rows pays M / S_b minus its own prices, so that every local
   // problem sees an equal share of the multipliers on the base (these terms add up to zero over
   // the subsystems at a fixed point; they only balance the consensus duals).
   if (own) {
     const double share = 1.0 / std::max(1, base_row_subsystems_);
-    for (int k = 0; k <= N_; ++k) {
-      for (int d = 0; d < 7; ++d) out.linear_cost[L.q(k) + d] += share * M.base_q(d, k) - own_price(mine.base_q, d, k);
-      for (int d = 0; d < 6; ++d) out.linear_cost[L.v(k) + d] += share * M.base_v(d, k) - own_price(mine.base_v, d, k);
-      if (k == N_) break;
-      for (int d = 0; d < 6; ++d) {
-        const double pa = (share * M.base_a(d, k) - own_price(mine.base_a, d, k)) * inv_dt;
-        out.linear_cost[L.v(k + 1) + d] += pa;
-        out.linear_cost[L.v(k) + d] -= pa;
-      }
-    }
+    for (int d = 0; d < 6; ++d)
+      addCoordinatePrices(
+          out.linear_cost, N_, inv_dt, [&](int k) { return L.q(k) + d; }, [&](int k) { return L.v(k) + d; },
+          [&](int k) { return share * M.base_q(d, k) - own_price(mine.base_q, d, k); },
+          [&](int k) { return share * M.base_v(d, k) - own_price(mine.base_v, d, k); },
+          [&](int k) { return share * M.base_a(d, k) - own_price(mine.base_a, d, k); });
+    for (int k = 0; k <= N_; ++k) out.linear_cost[L.q(k) + 6] += share * M.base_q(6, k) - own_price(mine.base_q, 6, k);
   }
   // Forces: with the shared correction the own base rows weigh the own forces force_share times,
   // so their multipliers are 1 / force_share of an unshared solve's; the own share taken off M is
@@ -398,14 +406,10 @@ void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
     const ocp::CouplingPrices& M = prices_;
     for (int a = 0; a < L.nj; ++a) {
       const int j = p.subsystem.joints[static_cast<std::size_t>(a)];
-      for (int k = 0; k <= N_; ++k) {
-        out.linear_cost[L.jointPosition(k, a)] += M.q(j, k) / S;
-        out.linear_cost[L.jointVelocity(k, a)] += M.v(j, k) / S;
-        if (k == N_) break;
-        const double pa = M.a(j, k) / S * inv_dt;
-        out.linear_cost[L.jointVelocity(k + 1, a)] += pa;
-        out.linear_cost[L.jointVelocity(k, a)] -= pa;
-      }
+      addCoordinatePrices(
+          out.linear_cost, N_, inv_dt, [&](int k) { return L.jointPosition(k, a); },
+          [&](int k) { return L.jointVelocity(k, a); }, [&](int k) { return M.q(j, k) / S; },
+          [&](int k) { return M.v(j, k) / S; }, [&](int k) { return M.a(j, k) / S; });
     }
     return;
   }
@@ -426,16 +430,12 @@ void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
         for (int d = 0; d < 3; ++d) out.linear_cost[L.lambda(k, c) + d] -= (ocp::forceShareAt(out, k, N_) - 1.0) * mine.forces(3 * cg + d, k);
     }
   const double back = -(S - 1.0) / S;
-  for (int k = 0; k <= N_; ++k) {
-    for (int d = 0; d < 7; ++d) out.linear_cost[L.q(k) + d] += back * mine.base_q(d, k);
-    for (int d = 0; d < 6; ++d) out.linear_cost[L.v(k) + d] += back * mine.base_v(d, k);
-    if (k == N_) break;
-    for (int d = 0; d < 6; ++d) {
-      const double pa = back * mine.base_a(d, k) * inv_dt;
-      out.linear_cost[L.v(k + 1) + d] += pa;
-      out.linear_cost[L.v(k) + d] -= pa;
-    }
-  }
+  for (int d = 0; d < 6; ++d)
+    addCoordinatePrices(
+        out.linear_cost, N_, inv_dt, [&](int k) { return L.q(k) + d; }, [&](int k) { return L.v(k) + d; },
+        [&](int k) { return back * mine.base_q(d, k); }, [&](int k) { return back * mine.base_v(d, k); },
+        [&](int k) { return back * mine.base_a(d, k); });
+  for (int k = 0; k <= N_; ++k) out.linear_cost[L.q(k) + 6] += back * mine.base_q(6, k);
 }
 
 Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
