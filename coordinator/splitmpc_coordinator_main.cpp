@@ -45,7 +45,9 @@ const char* kUsage =
     "  --robot NAME|PATH     robot config/robots/NAME.yaml, or a robot YAML path (default quadruped)\n"
     "  --mode MODE           distributed (default), centralized or stand\n"
     "  --partition NAME      config/partitions/NAME.yaml or a YAML path (distributed; default\n"
-    "                        <robot>_front_hind, or <robot>_front_hind_arm if that exists)\n"
+    "                        <robot>_front_hind_arm or <robot>_front_hind if one exists, else auto), or\n"
+    "                        auto[:RULE]: derived from the kinematic tree and the contacts, RULE\n"
+    "                        front_hind (default), left_right, per_leg or front_hind_arm (model/limbs.hpp)\n"
     "  --gait-config FILE    gait, timing and initial command (default config/gait.yaml)\n"
     "  --gait GAIT           trot, pace, crawl or stand (default: the gait config's, trot)\n"
     "  --velocity VX,VY      commanded base velocity, heading frame, m/s (default 0,0)\n"
@@ -263,10 +265,10 @@ int main(int argc, char** argv) {
         if (partition.empty()) {
           partition = splitmpc::ocp::partitionPath(robot_name + "_front_hind_arm");
           if (!fileExists(partition)) partition = splitmpc::ocp::partitionPath(robot_name + "_front_hind");
-        } else if (partition.find('/') == std::string::npos && partition.find(".yaml") == std::string::npos) {
-          partition = splitmpc::ocp::partitionPath(partition);
+          if (!fileExists(partition)) partition = "auto";
         }
-        config.partition_yaml = partition;
+        splitmpc::runtime::setPartition(config, partition);
+        partition = splitmpc::runtime::partitionArgument(config);
       }
       const splitmpc::runtime::Run run = splitmpc::runtime::loadRun(config);
       if (!admm_iterations_set && run.cycle.admm_iterations > 0) mpc_settings.admm_iterations = run.cycle.admm_iterations;
@@ -281,6 +283,11 @@ int main(int argc, char** argv) {
                 << (mode == "centralized" ? std::string("one solver process") : "partition " + partition) << ", N "
                 << run.ocp.nodes << ", " << mpc_settings.admm_iterations << " ADMM iteration(s) x "
                 << (mode == "centralized" ? run.ocp.max_iter : run.admm.ipopt_iterations) << " Ipopt iterations per cycle, segment /dev/shm/" << rt->link().segment().name() << "\n";
+      if (mode == "distributed")
+        std::cout << "splitmpc_coordinator: partition "
+                  << (config.partition_rule.empty() ? config.partition_yaml
+                                                    : "derived from the kinematic tree by rule " + config.partition_rule)
+                  << ":\n" << splitmpc::ocp::describePartition(run.robot, run.partition);
       for (int i = 0; i < driver->size(); ++i)
         std::cout << "  solver " << driver->problem(i).subsystem.name << ": pid " << rt->processes().pids()[static_cast<std::size_t>(i)]
                   << ", core " << rt->processes().cores()[static_cast<std::size_t>(i)] << "\n";
@@ -332,7 +339,7 @@ int main(int argc, char** argv) {
       if (!summary_path.empty()) {
         std::ofstream f(summary_path);
         f << std::setprecision(6) << "{\n  \"robot\": \"" << robot.name << "\",\n  \"mode\": \"" << mode << "\",\n"
-          << "  \"partition\": \"" << (config.partition_yaml.empty() ? std::string("centralized") : config.partition_yaml)
+          << "  \"partition\": \"" << (splitmpc::runtime::partitionArgument(config).empty() ? std::string("centralized") : splitmpc::runtime::partitionArgument(config))
           << "\",\n  \"gait\": \"" << mpc_settings.gait.gait << "\",\n  \"commanded_velocity\": "
           << mpc_settings.gait.velocity[0] << ",\n  \"commanded_lateral_velocity\": " << mpc_settings.gait.velocity[1]
           << ",\n  \"cycles\": " << mpc->cycleSeconds().size() << ",\n  \"cycle_p50_ms\": "

@@ -19,7 +19,12 @@ Run loadRun(const RunConfig& config) {
     ocp::validateOcpSettings(run.ocp);
   }
   run.admm = admm::loadAdmmSettings(config.admm_yaml);
-  if (config.partition_yaml.empty()) {
+  if (!config.partition_rule.empty()) {
+    if (!config.partition_yaml.empty())
+      throw ConfigError("--partition: both the rule '" + config.partition_rule + "' and the file '" + config.partition_yaml +
+                        "' (expected one of them)");
+    run.partition = ocp::derivePartition(run.robot, config.partition_rule, "--partition", "auto:" + config.partition_rule);
+  } else if (config.partition_yaml.empty()) {
     const model::Model md = model::buildModel(run.robot);
     run.partition = {ocp::centralized(md)};
   } else {
@@ -28,6 +33,24 @@ Run loadRun(const RunConfig& config) {
     if (run.cycle.ipopt_iterations > 0) run.admm.ipopt_iterations = run.cycle.ipopt_iterations;
   }
   return run;
+}
+
+void setPartition(RunConfig& config, const std::string& argument) {
+  const std::string prefix = "auto:";
+  config.partition_yaml.clear();
+  config.partition_rule.clear();
+  if (argument == "auto")
+    config.partition_rule = "front_hind";
+  else if (argument.compare(0, prefix.size(), prefix) == 0)
+    config.partition_rule = argument.substr(prefix.size());
+  else if (argument.find('/') == std::string::npos && argument.find(".yaml") == std::string::npos)
+    config.partition_yaml = ocp::partitionPath(argument);
+  else
+    config.partition_yaml = argument;
+}
+
+std::string partitionArgument(const RunConfig& config) {
+  return config.partition_rule.empty() ? config.partition_yaml : "auto:" + config.partition_rule;
 }
 
 std::vector<ocp::OcpProblem> buildProblems(const Run& run) {
@@ -64,7 +87,7 @@ std::vector<std::string> solverArguments(const RunConfig& config, const std::str
                                          int core) {
   std::vector<std::string> a = {"--run-id", run_id, "--robot", config.robot_yaml, "--ocp", config.ocp_yaml,
                                 "--admm", config.admm_yaml, "--subsystem", subsystem};
-  if (!config.partition_yaml.empty()) a.insert(a.end(), {"--partition", config.partition_yaml});
+  if (const std::string p = partitionArgument(config); !p.empty()) a.insert(a.end(), {"--partition", p});
   if (config.nodes > 0) a.insert(a.end(), {"--nodes", std::to_string(config.nodes)});
   if (core >= 0) a.insert(a.end(), {"--core", std::to_string(core)});
   return a;

@@ -19,7 +19,8 @@ namespace splitmpc::runtime {
 /// Files of a run. The solver processes get these paths (and `nodes`) on their command line.
 struct RunConfig {
   std::string robot_yaml;      ///< config/robots/<name>.yaml
-  std::string partition_yaml;  ///< config/partitions/*.yaml; empty: centralized (one subsystem owns all)
+  std::string partition_yaml;  ///< config/partitions/*.yaml; empty (and no rule): centralized (one subsystem owns all)
+  std::string partition_rule;  ///< non-empty: the partition derived by this rule (ocp::derivePartition), no file
   std::string ocp_yaml;        ///< config/ocp.yaml
   std::string admm_yaml;       ///< config/admm.yaml
   int nodes = 0;               ///< > 0: overrides the OCP horizon N of ocp_yaml
@@ -35,6 +36,15 @@ struct Run {
   ocp::CycleBudget cycle;                 ///< the partition's mpc key (0s: not set; centralized: not set)
 };
 
+/// Sets the partition of `config` from a --partition argument: "auto" (the rule front_hind) or
+/// "auto:RULE" derive it from the kinematic tree (partition_rule); NAME without '/' and ".yaml" is
+/// config/partitions/NAME.yaml; anything else is a partition YAML path.
+void setPartition(RunConfig& config, const std::string& argument);
+
+/// The --partition argument that setPartition turns back into `config`'s partition ("auto:RULE" or
+/// the YAML path; empty for a centralized run).
+std::string partitionArgument(const RunConfig& config);
+
 /// Loads and validates every file (throws splitmpc::ConfigError naming file, key, value).
 Run loadRun(const RunConfig& config);
 
@@ -47,7 +57,7 @@ std::vector<ocp::OcpProblem> buildProblems(const Run& run);
 ipc::LayoutSpec layoutSpec(const std::vector<const ocp::OcpProblem*>& problems);
 
 /// Command-line arguments of `splitmpc_subsystem_solver` for `subsystem` of the run (without the
-/// program name): --run-id, --robot, --partition (if any), --ocp, --admm, --nodes (if set),
+/// program name): --run-id, --robot, --partition (partitionArgument, if any), --ocp, --admm, --nodes (if set),
 /// --subsystem, --core (if >= 0).
 std::vector<std::string> solverArguments(const RunConfig& config, const std::string& run_id, const std::string& subsystem,
                                          int core);

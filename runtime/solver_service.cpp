@@ -37,7 +37,7 @@ int serve(const Run& run, const ServiceOptions& options) {
   if (me < 0) {
     std::string names;
     for (const auto& p : problems) names += (names.empty() ? "" : ", ") + p.subsystem.name;
-    throw ConfigError((run.config.partition_yaml.empty() ? std::string("centralized run") : run.config.partition_yaml) +
+    throw ConfigError((partitionArgument(run.config).empty() ? std::string("centralized run") : partitionArgument(run.config)) +
                       ": subsystem '" + options.subsystem + "' is not in the partition (expected one of " + names + ")");
   }
   const ipc::LayoutSpec spec = layoutSpec(ptrs);

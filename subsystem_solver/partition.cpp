@@ -6,6 +6,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "model/config_error.hpp"
+#include "model/limbs.hpp"
+#include "model/model.hpp"
 
 namespace splitmpc::ocp {
 
@@ -57,15 +59,27 @@ YAML::Node loadFile(const std::string& path) {
 std::vector<Subsystem> loadPartition(const std::string& path, const model::RobotDescription& robot) {
   const YAML::Node root = loadFile(path);
   if (!root.IsMap()) throw configError(path, "document", "is not a mapping (expected keys robot, subsystems)");
-  onlyKeys(path, root, "", {"robot", "subsystems", "mpc"});
+  onlyKeys(path, root, "", {"robot", "subsystems", "auto", "mpc"});
   const YAML::Node r = root["robot"];
   if (!r.IsDefined()) throw configError(path, "robot", "is missing (expected '" + robot.name + "')");
   if (!r.IsScalar() || r.Scalar() != robot.name)
     throw configError(path, where(r, "robot"),
                       "'" + (r.IsScalar() ? r.Scalar() : std::string("?")) + "' is not the robot being partitioned (expected '" +
                           robot.name + "')");
-  const YAML::Node subs = root["subsystems"];
-  if (!subs.IsDefined()) throw configError(path, "subsystems", "is missing (expected a list of {name, joints, contacts})");
+  const YAML::Node subs = root["subsystems"], rule = root["auto"];
+  if (subs.IsDefined() && rule.IsDefined())
+    throw configError(path, where(rule, "auto"),
+                      "is given with `subsystems` (expected either a list of subsystems or a rule that derives them)");
+  if (rule.IsDefined()) {
+    if (!rule.IsScalar() || rule.Scalar().empty())
+      throw configError(path, where(rule, "auto"),
+                        "is not a rule name (expected one of: " + joinNames(model::limbRules()) + ")");
+    return derivePartition(robot, rule.Scalar(), path, where(rule, "auto"));
+  }
+  if (!subs.IsDefined())
+    throw configError(path, "subsystems",
+                      "is missing (expected a list of {name, joints, contacts}, or `auto: RULE` with RULE one of: " +
+                          joinNames(model::limbRules()) + ")");
   if (!subs.IsSequence() || subs.size() == 0)
     throw configError(path, where(subs, "subsystems"), "is not a non-empty list (expected a list of {name, joints, contacts})");
 
@@ -131,6 +145,32 @@ std::vector<Subsystem> loadPartition(const std::string& path, const model::Robot
     throw configError(path, "subsystems",
                       "contacts " + joinNames(missing_contacts) + " are in no subsystem (expected every contact of " +
                           robot.name + " in exactly one subsystem)");
+  return out;
+}
+
+std::vector<Subsystem> derivePartition(const model::RobotDescription& robot, const std::string& rule,
+                                       const std::string& file, const std::string& field) {
+  const model::Model md = model::buildModel(robot);
+  std::vector<Subsystem> out;
+  for (const model::LimbGroup& g : model::groupLimbs(robot, md, rule, file, field)) {
+    for (const Subsystem& s : out)
+      if (s.name == g.name)
+        throw configError(file, field,
+                          "rule '" + rule + "' names two subsystems '" + g.name + "' (expected contact names of " +
+                              robot.name + " other than front, hind, left, right and arm)");
+    out.push_back({g.name, g.joints, g.contacts});
+  }
+  return out;
+}
+
+std::string describePartition(const model::RobotDescription& robot, const std::vector<Subsystem>& partition) {
+  std::string out;
+  for (const Subsystem& s : partition) {
+    std::vector<std::string> joints, contacts;
+    for (int j : s.joints) joints.push_back(robot.joints[static_cast<std::size_t>(j)]);
+    for (int c : s.contacts) contacts.push_back(robot.contacts[static_cast<std::size_t>(c)].name);
+    out += "  " + s.name + ": joints " + joinNames(joints) + "; contacts " + (contacts.empty() ? "none" : joinNames(contacts)) + "\n";
+  }
   return out;
 }
 

@@ -14,6 +14,12 @@
 //
 // ADMM iterations per MPC cycle and Ipopt iterations per local solve (the latter overrides
 // config/admm.yaml's ipopt_iterations); loadCycleBudget.
+//
+// Instead of `subsystems`, a file may name a rule that derives them from the kinematic tree and
+// the contacts (model/limbs.hpp: legs grouped by where their feet are, the other joints an arm):
+//
+//   robot: solo12
+//   auto: front_hind        # front_hind | left_right | per_leg | front_hind_arm (| left_right_arm | per_leg_arm)
 
 #include <string>
 #include <vector>
@@ -27,8 +33,19 @@ namespace splitmpc::ocp {
 /// key (e.g. "subsystems[1].joints[2]"), the value and the expectation for: an unreadable or
 /// unparsable file, unknown or missing keys, a partition for another robot, an empty or repeated
 /// subsystem name, an empty joint list, an unknown joint or contact name, a joint or contact in two
-/// subsystems (overlap), a joint or contact in none (gap).
+/// subsystems (overlap), a joint or contact in none (gap); both or neither of `subsystems` and
+/// `auto`, and the rule errors of derivePartition.
 std::vector<Subsystem> loadPartition(const std::string& path, const model::RobotDescription& robot);
+
+/// The subsystems of `rule` (model::groupLimbs), in its order. `file` and `field` name where the
+/// rule comes from in the error messages (e.g. the partition file and "auto (line 2)", or
+/// "--partition" and "auto:RULE"). Throws splitmpc::ConfigError as model::groupLimbs does.
+std::vector<Subsystem> derivePartition(const model::RobotDescription& robot, const std::string& rule,
+                                       const std::string& file, const std::string& field);
+
+/// One line per subsystem, "  NAME: joints A, B, ...; contacts C, ..." (contacts "none"), for the
+/// start-up print.
+std::string describePartition(const model::RobotDescription& robot, const std::vector<Subsystem>& partition);
 
 /// Per-cycle iteration budget of the closed-loop MPC over a partition (the file's `mpc` key).
 /// 0: not set (the coordinator's default of 1 ADMM iteration per cycle; admm.yaml's

@@ -23,7 +23,8 @@ const char* kUsage =
     "  --run-id ID         run whose segment /dev/shm/splitmpc_ID to attach (made by the coordinator)\n"
     "  --subsystem NAME    subsystem of the partition to solve (centralized run: 'centralized')\n"
     "  --robot FILE        robot YAML (default config/robots/quadruped.yaml)\n"
-    "  --partition FILE    partition YAML (default: none = centralized, one subsystem owns all)\n"
+    "  --partition P       partition YAML, or auto[:RULE] to derive it from the tree (default: none =\n"
+    "                      centralized, one subsystem owns all)\n"
     "  --ocp FILE          OCP settings (default config/ocp.yaml)\n"
     "  --admm FILE         ADMM settings (default config/admm.yaml)\n"
     "  --nodes N           override the OCP horizon N\n"
@@ -60,7 +61,7 @@ int main(int argc, char** argv) {
       if (a == "--run-id") options.run_id = v;
       else if (a == "--subsystem") options.subsystem = v;
       else if (a == "--robot") config.robot_yaml = v;
-      else if (a == "--partition") config.partition_yaml = v;
+      else if (a == "--partition") splitmpc::runtime::setPartition(config, v);
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes" || a == "--core") {

@@ -1,5 +1,6 @@
 // Partitions from config/partitions/ and the errors of loadPartition (overlap, gap, unknown name,
-// wrong robot, empty subsystem), asserted on the messages.
+// wrong robot, empty subsystem), asserted on the messages; partitions derived from the kinematic
+// tree (`auto: RULE`, derivePartition) against the shipped hand-written ones.
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -202,3 +203,96 @@ TEST_CASE("partition: the mpc key sets the closed loop's iterations per cycle", 
     CHECK(budgetError("mpc: 2\n") == "mpc (line 5): is not a mapping (expected {admm_iterations, ipopt_iterations})");
   }
 }
+
+namespace {
+
+/// Names of the joints and contacts of each subsystem, for readable comparisons.
+std::vector<std::string> described(const model::RobotDescription& r, const std::vector<ocp::Subsystem>& p) {
+  std::vector<std::string> out;
+  for (const ocp::Subsystem& s : p) out.push_back(ocp::describePartition(r, {s}));
+  return out;
+}
+
+std::string ruleError(const model::RobotDescription& r, const std::string& rule) {
+  try {
+    ocp::derivePartition(r, rule, "--partition", "auto:" + rule);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("partition: rules derive the shipped hand-written partitions from the tree", "[partition]") {
+  const model::RobotDescription q = robot("quadruped"), qa = robot("quadruped_arm");
+  struct Case {
+    std::string file, rule;
+    const model::RobotDescription* r;
+  };
+  for (const Case& c : {Case{"quadruped_front_hind", "front_hind", &q}, Case{"quadruped_left_right", "left_right", &q},
+                        Case{"quadruped_per_leg", "per_leg", &q}, Case{"quadruped_arm_front_hind_arm", "front_hind_arm", &qa},
+                        Case{"quadruped_arm_per_leg_arm", "per_leg_arm", &qa}}) {
+    INFO(c.file << " vs rule " << c.rule);
+    const std::vector<ocp::Subsystem> shipped = ocp::loadPartition(ocp::partitionPath(c.file), *c.r);
+    const std::vector<ocp::Subsystem> derived = ocp::derivePartition(*c.r, c.rule, "test", "auto");
+    // Same subsystems in the same order (the ADMM iterates' order): names, joints, contacts.
+    CHECK(described(*c.r, derived) == described(*c.r, shipped));
+  }
+  // The arm goes to its own subsystem whatever the leg rule.
+  CHECK(described(qa, ocp::derivePartition(qa, "front_hind", "test", "auto")) ==
+        described(qa, ocp::loadPartition(ocp::partitionPath("quadruped_arm_front_hind_arm"), qa)));
+}
+
+TEST_CASE("partition: `auto: RULE` in a file and its errors", "[partition]") {
+  const model::RobotDescription q = robot("quadruped");
+  {
+    const TempFile f("robot: quadruped\nauto: left_right\nmpc: {admm_iterations: 2}\n");
+    CHECK(described(q, ocp::loadPartition(f.path, q)) ==
+          described(q, ocp::loadPartition(ocp::partitionPath("quadruped_left_right"), q)));
+    CHECK(ocp::loadCycleBudget(f.path).admm_iterations == 2);
+  }
+  CHECK(errorOf("robot: quadruped\nauto: diagonal\n", q) ==
+        "auto (line 2): 'diagonal' is not a partition rule (expected one of: front_hind, left_right, per_leg, "
+        "front_hind_arm, left_right_arm, per_leg_arm)");
+  CHECK(errorOf("robot: quadruped\nauto: front_hind_arm\n", q) ==
+        "auto (line 2): rule 'front_hind_arm' needs an arm, and every joint of quadruped is on a leg (expected a rule "
+        "without '_arm': front_hind)");
+  CHECK(errorOf("robot: quadruped\nauto: [front_hind]\n", q).find("auto (line 2): is not a rule name") == 0);
+  CHECK(errorOf("robot: quadruped\nauto: per_leg\nsubsystems:\n  - {name: a, joints: [LF_HAA]}\n", q) ==
+        "auto (line 2): is given with `subsystems` (expected either a list of subsystems or a rule that derives them)");
+  CHECK(errorOf("robot: quadruped\n", q).find("subsystems: is missing (expected a list of {name, joints, contacts}, or "
+                                              "`auto: RULE`") == 0);
+  CHECK(ruleError(q, "per_leg_arm") ==
+        "--partition: auto:per_leg_arm: rule 'per_leg_arm' needs an arm, and every joint of quadruped is on a leg "
+        "(expected a rule without '_arm': per_leg)");
+}
+
+TEST_CASE("partition: a rule that does not fit the tree is refused with the foot and the side", "[partition]") {
+  // The vendor fixture (test/model/data/vendor.*): fixed chains and locked fingers fold into the
+  // bodies; the arm yaw and the lidar joint are on no path from the base to a foot, so they are the arm.
+  const model::RobotDescription v =
+      model::loadRobotDescription(std::string(SPLITMPC_CONFIG_DIR) + "/../test/model/data/vendor.yaml");
+  CHECK(described(v, ocp::derivePartition(v, "per_leg_arm", "test", "auto")) ==
+        std::vector<std::string>{"  LF: joints LF_hip, LF_knee; contacts LF\n", "  RF: joints RF_hip, RF_knee; contacts RF\n",
+                                 "  LH: joints LH_hip, LH_knee; contacts LH\n", "  RH: joints RH_hip, RH_knee; contacts RH\n",
+                                 "  arm: joints arm_yaw, lidar_spin; contacts none\n"});
+  // Only the front feet touch the ground: both are at the same x, neither front nor hind of their
+  // centroid (the hind legs' joints become the arm).
+  model::RobotDescription front = robot("quadruped");
+  front.contacts.resize(2);
+  const std::string m = ruleError(front, "front_hind");
+  CHECK(m.rfind("--partition: auto:front_hind: rule 'front_hind': the foot of leg 'LF' is at x = ", 0) == 0);
+  CHECK(m.find("(expected every foot more than 0.001 m on the front or hind side") != std::string::npos);
+  CHECK(described(front, ocp::derivePartition(front, "left_right_arm", "test", "auto")) ==
+        std::vector<std::string>{"  left: joints LF_HAA, LF_HFE, LF_KFE; contacts LF\n",
+                                 "  right: joints RF_HAA, RF_HFE, RF_KFE; contacts RF\n",
+                                 "  arm: joints LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE; contacts none\n"});
+  // A contact on the base has no leg.
+  model::RobotDescription belly = robot("quadruped");
+  belly.contacts.push_back({"belly", belly.base_link, 0.05});
+  CHECK(ruleError(belly, "per_leg") ==
+        "--partition: auto:per_leg: contact 'belly' (frame 'trunk') of quadruped moves with the base (expected a joint "
+        "between the base link 'trunk' and every contact frame, so that its joints form a leg)");
+}
+

@@ -18,7 +18,7 @@ inline runtime::RunConfig runConfig(const std::string& robot, const std::string&
   const std::string dir = SPLITMPC_CONFIG_DIR;
   runtime::RunConfig c;
   c.robot_yaml = dir + "/robots/" + robot + ".yaml";
-  c.partition_yaml = partition.empty() ? "" : dir + "/partitions/" + partition + ".yaml";
+  if (!partition.empty()) runtime::setPartition(c, partition);  // NAME or auto[:RULE]
   c.ocp_yaml = dir + "/ocp.yaml";
   c.admm_yaml = dir + "/admm.yaml";
   c.nodes = nodes;

@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -113,7 +114,35 @@ TEST_CASE("solver processes reproduce the in-process iterates: quadruped front/h
 }
 
 TEST_CASE("solver processes reproduce the in-process iterates: quadruped_arm front/hind/arm", "[processes]") {
-  compareWithInProcess("quadruped_arm", "quadruped_arm_front_hind_arm");
+  // Derived from the tree (equal to config/partitions/quadruped_arm_front_hind_arm.yaml, test/admm):
+  // the solver processes derive it again from their --partition argument.
+  compareWithInProcess("quadruped_arm", "auto:front_hind_arm");
+}
+
+TEST_CASE("--partition: names, paths and auto[:RULE] round-trip to the solver processes", "[processes]") {
+  runtime::RunConfig c;
+  runtime::setPartition(c, "auto");
+  CHECK(c.partition_rule == "front_hind");
+  CHECK(c.partition_yaml.empty());
+  CHECK(runtime::partitionArgument(c) == "auto:front_hind");
+  runtime::setPartition(c, "auto:per_leg");
+  CHECK(c.partition_rule == "per_leg");
+  runtime::setPartition(c, "quadruped_per_leg");
+  CHECK(c.partition_rule.empty());
+  CHECK(c.partition_yaml == std::string(SPLITMPC_CONFIG_DIR) + "/partitions/quadruped_per_leg.yaml");
+  runtime::setPartition(c, "my/partition.yaml");
+  CHECK(runtime::partitionArgument(c) == "my/partition.yaml");
+  // What the coordinator hands to a solver is what the solver turns back into the same config.
+  runtime::setPartition(c, "auto:left_right");
+  const std::vector<std::string> args = runtime::solverArguments(c, "id", "left", -1);
+  const auto it = std::find(args.begin(), args.end(), "--partition");
+  REQUIRE(it + 1 < args.end());
+  runtime::RunConfig back;
+  runtime::setPartition(back, *(it + 1));
+  CHECK(back.partition_rule == "left_right");
+  // An unknown rule is refused by loadRun with the argument named.
+  runtime::RunConfig bad = test::runConfig("quadruped", "auto:diagonal", kNodes);
+  CHECK_THROWS_WITH(runtime::loadRun(bad), Contains("--partition: auto:diagonal: 'diagonal' is not a partition rule"));
 }
 
 TEST_CASE("the centralized mode runs through the same path: one solver process owns the whole body", "[processes]") {
