@@ -92,6 +92,19 @@ list(APPEND CMAKE_INSTALL_RPATH "${SPLITMPC_IPOPT_DIR}")
 # The robot descriptions and configs are read from the source tree at run time.
 set(SPLITMPC_CONFIG_DIR "${PROJECT_SOURCE_DIR}/config")
 
+# Published robot descriptions (example-robot-data 6.0.0: solo12, anymal_c, anymal_kinova), installed
+# by `pip install --target` into this prefix. A robot YAML's `urdf: package://NAME/PATH` is the file
+# PATH of the package NAME in its share/ folder (model/robot_description.hpp). Only the robots that
+# use it need it: without it the build goes on and loading such a robot names the missing package.
+set(SPLITMPC_ROBOT_DATA_DIR "${PROJECT_SOURCE_DIR}/.deps/robots" CACHE PATH
+    "pip --target prefix holding the example-robot-data wheel; scripts/install-deps fills it")
+set(SPLITMPC_PACKAGE_SHARE_DIR "${SPLITMPC_ROBOT_DATA_DIR}/cmeel.prefix/share")
+if(NOT EXISTS "${SPLITMPC_PACKAGE_SHARE_DIR}/example-robot-data/robots")
+  message(WARNING "example-robot-data not found in ${SPLITMPC_PACKAGE_SHARE_DIR} (SPLITMPC_ROBOT_DATA_DIR="
+                  "${SPLITMPC_ROBOT_DATA_DIR}): the robots solo12, anymal_c and anymal_kinova and their tests "
+                  "need it; run scripts/install-deps")
+endif()
+
 # ---------------------------------------------------------------------------
 # One library per folder; a thin main per process
 # ---------------------------------------------------------------------------

@@ -29,6 +29,8 @@ std::string robotYamlPath(const std::string& name) {
   return std::string(SPLITMPC_MODEL_CONFIG_DIR) + "/robots/" + name + ".yaml";
 }
 
+std::string packageShareDir() { return SPLITMPC_PACKAGE_SHARE_DIR; }
+
 Eigen::VectorXd RobotDescription::nominalConfiguration() const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nq());
   q[2] = nominal_base_height;
@@ -159,7 +161,7 @@ urdf::ModelInterfaceSharedPtr parseUrdf(const YamlFile& yaml, const YAML::Node& 
   if (!in)
     yaml.fail(urdf_node, "urdf",
               "'" + urdf_node.Scalar() + "' cannot be read (resolved to '" + urdf_path +
-                  "'; expected a URDF file relative to the YAML's folder)");
+                  "'; expected a URDF file relative to the YAML's folder, or package://PACKAGE/PATH)");
   std::stringstream buffer;
   buffer << in.rdbuf();
   CollectingHandler handler;
@@ -188,7 +190,7 @@ urdf::ModelInterfaceSharedPtr parseUrdf(const YamlFile& yaml, const YAML::Node& 
 /// Per-link rule (the bodies are checked after merging, in loadRobotDescription): a link without
 /// <inertial> is a massless frame; with one, finite origin, 0 <= mass <= kMaxMass kg (mass 0 only
 /// with all inertia entries 0), finite entries of magnitude <= kMaxInertia, inertia positive
-/// semi-definite with principal moments I1 + I2 >= I3.
+/// semi-definite.
 void checkInertial(const std::string& urdf_path, const urdf::Link& link) {
   if (!link.inertial) return;
   const std::string element = "link '" + link.name + "' <inertial>";
@@ -237,11 +239,8 @@ void checkInertial(const std::string& urdf_path, const urdf::Link& link) {
     throw configError(urdf_path, element + "<inertia>",
                       values.str() + " has principal moments " + moments.str() +
                           " kg m^2 (expected a positive semi-definite inertia)");
-  // A physical rigid body has I1 + I2 >= I3 for its principal moments (sorted ascending here).
-  if (e[0] + e[1] < e[2] * (1.0 - 1e-9))
-    throw configError(urdf_path, element + "<inertia>",
-                      values.str() + " has principal moments " + moments.str() +
-                          " kg m^2 that violate the triangle inequality (expected I1 + I2 >= I3)");
+  // The triangle inequality I1 + I2 >= I3 is checked on the bodies, after merging: vendors publish
+  // sensor links on fixed joints whose own inertia violates it (ANYmal C's depth cameras).
 }
 
 /// Turns `j` (revolute, continuous or prismatic) into a fixed joint at `position` (rad or m): the
@@ -289,9 +288,22 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
   const YAML::Node urdf_node = yaml.require(root, "urdf", "", "a URDF path relative to this file");
   const std::string urdf_rel = yaml.string(urdf_node, "urdf");
   const std::filesystem::path urdf_fs(urdf_rel);
-  d.urdf_path = urdf_fs.is_absolute()
-                    ? urdf_fs.string()
-                    : (std::filesystem::path(yaml_path).parent_path() / urdf_fs).lexically_normal().string();
+  if (const std::string scheme = "package://"; urdf_rel.compare(0, scheme.size(), scheme) == 0) {
+    const std::string rest = urdf_rel.substr(scheme.size());
+    const std::string package = rest.substr(0, rest.find('/'));
+    const std::filesystem::path dir = std::filesystem::path(packageShareDir()) / package;
+    if (package.empty() || package == rest)
+      yaml.fail(urdf_node, "urdf", "'" + urdf_rel + "' names no file in a package (expected package://PACKAGE/PATH)");
+    if (!std::filesystem::is_directory(dir))
+      yaml.fail(urdf_node, "urdf",
+                "'" + urdf_rel + "': the package '" + package + "' is not installed (no folder " + dir.string() +
+                    "; expected scripts/install-deps to have installed it, or a URDF path relative to this file)");
+    d.urdf_path = (dir / rest.substr(package.size() + 1)).lexically_normal().string();
+  } else {
+    d.urdf_path = urdf_fs.is_absolute()
+                      ? urdf_fs.string()
+                      : (std::filesystem::path(yaml_path).parent_path() / urdf_fs).lexically_normal().string();
+  }
   d.urdf = parseUrdf(yaml, urdf_node, d.urdf_path);
   const urdf::ModelInterface& urdf = *d.urdf;
   const std::string urdf_name = fileName(d.urdf_path);
@@ -469,14 +481,19 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
                               " (expected a moving body with a mass > 0 kg: " + remedy + ")");
       const Eigen::Vector3d e =
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(in.inertia_com, Eigen::EigenvaluesOnly).eigenvalues();
-      if (!(e[0] > 0.0)) {
-        std::ostringstream moments;
-        moments.precision(6);
-        moments << e[0] << ", " << e[1] << ", " << e[2];
+      std::ostringstream moments;
+      moments.precision(6);
+      moments << e[0] << ", " << e[1] << ", " << e[2];
+      if (!(e[0] > 0.0))
         throw configError(d.urdf_path, element,
                           "body inertia about its centre of mass has principal moments " + moments.str() +
                               " kg m^2" + merged + " (expected a positive definite inertia)");
-      }
+      // A physical rigid body has I1 + I2 >= I3 for its principal moments (sorted ascending); 1e-9
+      // relative slack as for the links.
+      if (e[0] + e[1] < e[2] * (1.0 - 1e-9))
+        throw configError(d.urdf_path, element,
+                          "body inertia about its centre of mass has principal moments " + moments.str() +
+                              " kg m^2" + merged + " that violate the triangle inequality (expected I1 + I2 >= I3)");
     }
   }
 

@@ -5,7 +5,9 @@
 //
 // Robot YAML schema (keys in any order; units rad, m, s, kg, N, Nm):
 //   name: NAME                  robot name
-//   urdf: FILE                  URDF path, relative to the YAML's folder (or absolute)
+//   urdf: FILE                  URDF path, relative to the YAML's folder (or absolute), or
+//                               package://PACKAGE/PATH: PATH in the installed package PACKAGE
+//                               (packageShareDir()/PACKAGE/PATH, e.g. example-robot-data)
 //   base_link: LINK             root link of the URDF, the floating base
 //   joints: [JOINT, ...]        actuated joints, the order of q, v, tau; revolute or continuous
 //   locked_joints: {JOINT: POS} optional; joints held at POS (rad for revolute/continuous, m for
@@ -24,9 +26,10 @@
 //     each link stays a named frame. Such links may be massless (no <inertial>, or mass 0 with all
 //     inertia entries 0), e.g. sensor and camera frames, or point masses (inertia 0).
 //   * Each link's <inertial>: mass >= 0 kg; mass 0 only with a zero inertia; inertia symmetric
-//     positive semi-definite with principal moments I1 + I2 >= I3.
+//     positive semi-definite.
 //   * Each body (the base, or a link reached through a joint of `joints`, with the links merged
-//     into it) must have a mass > 0 kg and a positive definite inertia about its centre of mass.
+//     into it) must have a mass > 0 kg and a positive definite inertia about its centre of mass
+//     with principal moments I1 + I2 >= I3 (a link merged into a body may violate it alone).
 //   * A `continuous` joint is a revolute joint without position limits: lower = -inf, upper = +inf
 //     (the URDF's lower/upper are ignored, as the URDF specification says), unless the YAML
 //     `limits` gives both lower and upper. Its velocity and effort limits come from its URDF
@@ -109,11 +112,15 @@ struct RobotDescription {
 /// Throws splitmpc::ConfigError naming file, element, value and expectation on any problem (see
 /// the rules in the file comment): unreadable/unparsable files, missing keys, unknown or duplicate
 /// names, unsupported, unlisted or doubly listed moving joints, lock positions outside the limits,
-/// negative masses, link inertias that are not positive semi-definite or violate the triangle
-/// inequality, bodies without mass or with an inertia that is not positive definite, kinematic
+/// negative masses, link inertias that are not positive semi-definite, bodies without mass or with
+/// an inertia that is not positive definite or violates the triangle inequality, kinematic
 /// loops, bad limits, postures outside the limits, non-finite numbers, <origin> offsets beyond
 /// 1e3 m, masses beyond 1e6 kg, inertia entries beyond 1e6 kg m^2.
 RobotDescription loadRobotDescription(const std::string& yaml_path);
+
+/// Folder holding the installed packages that package://PACKAGE/PATH URIs name (set at build time:
+/// SPLITMPC_ROBOT_DATA_DIR's share/ folder, where scripts/install-deps installs example-robot-data).
+std::string packageShareDir();
 
 /// Path of the YAML of the robot `name` in the source tree's config/robots/ folder (set at build
 /// time), e.g. robotYamlPath("quadruped") -> ".../config/robots/quadruped.yaml".

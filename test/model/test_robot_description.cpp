@@ -210,7 +210,18 @@ TEST_CASE("mass and inertia errors name the link and the values", "[robot_descri
   const std::string e4 = urdfError("inertia_triangle",
                                    "ixx=\"0.0003\" ixy=\"0.0001\" ixz=\"0\" iyy=\"0.002\" iyz=\"0\" izz=\"0.002\"",
                                    "ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.1\"");
-  CHECK_THAT(e4, Contains("link 'arm_link' <inertial><inertia>") && Contains("triangle inequality"));
+  CHECK_THAT(e4, Contains("toy.urdf: link 'arm_link' (moved by revolute joint 'arm_yaw'): body inertia about its centre "
+                          "of mass has principal moments") &&
+                     Contains("that violate the triangle inequality (expected I1 + I2 >= I3)"));
+  // A link on a fixed joint may violate it alone when the body it is merged into does not (published
+  // ANYmal C: depth-camera links): the massless end-effector frame becomes a rod (1e-6 + 1e-6 < 1e-5)
+  // merged into the arm's body.
+  const std::string rod = writeVariant("inertia_triangle_merged", kYaml,
+                                       replaceOnce(kUrdf, "<link name=\"arm_ee\"/>",
+                                                   "<link name=\"arm_ee\"><inertial><mass value=\"0.01\"/>"
+                                                   "<inertia ixx=\"1e-6\" ixy=\"0\" ixz=\"0\" iyy=\"1e-6\" iyz=\"0\" izz=\"1e-5\"/>"
+                                                   "</inertial></link>"));
+  CHECK_NOTHROW(loadRobotDescription(rod));
 
   const std::string e5 = urdfError("no_inertial_moving",
                                    "<link name=\"R_shank\">\n    <inertial>\n      <origin xyz=\"0 0 -0.1\"/>\n"
@@ -477,4 +488,18 @@ TEST_CASE("bodies without mass or positive definite inertia and kinematic loops 
                   massless)));
   CHECK_THAT(e4, Contains("toy.urdf: link 'trunk' (the floating base): body mass 0 kg (merged from links trunk, ") &&
                      Contains("on the base link or on a link fixed to it"));
+}
+
+TEST_CASE("package:// URDF paths name a file of an installed package", "[robot_description]") {
+  const std::string e1 = yamlError("package_missing", "urdf: toy.urdf", "urdf: package://no-such-package/robots/x.urdf");
+  CHECK_THAT(e1, Contains("toy.yaml: urdf (line 3): 'package://no-such-package/robots/x.urdf': the package "
+                          "'no-such-package' is not installed (no folder " +
+                          splitmpc::model::packageShareDir() + "/no-such-package; expected scripts/install-deps"));
+  const std::string e2 = yamlError("package_no_file", "urdf: toy.urdf", "urdf: package://example-robot-data");
+  CHECK_THAT(e2, Contains("urdf (line 3): 'package://example-robot-data' names no file in a package (expected "
+                          "package://PACKAGE/PATH)"));
+  // A file the installed package does not have: the resolved path is named.
+  const std::string e3 = yamlError("package_wrong_file", "urdf: toy.urdf", "urdf: package://example-robot-data/robots/x.urdf");
+  CHECK_THAT(e3, Contains("'package://example-robot-data/robots/x.urdf' cannot be read (resolved to '" +
+                          splitmpc::model::packageShareDir() + "/example-robot-data/robots/x.urdf'"));
 }
