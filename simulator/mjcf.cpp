@@ -295,13 +295,15 @@ class Writer {
       else
         draw(link->collision_array);
       if (opt_.trunk_contact && id == 0) {
+        int shapes = 0;  // a link's first primitive is LINK_collision, the next LINK_collision1, ...
         for (const auto& col : link->collision_array) {
           if (!col->geometry) continue;
           const std::string g = geometry(*col->geometry);
           if (g.empty()) continue;
-          o << ind << "  <geom name=\"" << link->name << "_collision\" " << g << " "
+          o << ind << "  <geom name=\"" << link->name << "_collision" << (shapes > 0 ? std::to_string(shapes) : "") << "\" " << g << " "
             << posQuat(T * toIsometry(col->origin)) << " contype=\"2\" conaffinity=\"1\" condim=\"3\" group=\"3\" "
             << contactParams() << "/>\n";
+          ++shapes;
         }
       }
       for (const auto& c : robot_.contacts) {

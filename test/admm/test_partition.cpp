@@ -296,3 +296,20 @@ TEST_CASE("partition: a rule that does not fit the tree is refused with the foot
         "between the base link 'trunk' and every contact frame, so that its joints form a leg)");
 }
 
+TEST_CASE("partition: the published robots split by rule (feet positions, not names)", "[partition]") {
+  // solo12's joints are FL_*, FR_*, HL_*, HR_*; the Kinova arm is what is on no leg.
+  const model::RobotDescription solo = robot("solo12"), kinova = robot("anymal_kinova");
+  CHECK(described(solo, ocp::derivePartition(solo, "front_hind", "test", "auto")) ==
+        std::vector<std::string>{"  front: joints FL_HAA, FL_HFE, FL_KFE, FR_HAA, FR_HFE, FR_KFE; contacts LF, RF\n",
+                                 "  hind: joints HL_HAA, HL_HFE, HL_KFE, HR_HAA, HR_HFE, HR_KFE; contacts LH, RH\n"});
+  CHECK(described(solo, ocp::derivePartition(solo, "left_right", "test", "auto")) ==
+        std::vector<std::string>{"  left: joints FL_HAA, FL_HFE, FL_KFE, HL_HAA, HL_HFE, HL_KFE; contacts LF, LH\n",
+                                 "  right: joints FR_HAA, FR_HFE, FR_KFE, HR_HAA, HR_HFE, HR_KFE; contacts RF, RH\n"});
+  const std::vector<ocp::Subsystem> k = ocp::derivePartition(kinova, "front_hind_arm", "test", "auto");
+  REQUIRE(k.size() == 3);
+  CHECK(ocp::describePartition(kinova, {k[2]}) ==
+        "  arm: joints j2s6s200_joint_1, j2s6s200_joint_2, j2s6s200_joint_3, j2s6s200_joint_4, j2s6s200_joint_5, "
+        "j2s6s200_joint_6; contacts none\n");
+  CHECK(ocp::describePartition(kinova, {k[0]}) ==
+        "  front: joints LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE; contacts LF, RF\n");
+}

@@ -70,7 +70,10 @@ struct MujocoOracle {
 }  // namespace
 
 TEST_CASE("M, b, frame positions and Jacobians agree with MuJoCo on 100 random states", "[mujoco]") {
-  for (const std::string& yaml : {test::robotYaml("quadruped"), test::robotYaml("quadruped_arm"), test::vendorYaml()}) {
+  // The published robots of example-robot-data (solo12, anymal_c, anymal_kinova) as well: massless
+  // frames and fixed chains folded into their bodies, inertias with off-diagonal terms.
+  for (const std::string& yaml : {test::robotYaml("quadruped"), test::robotYaml("quadruped_arm"), test::vendorYaml(),
+                                  test::robotYaml("solo12"), test::robotYaml("anymal_c"), test::robotYaml("anymal_kinova")}) {
     DYNAMIC_SECTION(yaml) {
       const RobotDescription robot = loadRobotDescription(yaml);
       const Model model = buildModel(robot);

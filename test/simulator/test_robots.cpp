@@ -101,3 +101,42 @@ TEST_CASE("robot figures are those of the Aliengo class and a small arm", "[robo
   CHECK(dist(hfe, kfe) == Approx(0.25).margin(1e-12));
   CHECK(dist(kfe, foot) == Approx(0.25).margin(1e-12));
 }
+
+TEST_CASE("the published robots load from the installed example-robot-data and stand on their feet", "[robots]") {
+  struct Case {
+    std::string name;
+    double mass_lo, mass_hi;  // kg: the published figures (solo12 2.5 kg, ANYmal C 52 kg, ANYmal B + Kinova 36 kg) +-10 %
+    int joints;
+    int trunk_shapes;  // primitive <collision> shapes of the base and the links fixed to it (solo12: meshes only)
+  };
+  for (const Case& c : {Case{"solo12", 2.25, 2.75, 12, 0}, Case{"anymal_c", 47.0, 57.0, 12, 13},
+                        Case{"anymal_kinova", 32.5, 39.5, 18, 11}}) {
+    INFO(c.name);
+    const RobotDescription r = load(c.name);
+    // Read from the installed package, not from a copy in the repository.
+    CHECK(r.urdf_path.rfind(splitmpc::model::packageShareDir() + "/example-robot-data/robots/", 0) == 0);
+    CHECK(r.nj() == c.joints);
+    auto m = splitmpc::sim::loadMujocoModel(r);
+    const double mass = mj_getTotalmass(m.get());
+    CHECK(mass > c.mass_lo);
+    CHECK(mass < c.mass_hi);
+    // At the nominal configuration every foot sphere touches the floor: its centre is one radius
+    // above z = 0 (base_height is written to 1e-6 m), and the trunk is above it.
+    auto d = splitmpc::sim::MjDataPtr(mj_makeData(m.get()));
+    mj_resetDataKeyframe(m.get(), d.get(), 0);
+    mj_kinematics(m.get(), d.get());
+    const splitmpc::sim::MujocoMap map = splitmpc::sim::mapMujocoModel(*m, r);
+    for (std::size_t k = 0; k < r.contacts.size(); ++k) {
+      INFO("contact " << r.contacts[k].name);
+      CHECK(d->site_xpos[3 * map.contact_site[k] + 2] - r.contacts[k].radius == Approx(0.0).margin(2e-6));
+    }
+    // What touches the floor (simulator.yaml trunk_contact): the foot spheres and the trunk's
+    // primitive collision shapes, each its own geom.
+    splitmpc::sim::MjcfOptions with_trunk;
+    with_trunk.trunk_contact = true;
+    auto mt = splitmpc::sim::loadMujocoModel(r, with_trunk);
+    int touching = 0;
+    for (int g = 0; g < mt->ngeom; ++g) touching += mt->geom_contype[g] == 2 ? 1 : 0;
+    CHECK(touching == static_cast<int>(r.contacts.size()) + c.trunk_shapes);
+  }
+}
