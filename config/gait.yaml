@@ -3,8 +3,10 @@
 # lcmt_user_command messages on USER_COMMAND change the command while it runs.
 gait: trot                # trot | pace | crawl | stand (phase patterns by contact name LF RF LH RH)
 duty_factor: 0.65         # stance share of a period, in (0, 1) (crawl needs > 0.75 for 3 feet down)
-step_frequency: 1.35      # Hz, in (0, 10]
-step_height: 0.1          # m, swing-foot apex above its stance height, in [0, 0.5]
+step_frequency_froude: 0.2664 # step frequency x sqrt(h / |g|), h the robot's nominal base height, in (0, 2]
+                          # (dynamic similarity: 1.35 Hz for the quadruped, 1.71 Hz for solo12, 1.11 Hz for anymal_c)
+step_height_ratio: 0.2618 # swing-foot apex above its stance height / h, in [0, 1] (0.1 m for the quadruped,
+                          # 0.063 m for solo12)
 velocity: [0.0, 0.0]      # forward, lateral in the heading frame, m/s, each in [-2, 2]
 yaw_rate: 0.0             # rad/s, in [-3, 3]
 base_height: 0.0          # m above the ground, in [0, 1]; 0 keeps the robot's nominal height

@@ -13,7 +13,7 @@ torque_clipping: true       # clip tau to the joint effort limits
 trunk_contact: true         # the trunk's collision box touches the floor too (feet always do)
 push:                       # disturbances on the base, as in the paper
   enabled: true
-  max_force: 30.0           # N, magnitude uniform in [0, max_force]
+  max_force_per_mass: 1.47  # N/kg, magnitude uniform in [0, max_force_per_mass x robot mass] (30 N for the 20.4 kg quadruped)
   duration: 0.1             # s
   interval: 2.0             # s between push starts
   start: 1.0                # s, time of the first push

@@ -55,8 +55,10 @@ void validateGaitSettings(const GaitSettings& s) {
   if (s.gait != "trot" && s.gait != "pace" && s.gait != "crawl" && s.gait != "stand")
     throw ConfigError(s.source + ": gait: '" + s.gait + "' (expected trot, pace, crawl or stand)");
   if (!(s.duty_factor > 0.0 && s.duty_factor < 1.0)) bad("duty_factor", s.duty_factor, "a number in (0, 1)");
-  if (!(s.step_frequency > 0.0 && s.step_frequency <= 10.0)) bad("step_frequency", s.step_frequency, "Hz in (0, 10]");
-  if (!(s.step_height >= 0.0 && s.step_height <= 0.5)) bad("step_height", s.step_height, "m in [0, 0.5]");
+  if (!(s.step_frequency_froude > 0.0 && s.step_frequency_froude <= 2.0))
+    bad("step_frequency_froude", s.step_frequency_froude, "a step frequency x sqrt(h / g) in (0, 2]");
+  if (!(s.step_height_ratio >= 0.0 && s.step_height_ratio <= 1.0))
+    bad("step_height_ratio", s.step_height_ratio, "a fraction of the nominal base height in [0, 1]");
   for (int i = 0; i < 2; ++i)
     if (!(std::abs(s.velocity[i]) <= 2.0)) bad(i == 0 ? "velocity[0]" : "velocity[1]", s.velocity[i], "m/s in [-2, 2]");
   if (!(std::abs(s.yaw_rate) <= 3.0)) bad("yaw_rate", s.yaw_rate, "rad/s in [-3, 3]");
@@ -80,7 +82,7 @@ GaitSettings loadGaitSettings(const std::string& path) {
   s.source = path;
   if (root.IsNull()) return s;
   using namespace yaml;
-  onlyKeys(path, root, "", {"gait", "duty_factor", "step_frequency", "step_height", "velocity", "yaw_rate", "base_height",
+  onlyKeys(path, root, "", {"gait", "duty_factor", "step_frequency_froude", "step_height_ratio", "velocity", "yaw_rate", "base_height",
                            "ee_task", "spiral_radius", "spiral_period"});
   auto text = [&](const char* key) {
     const YAML::Node n = root[key];
@@ -90,8 +92,8 @@ GaitSettings loadGaitSettings(const std::string& path) {
   if (root["gait"]) s.gait = text("gait");
   if (root["ee_task"]) s.ee_task = text("ee_task");
   if (root["duty_factor"]) s.duty_factor = number(path, root["duty_factor"], "duty_factor");
-  if (root["step_frequency"]) s.step_frequency = number(path, root["step_frequency"], "step_frequency");
-  if (root["step_height"]) s.step_height = number(path, root["step_height"], "step_height");
+  if (root["step_frequency_froude"]) s.step_frequency_froude = number(path, root["step_frequency_froude"], "step_frequency_froude");
+  if (root["step_height_ratio"]) s.step_height_ratio = number(path, root["step_height_ratio"], "step_height_ratio");
   if (root["yaw_rate"]) s.yaw_rate = number(path, root["yaw_rate"], "yaw_rate");
   if (root["base_height"]) s.base_height = number(path, root["base_height"], "base_height");
   if (root["spiral_radius"]) s.spiral_radius = number(path, root["spiral_radius"], "spiral_radius");
@@ -123,6 +125,12 @@ ReferenceGenerator::ReferenceGenerator(const model::RobotDescription& robot, con
   for (std::size_t e = 0; e < base_.end_effector_position.size(); ++e)
     ee_offset_.col(static_cast<Eigen::Index>(e)) = base_.end_effector_position[e].col(0) - base_.base_position.col(0);
 }
+
+double ReferenceGenerator::stepFrequency() const {
+  return settings_.step_frequency_froude * std::sqrt(model_.gravity.norm() / nominal_height_);
+}
+
+double ReferenceGenerator::stepHeight() const { return settings_.step_height_ratio * nominal_height_; }
 
 Eigen::Vector3d ReferenceGenerator::endEffectorTarget(int e, double t) const {
   if (user_target_) return user_target_position_;
@@ -193,7 +201,7 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
   // exactly along the arc.
   auto yawAt = [&](double tau) { return yaw0 + w * tau; };
   auto positionAt = [&](double tau) -> Eigen::Vector2d { return p0 + arcDisplacement(yaw0, w, s.velocity, tau); };
-  const double period = 1.0 / s.step_frequency;
+  const double frequency = stepFrequency(), period = 1.0 / frequency, step_height = stepHeight();
   const double t_stance = s.duty_factor * period, t_swing = (1.0 - s.duty_factor) * period;
   for (int k = 0; k <= N_; ++k) {
     const double tau = k * dt_;
@@ -209,7 +217,7 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
     for (std::size_t c = 0; c < offsets_.size(); ++c) {
       const auto ci = static_cast<Eigen::Index>(c);
       Eigen::Matrix3Xd& foot = ref.foot_position[c];
-      const double phase = wrap01((t + tau) * s.step_frequency + offsets_[c]);
+      const double phase = wrap01((t + tau) * frequency + offsets_[c]);
       const bool stance = s.gait == "stand" || phase < s.duty_factor;
       ref.stance(ci, k) = stance;
       // Where the foot sits under the hip at time u from now, shifted by d of the stride.
@@ -228,7 +236,7 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
       const double smooth = sw * sw * (3.0 - 2.0 * sw);
       foot.col(k).head<2>() = from + smooth * (to - from);
       const double bump = std::sin(kPi * sw);
-      foot(2, k) = foot_offset_(2, ci) + s.step_height * bump * bump;
+      foot(2, k) = foot_offset_(2, ci) + step_height * bump * bump;
     }
   }
 }

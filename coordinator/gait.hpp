@@ -1,10 +1,13 @@
 #pragma once
 // Gaits and the MPC's references (Section IV of the paper): a periodic contact schedule per gait,
 // base references integrated from the commanded velocity and yaw rate, and swing-foot references
-// (lift-off to a touch-down point ahead of the hip, raised by step_height at mid-swing).
+// (lift-off to a touch-down point ahead of the hip, raised at mid-swing by step_height_ratio times
+// the robot's nominal base height, so that the step scales with the legs).
 //
 // Gaits are phase patterns over the contacts, by contact name (LF, RF, LH, RH): a contact is in
-// stance while its phase (t * step_frequency + offset, modulo 1) is below the duty factor.
+// stance while its phase (t * f + offset, modulo 1) is below the duty factor. The step frequency f
+// and height scale with the legs (dynamic similarity, equal Froude numbers): f = step_frequency_froude
+// sqrt(|g| / h) and the apex step_height_ratio h, h the robot's nominal base height.
 //   trot   LF, RH 0.0; RF, LH 0.5   (duty 0.65, 1.35 Hz: the paper's)
 //   pace   LF, LH 0.0; RF, RH 0.5
 //   crawl  LF 0.0, RH 0.25, RF 0.5, LH 0.75 (duty 0.8: three feet on the ground)
@@ -24,8 +27,8 @@ namespace splitmpc::coordinator {
 struct GaitSettings {
   std::string gait = "trot";     // trot | pace | crawl | stand
   double duty_factor = 0.65;     // stance share of a period, (0, 1)
-  double step_frequency = 1.35;  // Hz, > 0
-  double step_height = 0.1;      // m, >= 0
+  double step_frequency_froude = 0.2664;  // step frequency x sqrt(h / |g|) (1.35 Hz at h = 0.382 m), in (0, 2]
+  double step_height_ratio = 0.2618;  // swing-foot apex / nominal base height, in [0, 1]
   // The command until an lcmt_user_command arrives.
   Eigen::Vector2d velocity{0.0, 0.0};  // forward, lateral in the heading frame, m/s
   double yaw_rate = 0.0;               // rad/s
@@ -73,6 +76,10 @@ class ReferenceGenerator {
   void fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref);
 
   const GaitSettings& settings() const { return settings_; }
+  /// Hz: step_frequency_froude sqrt(|g| / h), h the robot's nominal base height (m).
+  double stepFrequency() const;
+  /// m: step_height_ratio h, the swing-foot apex above its stance height.
+  double stepHeight() const;
 
   /// The world target of end-effector e at time t (s): the operator's target if one is set, else
   /// the spiral task (around the commanded base path from the anchor); NaN before the anchor or

@@ -60,6 +60,8 @@ Eigen::Vector3d quaternionToRpy(double w, double x, double y, double z) {
   return {roll, pitch, yaw};
 }
 
+double Simulator::maxPushForce() const { return config_.push.max_force_per_mass * mj_getTotalmass(model_.get()); }
+
 Simulator::Simulator(const model::RobotDescription& robot, const SimulatorConfig& config, lcm::LCM& lcm,
                      std::ostream* log)
     : robot_(robot), config_(config), lcm_(lcm), log_(log), rng_(config.seed) {
@@ -256,7 +258,7 @@ void Simulator::updatePush() {
   if (!config_.push.enabled || push_steps_left_ > 0 || data_->time + 0.5 * config_.timestep() < next_push_time_)
     return;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const double magnitude = config_.push.max_force * unit(rng_);
+  const double magnitude = maxPushForce() * unit(rng_);
   Eigen::Vector3d dir;
   if (config_.push.horizontal) {
     const double angle = 2.0 * M_PI * unit(rng_);
@@ -489,7 +491,7 @@ std::string Simulator::summary() const {
                 static_cast<long long>(stats_.commands_received), static_cast<long long>(stats_.commands_accepted),
                 static_cast<long long>(stats_.commands_refused), static_cast<long long>(stats_.commands_late),
                 static_cast<long long>(stats_.torque_clips), pushes_.size(),
-                config_.push.enabled ? config_.push.max_force : 0.0, config_.push.duration,
+                config_.push.enabled ? maxPushForce() : 0.0, config_.push.duration,
                 static_cast<unsigned long long>(config_.seed), ended);
   std::string out = buf;
   if (!last_result_.message.empty() && last_result_.reason != StopReason::Completed)

@@ -94,7 +94,7 @@ void validateSimulatorConfig(const SimulatorConfig& c, const std::string& src) {
                                                      " Hz does not divide physics_rate " +
                                                      formatNumber(c.physics_rate) + " Hz");
   positive("lockstep_timeout", c.lockstep_timeout);
-  nonNegative("push.max_force", c.push.max_force);
+  nonNegative("push.max_force_per_mass", c.push.max_force_per_mass);
   positive("push.duration", c.push.duration);
   if (c.stepsPerPush() < 1)
     throw configError(src, "push.duration", formatNumber(c.push.duration) +
@@ -145,9 +145,9 @@ SimulatorConfig loadSimulatorConfig(const std::string& path) {
     throw configError(path, "clock", "'" + clock + "' is not a clock mode (expected lockstep or realtime)");
   r.get(root, "", "lockstep_timeout", c.lockstep_timeout);
   if (const YAML::Node push = root["push"]) {
-    r.checkKeys(push, "push", {"enabled", "max_force", "duration", "interval", "start", "direction"});
+    r.checkKeys(push, "push", {"enabled", "max_force_per_mass", "duration", "interval", "start", "direction"});
     r.get(push, "push", "enabled", c.push.enabled);
-    r.get(push, "push", "max_force", c.push.max_force);
+    r.get(push, "push", "max_force_per_mass", c.push.max_force_per_mass);
     r.get(push, "push", "duration", c.push.duration);
     r.get(push, "push", "interval", c.push.interval);
     r.get(push, "push", "start", c.push.start);

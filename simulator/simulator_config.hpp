@@ -9,11 +9,12 @@ namespace splitmpc::sim {
 enum class ClockMode { Lockstep, Realtime };
 
 /// Disturbance pushes on the base: force applied at the base body's centre of mass for `duration`,
-/// every `interval` starting at `start`; magnitude uniform in [0, max_force], direction uniform on
-/// the horizontal circle (horizontal = true) or on the unit sphere (3-D).
+/// every `interval` starting at `start`; magnitude uniform in [0, max_force_per_mass * robot mass],
+/// direction uniform on the horizontal circle (horizontal = true) or on the unit sphere (3-D). The
+/// bound scales with the robot: the same bound on the velocity change a push causes.
 struct PushSettings {
   bool enabled = true;
-  double max_force = 30.0;   // N
+  double max_force_per_mass = 1.47;  // N/kg (the paper's 30 N on a 20.4 kg quadruped)
   double duration = 0.1;     // s, a whole number of physics steps
   double interval = 2.0;     // s between push starts (> duration)
   double start = 1.0;        // s, sim time of the first push

@@ -59,7 +59,7 @@ TEST_CASE("gait schedules: trot pairs diagonals, pace pairs sides, crawl keeps t
     if (gait == "trot" || gait == "pace") CHECK(min_stance == 2);
     // Stance share of each foot over whole periods equals the duty factor (1 node of 0.01 s).
     if (gait != "stand") {
-      const int period_nodes = static_cast<int>(std::lround(100.0 / g.step_frequency));
+      const int period_nodes = static_cast<int>(std::lround(100.0 / gen.stepFrequency()));
       int stance = 0;
       for (int k = 0; k < period_nodes; ++k) stance += r.stance(lf, k) ? 1 : 0;
       CHECK(std::abs(stance - g.duty_factor * period_nodes) <= 1.0);
@@ -107,7 +107,7 @@ TEST_CASE("swing feet rise by the step height and land ahead of the hip", "[gait
   const Eigen::VectorXd q = s.robot.nominalConfiguration();
   gen.fill(0.0, q, r);
   const Eigen::Matrix3Xd feet = ocp::nominalFootPositions(s.robot, s.md);
-  const double t_stance = g.duty_factor / g.step_frequency;
+  const double t_stance = g.duty_factor / gen.stepFrequency();
   for (std::size_t c = 0; c < s.robot.contacts.size(); ++c) {
     const auto ci = static_cast<Eigen::Index>(c);
     double peak = -1.0;
@@ -126,7 +126,7 @@ TEST_CASE("swing feet rise by the step height and land ahead of the hip", "[gait
     INFO(s.robot.contacts[c].name);
     CHECK(landings >= 1);  // 1 s holds at least one touch-down per foot
     // Sampled at 0.01 s, the sin^2 bump's peak is within 1% of the step height.
-    CHECK(peak == Approx(g.step_height).epsilon(0.01));
+    CHECK(peak == Approx(gen.stepHeight()).epsilon(0.01));
   }
 }
 
@@ -193,8 +193,8 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
   const coordinator::GaitSettings d = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
   CHECK(d.gait == "trot");
   CHECK(d.duty_factor == 0.65);
-  CHECK(d.step_frequency == 1.35);
-  CHECK(d.step_height == 0.1);
+  CHECK(d.step_frequency_froude == 0.2664);
+  CHECK(d.step_height_ratio == 0.2618);
   const std::string f = "/tmp/splitmpc_test_gait_" + std::to_string(::getpid()) + ".yaml";
   auto refused = [&](const std::string& text) {
     { std::ofstream(f) << text; }
@@ -206,7 +206,8 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
     return std::string("accepted");
   };
   CHECK_THAT(refused("gait: pace\nspeed: 1\n"), Contains(f) && Contains("speed") && Contains("unknown key"));
-  CHECK_THAT(refused("step_frequency: 0\n"), Contains("step_frequency: 0") && Contains("(expected Hz in (0, 10])"));
+  CHECK_THAT(refused("step_frequency_froude: 0\n"),
+             Contains("step_frequency_froude: 0") && Contains("(expected a step frequency x sqrt(h / g) in (0, 2])"));
   CHECK_THAT(refused("velocity: 0.3\n"), Contains("velocity") && Contains("list of 2 numbers"));
   CHECK_THAT(refused("velocity: [0.3, nan]\n"), Contains("velocity[1]"));
   CHECK_THAT(refused("ee_task: wave\n"), Contains("ee_task: 'wave' (expected none or spiral)"));
@@ -215,4 +216,23 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
   CHECK(c.gait == "crawl");
   CHECK(c.velocity[0] == 0.2);
   std::remove(f.c_str());
+}
+
+TEST_CASE("step frequency and height scale with the robot's legs (equal Froude numbers)", "[gait]") {
+  // Shipped settings: the paper's 1.35 Hz and 0.1 m on the quadruped (h = 0.382 m); the same
+  // dimensionless gait on solo12 (h = 0.239 m) steps faster and lower, on anymal_c (0.562 m) slower
+  // and higher. Tolerance 1e-3 relative: the shipped ratios are rounded to 4 digits.
+  const coordinator::GaitSettings g = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
+  struct Case {
+    std::string robot;
+    double frequency, height;  // Hz, m: f = 0.2664 sqrt(9.81 / h), 0.2618 h
+  };
+  for (const Case& c : {Case{"quadruped", 1.35, 0.1}, Case{"solo12", 1.7069, 0.062556}, Case{"anymal_c", 1.1130, 0.14713}}) {
+    INFO(c.robot);
+    const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath(c.robot));
+    const model::Model md = model::buildModel(robot);
+    const coordinator::ReferenceGenerator gen(robot, md, 10, 0.01, g);
+    CHECK(gen.stepFrequency() == Approx(c.frequency).epsilon(1e-3));
+    CHECK(gen.stepHeight() == Approx(c.height).epsilon(1e-3));
+  }
 }

@@ -163,7 +163,6 @@ TEST_CASE("the state message matches mjData in the controller convention", "[sim
   auto cfg = testConfig();
   cfg.push.enabled = true;  // some base motion so the velocity mapping is exercised
   cfg.push.start = 0.1;
-  cfg.push.max_force = 30.0;
   Simulator sim(robot, cfg, lcm);
   TestController ctl(lcm, robot);
   standingPd(ctl, robot, 80.0, 2.0);
@@ -251,7 +250,7 @@ TEST_CASE("a push delivers the configured impulse", "[simulator]") {
   REQUIRE(sim.pushes().size() == 1);
   const auto& push = sim.pushes()[0];
   CHECK(push.time == Approx(0.1).margin(1e-9));
-  CHECK(push.force.norm() <= 30.0);
+  CHECK(push.force.norm() <= cfg.push.max_force_per_mass * m.body_subtreemass[sim.map().base_body]);
   CHECK(push.force.norm() > 1.0);  // seed 42 draws a push that is not negligible
   CHECK(std::abs(push.force.z()) > 0.0);
   const Eigen::Vector3d impulse = push.force * cfg.push.duration;  // N s, 100 steps of 1 ms

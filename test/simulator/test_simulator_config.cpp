@@ -30,7 +30,7 @@ TEST_CASE("config/simulator.yaml loads with the documented values", "[simulator_
   CHECK(c.stepsPerPush() == 100);
   CHECK(c.clock == splitmpc::sim::ClockMode::Lockstep);
   CHECK(c.push.enabled);
-  CHECK(c.push.max_force == 30.0);
+  CHECK(c.push.max_force_per_mass == 1.47);
   CHECK(c.push.horizontal);
   CHECK(c.torque_clipping);
   CHECK(c.trunk_contact);
@@ -50,7 +50,7 @@ TEST_CASE("bad simulator settings fail with file, key, value and expectation", "
       {"clock: fast\n", "clock", "'fast'"},
       {"push: {interval: 0.05}\n", "push.interval", "0.05"},        // shorter than the push itself
       {"push: {direction: up}\n", "push.direction", "'up'"},
-      {"push: {max_force: abc}\n", "push.max_force", "'abc'"},
+      {"push: {max_force_per_mass: abc}\n", "push.max_force_per_mass", "'abc'"},
       {"seed: -3\n", "seed", "'-3'"},
       {"physics_rte: 1000\n", "physics_rte", "unknown key"},
       {"push: {strength: 3}\n", "push.strength", "unknown key"},
