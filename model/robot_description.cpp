@@ -157,8 +157,11 @@ std::string fileName(const std::string& path) { return std::filesystem::path(pat
 
 urdf::ModelInterfaceSharedPtr parseUrdf(const YamlFile& yaml, const YAML::Node& urdf_node,
                                         const std::string& urdf_path) {
+  // A folder opens as a stream that reads nothing (found by fuzz.yaml_robots: a package:// path cut
+  // after a '/'): only a regular file is a URDF.
   std::ifstream in(urdf_path);
-  if (!in)
+  std::error_code ec;
+  if (!in || !std::filesystem::is_regular_file(urdf_path, ec))
     yaml.fail(urdf_node, "urdf",
               "'" + urdf_node.Scalar() + "' cannot be read (resolved to '" + urdf_path +
                   "'; expected a URDF file relative to the YAML's folder, or package://PACKAGE/PATH)");

@@ -812,6 +812,36 @@ TEST_CASE("fuzz.yaml_simulator_config: mutants of config/simulator.yaml load val
   });
 }
 
+namespace {
+
+/// "" if `part` puts every joint and contact of `robot` in exactly one subsystem, with unique
+/// non-empty names and ascending indices; else what is wrong.
+std::string partitionProblem(const model::RobotDescription& robot, const std::vector<ocp::Subsystem>& part) {
+  std::vector<int> joints(robot.joints.size(), 0), contacts(robot.contacts.size(), 0);
+  std::set<std::string> names;
+  for (const auto& s : part) {
+    if (s.name.empty() || !names.insert(s.name).second) return "subsystem name '" + s.name + "'";
+    if (s.joints.empty()) return "subsystem " + s.name + " owns no joint";
+    if (!std::is_sorted(s.joints.begin(), s.joints.end()) || !std::is_sorted(s.contacts.begin(), s.contacts.end()))
+      return "subsystem " + s.name + " indices not ascending";
+    for (int j : s.joints) {
+      if (j < 0 || j >= robot.nj()) return "joint index " + std::to_string(j);
+      ++joints[static_cast<std::size_t>(j)];
+    }
+    for (int c : s.contacts) {
+      if (c < 0 || c >= static_cast<int>(robot.contacts.size())) return "contact index " + std::to_string(c);
+      ++contacts[static_cast<std::size_t>(c)];
+    }
+  }
+  for (int n : joints)
+    if (n != 1) return std::string("a joint in ") + std::to_string(n) + " subsystems";
+  for (int n : contacts)
+    if (n != 1) return std::string("a contact in ") + std::to_string(n) + " subsystems";
+  return std::string();
+}
+
+}  // namespace
+
 TEST_CASE("fuzz.yaml_partitions: mutants of every config/partitions file load a partition or throw ConfigError naming the file", "[fuzz]") {
   TempDir dir;
   const std::vector<std::string> files = filesIn(kConfigDir + "/partitions", ".yaml");
@@ -823,32 +853,20 @@ TEST_CASE("fuzz.yaml_partitions: mutants of every config/partitions file load a 
     const std::string robot_name = YAML::LoadFile(file)["robot"].as<std::string>();
     REQUIRE(robots.count(robot_name) == 1);
     const model::RobotDescription& robot = robots.at(robot_name);
-    // Every joint and contact of the robot in exactly one subsystem, unique non-empty names.
-    auto problem = [&robot](const std::vector<ocp::Subsystem>& part) {
-      std::vector<int> joints(robot.joints.size(), 0), contacts(robot.contacts.size(), 0);
-      std::set<std::string> names;
-      for (const auto& s : part) {
-        if (s.name.empty() || !names.insert(s.name).second) return "subsystem name '" + s.name + "'";
-        if (s.joints.empty()) return "subsystem " + s.name + " owns no joint";
-        if (!std::is_sorted(s.joints.begin(), s.joints.end()) || !std::is_sorted(s.contacts.begin(), s.contacts.end()))
-          return "subsystem " + s.name + " indices not ascending";
-        for (int j : s.joints) {
-          if (j < 0 || j >= robot.nj()) return "joint index " + std::to_string(j);
-          ++joints[static_cast<std::size_t>(j)];
-        }
-        for (int c : s.contacts) {
-          if (c < 0 || c >= static_cast<int>(robot.contacts.size())) return "contact index " + std::to_string(c);
-          ++contacts[static_cast<std::size_t>(c)];
-        }
-      }
-      for (int n : joints)
-        if (n != 1) return std::string("a joint in ") + std::to_string(n) + " subsystems";
-      for (int n : contacts)
-        if (n != 1) return std::string("a contact in ") + std::to_string(n) + " subsystems";
-      return std::string();
-    };
     fuzzFile("partition", file, dir, kPartitionMutants, seed++,
-             [&](const std::string& path) { return problem(ocp::loadPartition(path, robot)); });
+             [&](const std::string& path) { return partitionProblem(robot, ocp::loadPartition(path, robot)); });
+  }
+  // Partitions derived by a rule (`auto:`), for a robot with an arm and for the published solo12.
+  {
+    const TempDir originals;
+    for (const auto& [robot_name, rule] : {std::pair<std::string, std::string>{"quadruped_arm", "front_hind_arm"},
+                                           std::pair<std::string, std::string>{"solo12", "left_right"}}) {
+      const std::string file = originals.file(robot_name + "_auto.yaml");
+      writeFile(file, "robot: " + robot_name + "\nauto: " + rule + "\nmpc: {admm_iterations: 1, ipopt_iterations: 3}\n");
+      const model::RobotDescription& robot = robots.at(robot_name);
+      fuzzFile("partition", file, dir, kPartitionMutants, seed++,
+               [&](const std::string& path) { return partitionProblem(robot, ocp::loadPartition(path, robot)); });
+    }
   }
   // Sanity: a gap is refused with the file named.
   const std::string bad = dir.file("bad_partition.yaml");

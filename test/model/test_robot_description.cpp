@@ -498,6 +498,9 @@ TEST_CASE("package:// URDF paths name a file of an installed package", "[robot_d
   const std::string e2 = yamlError("package_no_file", "urdf: toy.urdf", "urdf: package://example-robot-data");
   CHECK_THAT(e2, Contains("urdf (line 3): 'package://example-robot-data' names no file in a package (expected "
                           "package://PACKAGE/PATH)"));
+  // A folder of the package is not a URDF: the YAML is named, not the folder.
+  const std::string e4 = yamlError("package_folder", "urdf: toy.urdf", "urdf: package://example-robot-data/robots/");
+  CHECK_THAT(e4, Contains("toy.yaml: urdf (line 3): 'package://example-robot-data/robots/' cannot be read"));
   // A file the installed package does not have: the resolved path is named.
   const std::string e3 = yamlError("package_wrong_file", "urdf: toy.urdf", "urdf: package://example-robot-data/robots/x.urdf");
   CHECK_THAT(e3, Contains("'package://example-robot-data/robots/x.urdf' cannot be read (resolved to '" +
