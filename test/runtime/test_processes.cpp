@@ -119,7 +119,7 @@ TEST_CASE("solver processes reproduce the in-process iterates: quadruped_arm fro
   compareWithInProcess("quadruped_arm", "auto:front_hind_arm");
 }
 
-TEST_CASE("--partition: names, paths and auto[:RULE] round-trip to the solver processes", "[processes]") {
+TEST_CASE("the partition argument: names, paths and auto[:RULE] round-trip to the solver processes", "[processes]") {
   runtime::RunConfig c;
   runtime::setPartition(c, "auto");
   CHECK(c.partition_rule == "front_hind");
