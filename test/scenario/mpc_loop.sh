@@ -23,7 +23,12 @@
 #   difference is of the order of the signal in either mode.
 #   Missing or short joints.csv files fail.
 # After each run: the solver processes and the segment are gone, no started pid remains.
-#   mpc_loop.sh SOURCE_DIR BUILD_DIR
+# With `published`, only a published robot instead (scenario.published_robot): solo12 of
+# example-robot-data (2.5 kg), distributed over the partition derived from its tree
+# (--partition auto: front/hind), trot at 0.3 m/s, 3 s lockstep with the pushes scaled to its mass:
+# every state answered once, the derived partition printed, two solver processes, no fall, mean
+# forward velocity within 20 % (from rest, as the runs above).
+#   mpc_loop.sh SOURCE_DIR BUILD_DIR [published]
 set -euo pipefail
 src=$1 build=$2
 logs=$(mktemp -d)
@@ -87,6 +92,20 @@ compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV STRICT-REGEX (joints 
   [ $agree -le 1 ] || fail "$1: joints.csv of the two runs"
   [ $agree -eq 0 ] || echo "$1: NOT MET: the distributed and centralized phase portraits differ (reported, not failed: see above)"
 }
+
+if [ "${3:-}" = published ]; then
+  run solo12 solo12 3 150 --mode distributed --partition auto --gait trot --velocity 0.3,0
+  grep -q "partition derived from the kinematic tree by rule front_hind:" "$logs/solo12/coordinator.log" \
+    || fail "solo12: the derived partition was not printed"
+  grep -q "^  front: joints FL_HAA, FL_HFE, FL_KFE, FR_HAA, FR_HFE, FR_KFE; contacts LF, RF$" "$logs/solo12/coordinator.log" \
+    || fail "solo12: the derived front subsystem"
+  [ "$(grep -cE '^  solver ' "$logs/solo12/coordinator.log")" = 2 ] || fail "solo12: expected 2 solver processes"
+  grep -q "fell: no." "$logs/solo12/out.txt" || fail "solo12: the robot fell"
+  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/solo12/out.txt" | awk '{print $3}')
+  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "solo12: mean velocity $mean m/s, not within 20 % of 0.3"
+  echo "solo12: mean velocity $mean m/s; published robot loop: passed"
+  exit 0
+fi
 
 run centralized quadruped 5 250 --mode centralized --gait trot --velocity 0.3,0
 grep -q "fell: no." "$logs/centralized/out.txt" || fail "centralized: the robot fell"
