@@ -13,7 +13,8 @@ torque_clipping: true       # clip tau to the joint effort limits
 trunk_contact: true         # the trunk's collision box touches the floor too (feet always do)
 push:                       # disturbances on the base, as in the paper
   enabled: true
-  max_force_per_mass: 1.47  # N/kg, magnitude uniform in [0, max_force_per_mass x robot mass] (30 N for the 20.4 kg quadruped)
+  max_force_per_mass: 1.47  # N/kg, magnitude uniform in [0, max_force_per_mass x robot mass] (30 N for the 20.4 kg quadruped),
+                            # unless the robot YAML's tuning.push_max_force gives the bound in N
   duration: 0.1             # s
   interval: 2.0             # s between push starts
   start: 1.0                # s, time of the first push

@@ -140,10 +140,13 @@ ReferenceGenerator::ReferenceGenerator(const model::RobotDescription& robot, con
 }
 
 double ReferenceGenerator::stepFrequency() const {
+  if (robot_.step_frequency) return *robot_.step_frequency;
   return settings_.step_frequency_froude * std::sqrt(model_.gravity.norm() / nominal_height_);
 }
 
-double ReferenceGenerator::stepHeight() const { return settings_.step_height_ratio * nominal_height_; }
+double ReferenceGenerator::stepHeight() const {
+  return robot_.step_height ? *robot_.step_height : settings_.step_height_ratio * nominal_height_;
+}
 
 Eigen::Vector3d ReferenceGenerator::endEffectorTarget(int e, double t) const {
   if (user_target_) return user_target_position_;

@@ -7,7 +7,8 @@
 // Gaits are phase patterns over the contacts, by contact name (LF, RF, LH, RH): a contact is in
 // stance while its phase (t * f + offset, modulo 1) is below the duty factor. The step frequency f
 // and height scale with the legs (dynamic similarity, equal Froude numbers): f = step_frequency_froude
-// sqrt(|g| / h) and the apex step_height_ratio h, h the robot's nominal base height.
+// sqrt(|g| / h) and the apex step_height_ratio h, h the robot's nominal base height, unless the robot
+// YAML's `tuning` gives them (model/robot_description.hpp).
 //   trot   LF, RH 0.0; RF, LH 0.5   (duty 0.65, 1.35 Hz: the paper's)
 //   pace   LF, LH 0.0; RF, RH 0.5
 //   crawl  LF 0.0, RH 0.25, RF 0.5, LH 0.75 (duty 0.8: three feet on the ground)
@@ -83,9 +84,11 @@ class ReferenceGenerator {
   void fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref);
 
   const GaitSettings& settings() const { return settings_; }
-  /// Hz: step_frequency_froude sqrt(|g| / h), h the robot's nominal base height (m).
+  /// Hz: the robot YAML's tuning.step_frequency, else step_frequency_froude sqrt(|g| / h), h the
+  /// robot's nominal base height (m).
   double stepFrequency() const;
-  /// m: step_height_ratio h, the swing-foot apex above its stance height.
+  /// m, the swing-foot apex above its stance height: the robot YAML's tuning.step_height, else
+  /// step_height_ratio h.
   double stepHeight() const;
 
   /// The world target of end-effector e at time t (s): the operator's target if one is set, else

@@ -635,6 +635,27 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
     if (std::isnan(d.nominal_posture[i]))
       yaml.fail(posture, "nominal.posture", "joint '" + d.joints[static_cast<std::size_t>(i)] +
                                                 "' is missing (expected an angle in rad for every joint of `joints`)");
+
+  // ---- tuning (optional) ---------------------------------------------------------------------
+  const YAML::Node tuning = root["tuning"];
+  if (tuning.IsDefined() && !tuning.IsNull()) {
+    if (!tuning.IsMap())
+      yaml.fail(tuning, "tuning", "is not a mapping (expected keys step_frequency, step_height, push_max_force)");
+    for (const auto& kv : tuning) {
+      const std::string key = yaml.string(kv.first, "tuning");
+      const std::string path = "tuning." + key;
+      auto value = [&](const char* unit, bool zero_allowed, const char* expected) {
+        const double v = yaml.number(kv.second, path, unit);
+        if (!(zero_allowed ? v >= 0.0 : v > 0.0) || !std::isfinite(v))
+          yaml.fail(kv.second, path, "value " + formatNumber(v) + " (expected " + expected + ")");
+        return v;
+      };
+      if (key == "step_frequency") d.step_frequency = value("Hz", false, "a frequency > 0 Hz");
+      else if (key == "step_height") d.step_height = value("m", true, "a height >= 0 m");
+      else if (key == "push_max_force") d.push_max_force = value("N", true, "a force >= 0 N");
+      else yaml.fail(kv.first, path, "unknown key '" + key + "' (expected one of: step_frequency, step_height, push_max_force)");
+    }
+  }
   return d;
 }
 

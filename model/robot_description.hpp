@@ -16,6 +16,11 @@
 //   end_effectors: [{name, frame: LINK}, ...]          optional
 //   limits: {JOINT: {lower, upper, velocity, effort}}  optional overrides of the URDF <limit>
 //   nominal: {base_height: m, posture: {JOINT: rad, ...}}  every joint of `joints`
+//   tuning: {step_frequency: Hz, step_height: m, push_max_force: N}   optional, each key optional:
+//                               values of this robot that replace the scaled defaults (the gait's
+//                               dimensionless step frequency and height of config/gait.yaml times
+//                               the nominal base height; config/simulator.yaml's push force per kg
+//                               times the mass); the paper's robots carry the paper's values
 //
 // URDF rules (what a published vendor URDF may contain):
 //   * Every non-fixed joint is either in `joints` or in `locked_joints`; otherwise loading fails
@@ -41,6 +46,7 @@
 //     moving joints of other types (prismatic unless locked, floating, planar) are refused.
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,6 +99,9 @@ struct RobotDescription {
   std::vector<EndEffectorSpec> end_effectors;
   double nominal_base_height = 0.0;          // m, base origin above the ground at nominal posture
   Eigen::VectorXd nominal_posture;           // rad, size joints.size(), YAML joint order
+  // YAML `tuning` (empty: the scaled default): trot step frequency (Hz, > 0), swing-foot apex above
+  // its stance height (m, >= 0), largest push on the base in the simulator (N, >= 0).
+  std::optional<double> step_frequency, step_height, push_max_force;
 
   /// Number of actuated joints nj (= joints.size()).
   int nj() const { return static_cast<int>(joints.size()); }

@@ -60,7 +60,10 @@ Eigen::Vector3d quaternionToRpy(double w, double x, double y, double z) {
   return {roll, pitch, yaw};
 }
 
-double Simulator::maxPushForce() const { return config_.push.max_force_per_mass * mj_getTotalmass(model_.get()); }
+double Simulator::maxPushForce() const {
+  if (robot_.push_max_force) return *robot_.push_max_force;
+  return config_.push.max_force_per_mass * mj_getTotalmass(model_.get());
+}
 
 Simulator::Simulator(const model::RobotDescription& robot, const SimulatorConfig& config, lcm::LCM& lcm,
                      std::ostream* log)

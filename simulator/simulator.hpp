@@ -105,7 +105,8 @@ class Simulator {
   const MujocoMap& map() const { return map_; }
   const SimulatorStats& stats() const { return stats_; }
   const std::vector<PushRecord>& pushes() const { return pushes_; }
-  /// Upper bound of a push's magnitude, N: push.max_force_per_mass times the robot's total mass.
+  /// Upper bound of a push's magnitude, N: the robot YAML's tuning.push_max_force, else
+  /// push.max_force_per_mass times the robot's total mass.
   double maxPushForce() const;
   /// The command being applied (the latest valid one; zero gains and torques before the first).
   const lcmt_joint_command& activeCommand() const { return active_cmd_; }

@@ -9,7 +9,8 @@ namespace splitmpc::sim {
 enum class ClockMode { Lockstep, Realtime };
 
 /// Disturbance pushes on the base: force applied at the base body's centre of mass for `duration`,
-/// every `interval` starting at `start`; magnitude uniform in [0, max_force_per_mass * robot mass],
+/// every `interval` starting at `start`; magnitude uniform in [0, max_force_per_mass * robot mass]
+/// (or [0, the robot YAML's tuning.push_max_force]),
 /// direction uniform on the horizontal circle (horizontal = true) or on the unit sphere (3-D). The
 /// bound scales with the robot: the same bound on the velocity change a push causes.
 struct PushSettings {

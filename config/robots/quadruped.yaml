@@ -20,3 +20,7 @@ nominal:
             RF_HAA: 0.0, RF_HFE: 0.78, RF_KFE: -1.56,
             LH_HAA: 0.0, LH_HFE: 0.78, LH_KFE: -1.56,
             RH_HAA: 0.0, RH_HFE: 0.78, RH_KFE: -1.56}
+tuning:                          # the paper's protocol for this robot (model/robot_description.hpp)
+  step_frequency: 1.35           # Hz, trot
+  step_height: 0.1               # m, swing-foot apex
+  push_max_force: 30.0           # N, largest random push on the base

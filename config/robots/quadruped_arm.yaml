@@ -24,3 +24,7 @@ nominal:
             LH_HAA: 0.0, LH_HFE: 0.78, LH_KFE: -1.56,
             RH_HAA: 0.0, RH_HFE: 0.78, RH_KFE: -1.56,
             arm_j1: 0.0, arm_j2: -0.6, arm_j3: 2.2, arm_j4: 0.0, arm_j5: 0.4, arm_j6: 0.0}
+tuning:                          # the paper's protocol for this robot (model/robot_description.hpp)
+  step_frequency: 1.35           # Hz, trot
+  step_height: 0.1               # m, swing-foot apex
+  push_max_force: 30.0           # N, largest random push on the base

@@ -231,9 +231,10 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
 }
 
 TEST_CASE("step frequency and height scale with the robot's legs (equal Froude numbers)", "[gait]") {
-  // Shipped settings: the paper's 1.35 Hz and 0.1 m on the quadruped (h = 0.382 m); the same
-  // dimensionless gait on solo12 (h = 0.239 m) steps faster and lower, on anymal_c (0.562 m) slower
-  // and higher. Tolerance 1e-3 relative: the shipped ratios are rounded to 4 digits.
+  // Shipped settings: the dimensionless gait tuned on the quadruped (h = 0.382 m, 1.35 Hz and 0.1 m)
+  // on solo12 (h = 0.239 m) steps faster and lower, on anymal_c (0.562 m) slower and higher.
+  // Tolerance 1e-3 relative: the shipped ratios are rounded to 4 digits. The paper's robots carry
+  // the paper's values in their YAML's tuning: exactly 1.35 Hz and 0.1 m.
   const coordinator::GaitSettings g = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
   struct Case {
     std::string robot;
@@ -246,5 +247,14 @@ TEST_CASE("step frequency and height scale with the robot's legs (equal Froude n
     const coordinator::ReferenceGenerator gen(robot, md, 10, 0.01, g);
     CHECK(gen.stepFrequency() == Approx(c.frequency).epsilon(1e-3));
     CHECK(gen.stepHeight() == Approx(c.height).epsilon(1e-3));
+    CHECK(robot.step_frequency.has_value() == (c.robot == "quadruped"));
+  }
+  for (const char* name : {"quadruped", "quadruped_arm"}) {
+    INFO(name);
+    const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath(name));
+    const model::Model md = model::buildModel(robot);
+    const coordinator::ReferenceGenerator gen(robot, md, 10, 0.01, g);
+    CHECK(gen.stepFrequency() == 1.35);
+    CHECK(gen.stepHeight() == 0.1);
   }
 }

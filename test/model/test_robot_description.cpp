@@ -283,6 +283,31 @@ TEST_CASE("limit and posture errors name the joint and the values", "[robot_desc
   CHECK_THAT(e9, Contains("nominal.posture.L_toe") && Contains("'L_toe' is not in `joints`"));
 }
 
+TEST_CASE("the optional tuning section gives per-robot gait and push values, each checked", "[robot_description]") {
+  const splitmpc::model::RobotDescription plain = loadRobotDescription(splitmpc::test::toyYaml());
+  CHECK_FALSE(plain.step_frequency.has_value());
+  CHECK_FALSE(plain.step_height.has_value());
+  CHECK_FALSE(plain.push_max_force.has_value());
+  const std::string path = writeVariant("tuning_ok", kYaml + "\ntuning: {step_frequency: 1.2, push_max_force: 4.5}\n", kUrdf);
+  const splitmpc::model::RobotDescription tuned = loadRobotDescription(path);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+  CHECK(tuned.step_frequency == 1.2);
+  CHECK_FALSE(tuned.step_height.has_value());
+  CHECK(tuned.push_max_force == 4.5);
+
+  const auto tuningError = [](const char* tag, const std::string& tuning) {
+    return variantError(writeVariant(tag, kYaml + "\ntuning: " + tuning + "\n", kUrdf));
+  };
+  CHECK_THAT(tuningError("tuning_zero", "{step_frequency: 0}"),
+             Contains("toy.yaml: tuning.step_frequency") && Contains("value 0 (expected a frequency > 0 Hz)"));
+  CHECK_THAT(tuningError("tuning_negative", "{step_height: -0.1}"),
+             Contains("tuning.step_height") && Contains("value -0.1 (expected a height >= 0 m)"));
+  CHECK_THAT(tuningError("tuning_inf", "{push_max_force: .inf}"), Contains("tuning.push_max_force"));
+  CHECK_THAT(tuningError("tuning_key", "{step_length: 0.2}"),
+             Contains("tuning.step_length") && Contains("unknown key 'step_length'"));
+  CHECK_THAT(tuningError("tuning_list", "[1.35]"), Contains("tuning") && Contains("is not a mapping"));
+}
+
 // =============================================================================================
 // Vendor-style URDFs (vendor.urdf): massless frames, fixed chains, locked and continuous joints,
 // package:// meshes. Composition tolerances: 1e-12 (absolute, in kg m, kg m^2 and m; the values

@@ -250,7 +250,7 @@ TEST_CASE("a push delivers the configured impulse", "[simulator]") {
   REQUIRE(sim.pushes().size() == 1);
   const auto& push = sim.pushes()[0];
   CHECK(push.time == Approx(0.1).margin(1e-9));
-  CHECK(push.force.norm() <= cfg.push.max_force_per_mass * m.body_subtreemass[sim.map().base_body]);
+  CHECK(push.force.norm() <= sim.maxPushForce());
   CHECK(push.force.norm() > 1.0);  // seed 42 draws a push that is not negligible
   CHECK(std::abs(push.force.z()) > 0.0);
   const Eigen::Vector3d impulse = push.force * cfg.push.duration;  // N s, 100 steps of 1 ms
