@@ -3,7 +3,7 @@
 // end-effectors, limits and nominal posture, validated once at load time. Everything downstream
 // (dynamics model, simulator MJCF, OCP sizes) derives its sizes from this description.
 //
-// Robot YAML schema (keys in any order; units rad, m, s, kg, N, Nm):
+// Robot YAML schema (keys in any order, no others; units rad, m, s, kg, N, Nm):
 //   name: NAME                  robot name
 //   urdf: FILE                  URDF path, relative to the YAML's folder (or absolute), or
 //                               package://PACKAGE/PATH: PATH in the installed package PACKAGE

@@ -306,6 +306,9 @@ TEST_CASE("the optional tuning section gives per-robot gait and push values, eac
   CHECK_THAT(tuningError("tuning_key", "{step_length: 0.2}"),
              Contains("tuning.step_length") && Contains("unknown key 'step_length'"));
   CHECK_THAT(tuningError("tuning_list", "[1.35]"), Contains("tuning") && Contains("is not a mapping"));
+  // A misspelt top-level key is refused, not ignored.
+  CHECK_THAT(variantError(writeVariant("tuning_typo", kYaml + "\ntunning: {step_frequency: 1.2}\n", kUrdf)),
+             Contains("toy.yaml: tunning") && Contains("unknown key 'tunning' (expected one of: name, urdf,"));
 }
 
 // =============================================================================================
