@@ -286,15 +286,12 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
   }
   if (!root.IsMap()) throw configError(yaml_path, "<document>", "is not a mapping (expected keys name, urdf, base_link, joints, contacts, nominal)");
   // A misspelt key would otherwise be a setting silently not taken.
-  static const char* const kKeys[] = {"name",   "urdf",          "base_link", "joints",  "locked_joints",
-                                      "contacts", "end_effectors", "limits",    "nominal", "tuning"};
+  const std::vector<std::string> keys = {"name",     "urdf",          "base_link", "joints",  "locked_joints",
+                                         "contacts", "end_effectors", "limits",    "nominal", "tuning"};
   for (const auto& kv : root) {
     const std::string key = yaml.string(kv.first, "<document>");
-    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys))
-      yaml.fail(kv.first, key,
-                "unknown key '" + key +
-                    "' (expected one of: name, urdf, base_link, joints, locked_joints, contacts, end_effectors, "
-                    "limits, nominal, tuning)");
+    if (std::find(keys.begin(), keys.end(), key) == keys.end())
+      yaml.fail(kv.first, key, "unknown key '" + key + "' (expected one of: " + joinNames(keys) + ")");
   }
 
   d.name = yaml.string(yaml.require(root, "name", "", "the robot name"), "name");
