@@ -27,6 +27,7 @@
 #include "coordinator/stand_controller.hpp"
 #include "ipc/segment.hpp"
 #include "lcmtypes/decode_checked.hpp"
+#include "lcmtypes/latest_message.hpp"
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
 #include "runtime/process_runtime.hpp"
@@ -114,10 +115,10 @@ struct Loop {
   splitmpc::coordinator::StandController* stand = nullptr;
   splitmpc::coordinator::MpcController* mpc = nullptr;
   lcm::LCM& lcm;
-  long received = 0, answered = 0, refused = 0, repeated = 0, user_commands = 0, user_refused = 0, garbage = 0;
+  long answered = 0, refused = 0, repeated = 0, user_commands = 0, user_refused = 0, garbage = 0;
   int64_t last_seq = -1;
   std::string failure;
-  splitmpc::lcmt_robot_state state_msg;    // decoded in place (sizes settle after the first state)
+  splitmpc::lcmio::LatestMessage<splitmpc::lcmt_robot_state> states;  // the newest state not yet answered
   splitmpc::lcmt_user_command user_msg, last_taken;
   double last_sim_time = 0.0;  // s, of the last state answered
   static bool sameCommand(const splitmpc::lcmt_user_command& a, const splitmpc::lcmt_user_command& b) {
@@ -127,13 +128,15 @@ struct Loop {
            (!a.has_ee_target || (a.ee_target[0] == b.ee_target[0] && a.ee_target[1] == b.ee_target[1] &&
                                  a.ee_target[2] == b.ee_target[2]));
   }
-  /// Raw handlers: a packet that does not decode is counted and dropped, never handed on.
+  /// Raw handlers: a packet that does not decode is counted and dropped, never handed on. A state
+  /// is only kept (the newest of those queued); answerPending() answers it, so that a cycle longer
+  /// than the simulator's publishing interval never answers a stale state.
   void onStateRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), state_msg) < 0) {
-      if (++garbage <= 10) std::cerr << "splitmpc_coordinator: undecodable packet on " << channel << " dropped\n";
-      return;
-    }
-    onState(rbuf, channel, &state_msg);
+    if (!states.offer(rbuf->data, static_cast<int>(rbuf->data_size)) && ++garbage <= 10)
+      std::cerr << "splitmpc_coordinator: undecodable packet on " << channel << " dropped\n";
+  }
+  void answerPending() {
+    if (const splitmpc::lcmt_robot_state* s = states.take()) onState(*s);
   }
   void onUserCommandRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
     if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), user_msg) < 0) {
@@ -163,28 +166,27 @@ struct Loop {
       std::cerr << "splitmpc_coordinator: user command refused: " << why << "\n";
     }
   }
-  void onState(const lcm::ReceiveBuffer*, const std::string&, const splitmpc::lcmt_robot_state* state) {
-    ++received;
+  void onState(const splitmpc::lcmt_robot_state& state) {
     if (!failure.empty() || g_stop) return;
-    if (state->seq <= last_seq) {  // the lockstep simulator repeats an unanswered state
+    if (state.seq <= last_seq) {  // the lockstep simulator repeats an unanswered state
       ++repeated;
       return;
     }
     std::string why;
     splitmpc::coordinator::StateCheck check;
     try {
-      check = mpc ? mpc->answer(*state, nowUs(), &why) : stand->answer(*state, nowUs(), &why);
+      check = mpc ? mpc->answer(state, nowUs(), &why) : stand->answer(state, nowUs(), &why);
     } catch (const std::exception& e) {
       failure = e.what();
       return;
     }
     if (check != splitmpc::coordinator::StateCheck::kOk) {
       ++refused;
-      if (refused <= 10) std::cerr << "splitmpc_coordinator: state seq " << state->seq << " refused: " << why << "\n";
+      if (refused <= 10) std::cerr << "splitmpc_coordinator: state seq " << state.seq << " refused: " << why << "\n";
       return;
     }
-    last_seq = state->seq;
-    last_sim_time = state->sim_time;
+    last_seq = state.seq;
+    last_sim_time = state.sim_time;
     lcm.publish(splitmpc::lcm_net::kJointCommandChannel, mpc ? &mpc->command() : &stand->command());
     if (mpc) lcm.publish(splitmpc::lcm_net::kTelemetryChannel, &mpc->telemetry());
     ++answered;
@@ -347,15 +349,18 @@ int main(int argc, char** argv) {
               << splitmpc::lcm_net::kRobotStateChannel << std::endl;
     const auto start = std::chrono::steady_clock::now();
     while (!g_stop && loop.failure.empty()) {
-      lcm.handleTimeout(100);
+      // Wait for a message, take every one that is queued, then answer the newest state.
+      splitmpc::lcmio::handleQueued(lcm, 100);
+      loop.answerPending();
       if (duration > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration)) break;
     }
     if (!loop.failure.empty() && !g_stop) {
       std::cerr << "splitmpc_coordinator: " << loop.failure << "\n";
       code = 1;
     }
-    std::cout << "splitmpc_coordinator: " << loop.received << " states received, " << loop.answered
+    std::cout << "splitmpc_coordinator: " << loop.states.received() << " states received, " << loop.answered
               << " commands sent, " << loop.refused << " states refused, " << loop.repeated << " repeats ignored, "
+              << loop.states.superseded() << " superseded by a newer one before their turn, "
               << loop.user_commands << " user commands taken, " << loop.user_refused << " refused, " << loop.garbage
               << " undecodable packets dropped\n";
     if (mpc && !mpc->cycleSeconds().empty()) {

@@ -1,5 +1,5 @@
 # Tests of the LCM types (label lcm).
-add_executable(test_lcm test_lcm_types.cpp)
+add_executable(test_lcm test_lcm_types.cpp test_latest_message.cpp)
 target_link_libraries(test_lcm PRIVATE splitmpc_lcm Catch2::Catch2WithMain)
 # The udpm:// round trip must never reach a real network: every test command of
 # this executable (and Catch2's discovery) runs inside a fresh private namespace.
