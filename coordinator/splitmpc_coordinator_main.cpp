@@ -74,7 +74,9 @@ const char* kUsage =
     "                        and the base pose and twist\n"
     "  --record-cycles N     cycles the CSV records are preallocated for (default 30000 = 10 min\n"
     "                        at 50 Hz; later cycles are not recorded)\n"
-    "  --period S            MPC period for the deadline count, s (default 0.02: 50 Hz)\n"
+    "  --period S            control period, s (default 0.02: 50 Hz): one state answered per period\n"
+    "                        (the first of each; a real-time simulator publishes faster), and the\n"
+    "                        deadline of a cycle\n"
     "  --solver-timeout MS   a solver silent this long after start-up is hung: it is replaced (500)\n"
     "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n"
     "Prints 'splitmpc_coordinator: ready' once it listens. Exit codes: 0 ended by signal or\n"
@@ -94,6 +96,10 @@ double number(const std::string& flag, const std::string& text, double lo, doubl
   return v;
 }
 
+/// s: a state this much before the next control period counts as in it (simulated time is a sum of
+/// physics steps of at least 1e-4 s).
+constexpr double kPeriodSlack = 1e-5;
+
 /// Bounds of number() for a value whose range another check owns.
 constexpr double kAny = std::numeric_limits<double>::max();
 
@@ -110,12 +116,13 @@ double percentile(std::vector<double> v, double p) {
 
 /// Answers states with the stand controller or the MPC (exactly one of them set).
 struct Loop {
-  Loop(splitmpc::coordinator::StandController* s, splitmpc::coordinator::MpcController* m, lcm::LCM& l)
-      : stand(s), mpc(m), lcm(l) {}
+  Loop(splitmpc::coordinator::StandController* s, splitmpc::coordinator::MpcController* m, lcm::LCM& l, double p)
+      : stand(s), mpc(m), lcm(l), period(p) {}
   splitmpc::coordinator::StandController* stand = nullptr;
   splitmpc::coordinator::MpcController* mpc = nullptr;
   lcm::LCM& lcm;
-  long answered = 0, refused = 0, repeated = 0, user_commands = 0, user_refused = 0, garbage = 0;
+  double period;  // s: one state answered per control period (its simulated time at least this after the last)
+  long answered = 0, refused = 0, repeated = 0, early = 0, user_commands = 0, user_refused = 0, garbage = 0;
   int64_t last_seq = -1;
   std::string failure;
   splitmpc::lcmio::LatestMessage<splitmpc::lcmt_robot_state> states;  // the newest state not yet answered
@@ -170,6 +177,12 @@ struct Loop {
     if (!failure.empty() || g_stop) return;
     if (state.seq <= last_seq) {  // the lockstep simulator repeats an unanswered state
       ++repeated;
+      return;
+    }
+    // A real-time simulator publishes faster than the control period: the controller runs once per
+    // period, on the first state of the next one (the slack covers the rounding of simulated time).
+    if (last_seq >= 0 && state.sim_time < last_sim_time + period - kPeriodSlack) {
+      ++early;
       return;
     }
     std::string why;
@@ -342,7 +355,7 @@ int main(int argc, char** argv) {
     }
     lcm::LCM lcm(url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + url);
-    Loop loop{stand_controller.get(), mpc.get(), lcm};
+    Loop loop{stand_controller.get(), mpc.get(), lcm, period};
     lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Loop::onStateRaw, &loop);
     lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Loop::onUserCommandRaw, &loop);
     std::cout << "splitmpc_coordinator: ready, robot " << robot.name << ", mode " << mode << ", listening on "
@@ -360,7 +373,8 @@ int main(int argc, char** argv) {
     }
     std::cout << "splitmpc_coordinator: " << loop.states.received() << " states received, " << loop.answered
               << " commands sent, " << loop.refused << " states refused, " << loop.repeated << " repeats ignored, "
-              << loop.states.superseded() << " superseded by a newer one before their turn, "
+              << loop.states.superseded() << " superseded by a newer one before their turn, " << loop.early
+              << " before their control period, "
               << loop.user_commands << " user commands taken, " << loop.user_refused << " refused, " << loop.garbage
               << " undecodable packets dropped\n";
     if (mpc && !mpc->cycleSeconds().empty()) {
