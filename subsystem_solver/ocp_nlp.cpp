@@ -85,6 +85,9 @@ OcpNlp::OcpNlp(const OcpProblem& problem) : p_(problem), L_(problem.layout), dat
   xu_ = Eigen::VectorXd::Zero(n_);
   gl_ = Eigen::VectorXd::Zero(m_);
   gu_ = Eigen::VectorXd::Zero(m_);
+  scale_x_ = Eigen::VectorXd::Zero(n_);
+  scale_grad_ = Eigen::VectorXd::Zero(n_);
+  row_scale_ = Eigen::VectorXd::Ones(m_);
   result_.x = Eigen::VectorXd::Zero(n_);
   result_.z_l = Eigen::VectorXd::Zero(n_);
   result_.z_u = Eigen::VectorXd::Zero(n_);
@@ -752,6 +755,49 @@ bool OcpNlp::get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, boo
   }
   if (init_lambda)
     for (int i = 0; i < m_; ++i) lambda[i] = start_duals_ ? start_lambda_[i] : 0.0;
+  return true;
+}
+
+bool OcpNlp::get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index, Ipopt::Number*,
+                                    bool& use_g_scaling, Ipopt::Index, Ipopt::Number* g_scaling) {
+  // The starting point as Ipopt's adapter evaluates it: fixed variables (lower == upper bound,
+  // made parameters) at their bound.
+  get_bounds_info(n_, xl_.data(), xu_.data(), m_, gl_.data(), gu_.data());
+  get_starting_point(n_, true, scale_x_.data(), false, nullptr, nullptr, m_, false, nullptr);
+  for (int i = 0; i < n_; ++i)
+    if (xl_[i] == xu_[i]) scale_x_[i] = xl_[i];
+  obj_scaling = 1.0;
+  if (eval_grad_f(n_, scale_x_.data(), true, scale_grad_.data())) {
+    double max_grad = 0.0;
+    for (int i = 0; i < n_; ++i)
+      if (xl_[i] != xu_[i]) max_grad = std::max(max_grad, std::abs(scale_grad_[i]));
+    if (max_grad > kScalingMaxGradient) obj_scaling = kScalingMaxGradient / max_grad;
+    obj_scaling = std::max(obj_scaling, kScalingMinFactor);
+  }
+  use_x_scaling = false;
+  if (!start_duals_ || !row_scale_set_) {
+    if (jac_rows_.empty()) {  // the first (cold) solve
+      jac_rows_.resize(static_cast<std::size_t>(nnz_jac_));
+      jac_values_ = Eigen::VectorXd::Zero(nnz_jac_);
+      std::vector<Ipopt::Index> cols(static_cast<std::size_t>(nnz_jac_));
+      eval_jac_g(n_, nullptr, false, m_, nnz_jac_, jac_rows_.data(), cols.data(), nullptr);
+    }
+    row_scaling_ = false;
+    row_scale_.setZero();
+    if (eval_jac_g(n_, scale_x_.data(), true, m_, nnz_jac_, nullptr, nullptr, jac_values_.data())) {
+      for (int e = 0; e < nnz_jac_; ++e) {
+        double& r = row_scale_[jac_rows_[static_cast<std::size_t>(e)]];
+        r = std::max(r, std::abs(jac_values_[e]));
+      }
+      row_scaling_ = row_scale_.maxCoeff() > kScalingMaxGradient;
+    }
+    for (int i = 0; i < m_; ++i)
+      row_scale_[i] = row_scale_[i] > kScalingMaxGradient ? std::max(kScalingMaxGradient / row_scale_[i], kScalingMinFactor) : 1.0;
+    row_scale_set_ = true;
+  }
+  use_g_scaling = row_scaling_;
+  if (row_scaling_)
+    for (int i = 0; i < m_; ++i) g_scaling[i] = row_scale_[i];
   return true;
 }
 

@@ -91,6 +91,19 @@ class OcpNlp : public Ipopt::TNLP {
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
               const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index* iRow,
               Ipopt::Index* jCol, Ipopt::Number* values) override;
+  /// Ipopt's gradient-based scaling (nlp_scaling_method user-scaling, SubsystemSolver): the
+  /// objective factor min(1, kScalingMaxGradient / max |grad f|) over the free variables at the
+  /// starting point, as Ipopt computes it, at every solve; the rows' factors min(1,
+  /// kScalingMaxGradient / max_j |J_ij|) from the Jacobian at the last cold solve's starting point
+  /// (none when no row exceeds the bound). This spares a warm solve the Jacobian evaluation that
+  /// Ipopt's own gradient-based scaling makes at every start.
+  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index n,
+                              Ipopt::Number* x_scaling, bool& use_g_scaling, Ipopt::Index m,
+                              Ipopt::Number* g_scaling) override;
+  /// The bound on a scaled gradient entry (Ipopt's nlp_scaling_max_gradient default).
+  static constexpr double kScalingMaxGradient = 100.0;
+  /// The smallest scaling factor (Ipopt's nlp_scaling_min_value default).
+  static constexpr double kScalingMinFactor = 1e-8;
   void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number* z_L,
                          const Ipopt::Number* z_U, Ipopt::Index m, const Ipopt::Number* g,
                          const Ipopt::Number* lambda, Ipopt::Number obj_value, const Ipopt::IpoptData* ip_data,
@@ -158,7 +171,13 @@ class OcpNlp : public Ipopt::TNLP {
   std::vector<Eigen::MatrixXd> Hq_;     // per node: nq_own x nq_own GN block of q_k
   long x_version_ = 0, hess_version_ = -1, grad_version_ = -1;
 
-  Eigen::VectorXd xl_, xu_, gl_, gu_;   // bounds scratch of finalize_solution
+  Eigen::VectorXd xl_, xu_, gl_, gu_;   // bounds scratch of finalize_solution and the scaling
+
+  // Scaling (get_scaling_parameters).
+  Eigen::VectorXd scale_x_, scale_grad_;  // n: the starting point as Ipopt evaluates it, its gradient
+  std::vector<Ipopt::Index> jac_rows_;    // nnz: row of each Jacobian entry
+  Eigen::VectorXd jac_values_, row_scale_;  // nnz; m: the rows' factors
+  bool row_scaling_ = false, row_scale_set_ = false;
   Result result_;
   double eval_seconds_ = 0.0;
 };

@@ -23,6 +23,9 @@ SubsystemSolver::SubsystemSolver(const OcpProblem& problem) : problem_(problem) 
   // Iterative refinement only when a solve's residual ratio is above residual_ratio_max (the
   // Riccati recursion refines its own solves; Ipopt's default of one step doubles the solves).
   o.SetIntegerValue("min_refinement_steps", 0);
+  // Ipopt's gradient-based scaling, computed by the NLP (OcpNlp::get_scaling_parameters) without
+  // the Jacobian evaluation Ipopt's own makes at the start of every solve.
+  o.SetStringValue("nlp_scaling_method", "user-scaling");
   o.SetStringValue("hessian_approximation", s.hessian == HessianMode::LimitedMemory ? "limited-memory" : "exact");
   o.SetNumericValue("tol", s.tol);
   o.SetNumericValue("constr_viol_tol", s.constr_viol_tol);

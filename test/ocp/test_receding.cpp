@@ -88,3 +88,77 @@ TEST_CASE("receding: capped at 3 iterations per cycle the plans stay feasible", 
   // 1e-4: the MPC goal of issue 4 for a capped warm solve (row units, see SolveResult).
   CHECK(*std::max_element(loop.warm_violation.begin(), loop.warm_violation.end()) <= 1e-4);
 }
+
+namespace {
+
+/// Cold solve, then `cycles` capped warm MPC cycles (as run() above), twice: with the NLP's own
+/// scaling (OcpNlp::get_scaling_parameters, shipped) and with Ipopt's gradient-based scaling; the
+/// largest difference of the two plans over the cycles, and whether any Jacobian row of the first
+/// start exceeds the scaling bound (so that the rows are scaled).
+struct ScalingComparison {
+  double max_difference = 0.0;
+  int accepted = 0, iterations_differ = 0;
+  bool rows_scaled = false;
+};
+
+ScalingComparison compareScaling(const ocp::OcpSettings& settings, int cycles) {
+  const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
+  const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
+  ocp::SubsystemSolver own(problem), ipopt(problem);
+  ipopt.application().Options()->SetStringValue("nlp_scaling_method", "gradient-based");
+  const ocp::OcpParameters par = ocp::makeParameters(problem);
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
+  const double t0 = 0.2;
+  ScalingComparison out;
+  {
+    ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0);
+    ocp::OcpNlp probe(problem);
+    probe.setReference(ref);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.layout.numVariables());
+    for (int k = 0; k <= settings.nodes; ++k) x.segment(problem.layout.x(k), problem.layout.nx()) = own.subsystemState(q, v);
+    out.rows_scaled = probe.denseJacobian(x).cwiseAbs().rowwise().maxCoeff().maxCoeff() > ocp::OcpNlp::kScalingMaxGradient;
+  }
+  for (int i = 0; i <= cycles; ++i) {
+    if (i > 0) {
+      own.planState(1, q, v);
+      for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);  // m/s, rad/s
+      own.shift();
+      ipopt.shift();
+    }
+    const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
+    const ocp::StartMode mode = i == 0 ? ocp::StartMode::Cold : ocp::StartMode::Warm;
+    const ocp::SolveResult a = own.solve(q, v, ref, par, mode), b = ipopt.solve(q, v, ref, par, mode);
+    out.accepted += a.accepted && b.accepted ? 1 : 0;
+    out.iterations_differ += a.iterations != b.iterations ? 1 : 0;
+    out.max_difference = std::max(out.max_difference, (own.solution() - ipopt.solution()).cwiseAbs().maxCoeff());
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("receding: the NLP's scaling is Ipopt's gradient-based scaling, without its Jacobian at every start",
+          "[receding]") {
+  // Shipped settings: no Jacobian row above the bound (the largest is about 21 for the quadruped),
+  // so the rows are unscaled and the objective factor is Ipopt's, computed at every start: the
+  // same plans bit for bit over a cold solve and 20 capped warm cycles.
+  const ScalingComparison shipped = compareScaling(test::settingsWithNodes(50), 20);
+  CHECK_FALSE(shipped.rows_scaled);
+  CHECK(shipped.accepted == 21);
+  CHECK(shipped.iterations_differ == 0);
+  CHECK(shipped.max_difference == 0.0);
+  // A Baumgarte gain of 400 1/s (with dt 2 ms, as gain * dt < 1 requires) puts the contact rows'
+  // entries above the bound: the rows are scaled
+  // from the cold start's Jacobian, exactly as Ipopt scales them there (the cold solve agrees bit
+  // for bit; later starts keep the cold start's row factors, where Ipopt recomputes them).
+  ocp::OcpSettings stiff = test::settingsWithNodes(20);
+  stiff.dt = 0.002;
+  stiff.baumgarte_gain = 400.0;
+  const ScalingComparison scaled = compareScaling(stiff, 0);
+  CHECK(scaled.rows_scaled);
+  CHECK(scaled.accepted == 1);
+  CHECK(scaled.iterations_differ == 0);
+  CHECK(scaled.max_difference == 0.0);
+}
