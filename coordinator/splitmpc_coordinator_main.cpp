@@ -30,6 +30,7 @@
 #include "lcmtypes/latest_message.hpp"
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
+#include "runtime/cpu_latency.hpp"
 #include "runtime/process_runtime.hpp"
 #include "subsystem_solver/partition.hpp"
 #include "subsystem_solver/settings.hpp"
@@ -292,6 +293,7 @@ int main(int argc, char** argv) {
   ::sigaction(SIGTERM, &sa, nullptr);
 
   std::unique_ptr<splitmpc::runtime::ProcessRuntime> rt;
+  std::unique_ptr<splitmpc::runtime::CpuLatencyRequest> latency;
   int code = 0;
   try {
     // A name from config/robots/, or a path to a robot YAML (anything with a '/').
@@ -318,6 +320,15 @@ int main(int argc, char** argv) {
       opt.run_id = run_id;
       opt.log_dir = log_dir;
       if (!cores_text.empty()) opt.cores = splitmpc::runtime::parseCores(cores_text, "--cores");
+      // Idle CPUs poll instead of halting while the MPC runs: a solver waiting for its next
+      // request, or the simulator for its next step, resumes at once (runtime/cpu_latency.hpp).
+      latency = std::make_unique<splitmpc::runtime::CpuLatencyRequest>(0);
+      if (latency->held())
+        std::cout << "splitmpc_coordinator: CPU wake-up latency bound 0 us while the MPC runs ("
+                  << splitmpc::runtime::CpuLatencyRequest::kDevice << ")\n";
+      else
+        std::cout << "splitmpc_coordinator: no CPU wake-up latency bound (" << latency->error()
+                  << "): idle CPUs may halt between cycles, which lengthens real-time cycles\n";
       rt = std::make_unique<splitmpc::runtime::ProcessRuntime>(run, opt);
       driver = std::make_unique<splitmpc::admm::AdmmDriver>(run.robot, run.partition, run.ocp, run.admm,
                                                             rt->transportFactory());

@@ -6,6 +6,7 @@ add_library(splitmpc_runtime
   solver_service.cpp
   solver_processes.cpp
   process_runtime.cpp
+  cpu_latency.cpp
 )
 target_include_directories(splitmpc_runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(splitmpc_runtime PUBLIC splitmpc_coordinator splitmpc_ipc splitmpc_subsystem_solver)

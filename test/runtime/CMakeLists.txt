@@ -5,6 +5,7 @@ add_executable(splitmpc_test_runtime
   test_packing.cpp
   test_processes.cpp
   test_no_alloc.cpp
+  test_cpu_latency.cpp
 )
 target_link_libraries(splitmpc_test_runtime PRIVATE splitmpc_test_alloc_counter splitmpc_runtime Catch2::Catch2)
 target_include_directories(splitmpc_test_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test)
