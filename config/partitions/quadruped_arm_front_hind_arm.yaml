@@ -12,5 +12,6 @@ subsystems:
   - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}
   - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}
   - {name: arm, joints: [arm_j1, arm_j2, arm_j3, arm_j4, arm_j5, arm_j6], contacts: []}
-# Closed loop: 1 ADMM iteration of 3 Ipopt iterations per MPC cycle (docs/distributed.md, "Push trials").
-mpc: {admm_iterations: 1, ipopt_iterations: 3}
+# Closed loop: 1 ADMM iteration of 2 Ipopt iterations per MPC cycle, the real-time budget on 2 cores
+# (100 seeded push trials stand as with 3: docs/log.md, 2026-12-20, late night).
+mpc: {admm_iterations: 1, ipopt_iterations: 2}

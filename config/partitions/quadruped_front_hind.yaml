@@ -11,6 +11,6 @@ robot: quadruped
 subsystems:
   - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}
   - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}
-# Closed loop: 1 ADMM iteration of 3 Ipopt iterations per MPC cycle (docs/distributed.md,
-# "Share weight 100"; with share_weight 30 it took 2 x 2 to hold a sideways push).
-mpc: {admm_iterations: 1, ipopt_iterations: 3}
+# Closed loop: 1 ADMM iteration of 2 Ipopt iterations per MPC cycle, the real-time budget on 2 cores
+# (100 seeded push trials stand as with 3: docs/log.md, 2026-12-20, late night).
+mpc: {admm_iterations: 1, ipopt_iterations: 2}
