@@ -3,7 +3,7 @@
 // coordinator, solver processes) in its own private network namespace, on a snapshot of the
 // executables (build/bench/paper/bin), trot at 0.3 m/s with random pushes up to 30 N, N = 50,
 // dt = 0.01 s, one MPC cycle (distributed: the partition's `mpc` budget, shipped one ADMM
-// iteration of 3 Ipopt iterations per subsystem, else one ADMM iteration of config/admm.yaml's
+// iteration of 2 Ipopt iterations per subsystem, else one ADMM iteration of config/admm.yaml's
 // ipopt_iterations; centralized: solver.max_iter) per 20 ms control period; the arm robot
 // follows its end-effector spiral. The coordinator writes one CSV row
 // per cycle (--cycle-csv: wall-clock cycle, residual, mode, per-subsystem solve time) and the
@@ -13,7 +13,8 @@
 //   lockstep   centralized and distributed (default partition), seeds 1..--seeds: cycle p50, p90,
 //              p99, max (pooled over the seeds), fell, fallback and safe-stand cycles, per-subsystem
 //              solve time p50, coordination overhead (cycle minus the longest solve of the cycle);
-//   realtime   centralized and distributed, seed 1, states at 50 Hz (simulator --state-rate 50):
+//   realtime   centralized and distributed, seed 1, the simulator's shipped state rate (the
+//              coordinator answers the first state of each 20 ms period):
 //              cycle p99 and the share of cycles over the 20 ms period;
 //   scaling    distributed with every process pinned to core 0 (taskset -c 0, --cores 0) against
 //              the 2-core run of the same seed; the per-leg partition (one subsystem per leg, plus
@@ -116,8 +117,7 @@ void execute(Run& r, const std::string& source, double duration) {
   coordinator += " --cycle-csv '" + r.dir + "/cycles.csv' --joint-csv '" + r.dir + "/joints.csv' --run-id paper" +
                  std::to_string(::getpid()) + "_" + r.tag;
   char sim[160];
-  std::snprintf(sim, sizeof sim, "--duration %g --seed %d --clock %s%s", duration, r.seed, r.clock.c_str(),
-                r.clock == "realtime" ? " --state-rate 50" : "");
+  std::snprintf(sim, sizeof sim, "--duration %g --seed %d --clock %s", duration, r.seed, r.clock.c_str());
   const std::string cmd = "cd '" + source + "' && OPENBLAS_NUM_THREADS=1 " +
                           (r.one_core ? "taskset -c 0 " : "") + "scripts/netns-run bash scripts/lib/demo-inside.sh '" +
                           r.dir + "' " + r.robot + " '' " + coordinator + " -- " + sim + " > '" + r.dir +
@@ -378,13 +378,13 @@ int main(int argc, char** argv) {
                    "ms", "wall time of the subsystem's Ipopt call, core " + std::to_string(rs.front()->cores[i]));
       report.add(key + ".overhead_p50_ms", 1e3 * splitmpc::bench::summarize(overhead).p50, "ms",
                  "coordination overhead: cycle minus the longest solve of the cycle");
-      // Real time: states at 50 Hz, the simulator paced by the wall clock.
+      // Real time: the simulator paced by the wall clock, one MPC cycle per period.
       for (const Run* r : select([&](const Run& x) { return x.robot == robot && x.mode == mode && x.clock == "realtime"; })) {
         const auto rt = splitmpc::bench::summarize(r->cycle_s);
         const double share = rt.count ? r->misses / static_cast<double>(rt.count) : NAN;
         const bool target = robot == "quadruped" && mode == "distributed";
         char rt_what[320];
-        std::snprintf(rt_what, sizeof rt_what, "real time, states at 50 Hz, %zu cycles, fell %s, %g fallback and %g safe-stand cycles",
+        std::snprintf(rt_what, sizeof rt_what, "real time, one cycle per 20 ms period, %zu cycles, fell %s, %g fallback and %g safe-stand cycles",
                       rt.count, r->fell > 0.5 ? "yes" : "no", r->fallback, r->safe_stand);
         report.add(key + ".realtime_cycle_p99_ms", 1e3 * rt.p99, "ms",
                    std::string(rt_what) + (target ? "; " + goal(1e3 * rt.p99 <= 20.0, "<= 20 ms on " + cores_text) : ""));
