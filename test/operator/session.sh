@@ -22,9 +22,15 @@
 #     of the command (values and reasons below);
 #   no fall; every state answered once and no process or segment left (scenario_lib.sh check_run);
 #   the teleop left on q with exit code 0 and the terminal restored (the driver).
-#   session.sh SOURCE_DIR BUILD_DIR [KEEP_DIR]   (KEEP_DIR: the run's logs and CSV files are copied there)
+#   session.sh SOURCE_DIR BUILD_DIR [KEEP_DIR [realtime [ROBOT [STRETCH]]]]
+# KEEP_DIR: the run's logs and CSV files are copied there ('' for none). `realtime`: the live
+# session, the simulator paced by the wall clock (a measurement, not in ctest: the checks are the
+# same except that states published between control periods are not answered), for ROBOT
+# (default quadruped) with every key time multiplied by STRETCH (default 1; 2.35 makes it 20 s);
+# it ends with the coordinator's cycle p50 and p99 and its deadline misses.
 set -euo pipefail
-src=$1 build=$2 keep=${3:-}
+src=$1 build=$2 keep=${3:-} clock=${4:-lockstep} robot=${5:-quadruped} stretch=${6:-1}
+case $clock in lockstep|realtime) ;; *) echo "session.sh: clock '$clock' (expected lockstep or realtime)"; exit 2 ;; esac
 logs=$(mktemp -d)
 trap '[ -z "$keep" ] || cp -r "$logs/." "$keep/"; rm -rf "$logs"' EXIT
 cd "$src"
@@ -41,32 +47,45 @@ source "$src/test/scenario/scenario_lib.sh"
 # window (1 s) is mostly standing still.
 SETTLE=0.5 VX_TOL=0.1 WZ_TOL=0.15
 # phase: key time, end, forward velocity, yaw rate, gait
-phases="0.5 1.5 0 0 trot
+phases=$(awk -v s="$stretch" '{ printf "%g %g %s %s %s\n", $1 * s, $2 * s, $3, $4, $5 }' <<'PHASES'
+0.5 1.5 0 0 trot
 1.5 3.0 0.3 0 trot
 3.0 4.5 0.5 0 trot
 4.5 6.0 0.5 0.5 trot
 6.0 7.5 0 0 trot
-7.5 8.5 0 0 crawl"
+7.5 8.5 0 0 crawl
+PHASES
+)
+at() { awk -v t="$1" -v s="$stretch" 'BEGIN { printf "%g", t * s }'; }
+end=$(at 8.5)
 
 dir=$logs/session id=operator_session_$$
 mkdir -p "$dir"
 # Inside one namespace: the driver (which starts the teleop) in the background, the launcher of
 # coordinator and simulator in the foreground; then the driver's verdict.
 SPLITMPC_BUILD=$build scripts/netns-run bash -c '
-  dir=$1 build=$2 id=$3
-  "$build/test/operator/splitmpc_test_operator_session_driver" "$dir" 8.5 "$build/operator/splitmpc_teleop" \
-    --robot quadruped --gait stand -- 0.5=1 1.5=www 3.0=ww 4.5=jjjjj "6.0= " 7.5=3 > "$dir/driver.txt" 2>&1 &
+  dir=$1 build=$2 id=$3 robot=$4 clock=$5 end=$6
+  shift 6
+  "$build/test/operator/splitmpc_test_operator_session_driver" "$dir" "$end" "$build/operator/splitmpc_teleop" \
+    --robot "$robot" --gait stand -- "$@" > "$dir/driver.txt" 2>&1 &
   driver=$!
-  bash scripts/lib/demo-inside.sh "$dir" quadruped "" --run-id "$id" --joint-csv "$dir/joints.csv" \
-    --mode distributed --gait stand --velocity 0,0 -- --duration 8.5 --seed 3 --clock lockstep > "$dir/out.txt" 2>&1
+  bash scripts/lib/demo-inside.sh "$dir" "$robot" "" --run-id "$id" --joint-csv "$dir/joints.csv" \
+    --mode distributed --gait stand --velocity 0,0 -- --duration "$end" --seed 3 --clock "$clock" > "$dir/out.txt" 2>&1
   launcher=$?
   wait $driver
   driver_rc=$?
   echo "launcher exit $launcher, driver exit $driver_rc" >> "$dir/out.txt"
-  [ $launcher = 0 ] && [ $driver_rc = 0 ]' session "$dir" "$build" "$id" \
+  [ $launcher = 0 ] && [ $driver_rc = 0 ]' session "$dir" "$build" "$id" "$robot" "$clock" "$end" \
+  "$(at 0.5)=1" "$(at 1.5)=www" "$(at 3.0)=ww" "$(at 4.5)=jjjjj" "$(at 6.0)= " "$(at 7.5)=3" \
   || { cat "$dir/out.txt" "$dir/driver.txt" 2>/dev/null; fail "session: launcher or driver failed"; }
 cat "$dir/out.txt" "$dir/driver.txt"
-check_run session "$dir" "$id" 425
+if [ "$clock" = lockstep ]; then
+  check_run session "$dir" "$id" 425
+else
+  grep -q "ended: completed" "$dir/out.txt" || fail "session: simulator did not complete"
+  grep -q "splitmpc_coordinator: solver processes ended, segment removed" "$dir/out.txt" || fail "session: shutdown line"
+  [ ! -e "/dev/shm/splitmpc_$id" ] || fail "session: segment left behind"
+fi
 teleop_pid=$(grep -oE "teleop pid [0-9]+" "$dir/driver.txt" | awk '{print $3}')
 [ -n "$teleop_pid" ] || fail "session: the driver did not report the teleop's pid"
 ! kill -0 "$teleop_pid" 2>/dev/null || fail "session: the teleop (pid $teleop_pid) outlived the run"
@@ -152,4 +171,5 @@ echo "$phases" | awk -v csv="$dir/joints.csv" -v settle=$SETTLE -v vtol=$VX_TOL 
     exit bad
   }' || fail "session: the robot did not follow the commands within the tolerances"
 grep -q "left on q with exit code 0, terminal restored" "$dir/driver.txt" || fail "session: the teleop did not leave cleanly"
-echo "operator session: passed"
+[ "$clock" = lockstep ] || grep -E "MPC cycles, cycle p50" "$dir/coordinator.log"
+echo "operator session: passed ($robot, $clock, ${end} s)"
