@@ -674,9 +674,10 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
   return ok;
 }
 
-IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference) {
+IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
+                                    int ipopt_cap) {
   IterationRecord rec;
-  const int cap = core_->settings().ipopt_iterations;
+  const int cap = ipopt_cap > 0 ? ipopt_cap : core_->settings().ipopt_iterations;
   transport_->setTick(q0, v0, reference, tick_);
   ++iteration_;
   // All parameters from the previous iterate first (Jacobi order: each solve independent).
@@ -702,10 +703,11 @@ IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::Vect
   return rec;
 }
 
-std::vector<IterationRecord> AdmmDriver::run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference) {
+std::vector<IterationRecord> AdmmDriver::run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
+                                           int ipopt_cap) {
   std::vector<IterationRecord> out;
   for (int n = 0; n < core_->settings().max_iterations; ++n) {
-    out.push_back(iterate(q0, v0, reference));
+    out.push_back(iterate(q0, v0, reference, ipopt_cap));
     if (out.back().residuals.primal < core_->settings().epsilon) break;
   }
   return out;

@@ -302,9 +302,12 @@ class AdmmDriver {
   /// Same with staticGuess(q0, v0, reference).
   bool initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
   /// One ADMM iteration from the robot state (q0 nq, v0 nv) (requires initialize()).
-  IterationRecord iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
+  /// ipopt_cap > 0: each local solve's Ipopt iteration cap instead of settings.ipopt_iterations.
+  IterationRecord iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
+                          int ipopt_cap = 0);
   /// Iterates until ||r||_2 < epsilon or max_iterations; returns every iteration's record.
-  std::vector<IterationRecord> run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
+  std::vector<IterationRecord> run(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
+                                   int ipopt_cap = 0);
   /// After subsystem i's solver was replaced (its warm start lost): forgets every pending job, then
   /// solves subsystem i cold from (q0, v0) with its current ADMM parameters and takes its plan as
   /// its iterate. Returns that solve's result. The other subsystems and the core are unchanged.

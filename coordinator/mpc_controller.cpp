@@ -55,7 +55,23 @@ const ocp::Reference& MpcController::referenceAt(double t, const Eigen::VectorXd
 void MpcController::start(const Eigen::VectorXd& q, const Eigen::VectorXd& v, double t) {
   const ocp::Reference& ref = referenceAt(t, q);
   driver_.initialize(q, v, ref);
-  const std::vector<admm::IterationRecord> run = driver_.run(q, v, ref);
+  std::vector<admm::IterationRecord> run = driver_.run(q, v, ref);
+  auto anyRejected = [](const admm::IterationRecord& r) {
+    for (const auto& s : r.solves)
+      if (!s.accepted) return true;
+    return false;
+  };
+  // The first ADMM iteration adds the consensus to the cold solves; from a fast command's cold
+  // plans the capped local solves may stay above their acceptance bound, and a rejected solve
+  // leaves its iterate (and so the next iteration's problem) as it was. Then the start-up runs
+  // again with local solves to convergence (settings.cold_max_iter): slower, once.
+  startup_converged_ = run.empty() || anyRejected(run.back());
+  if (startup_converged_) {
+    for (const auto& r : run)
+      for (const auto& s : r.solves) rejected_ += s.accepted ? 0 : 1;
+    driver_.initialize(q, v, ref);
+    run = driver_.run(q, v, ref, driver_.problem(0).settings.cold_max_iter);
+  }
   for (const auto& r : run)
     for (const auto& s : r.solves) rejected_ += s.accepted ? 0 : 1;
   startup_iterations_ = static_cast<int>(run.size());

@@ -87,6 +87,10 @@ class MpcController {
   const std::vector<double>& residuals() const { return residual_; }  ///< ||r||_2 after each cycle
   int startupIterations() const { return startup_iterations_; }
   double startupResidual() const { return startup_residual_; }
+  /// Whether the start-up ran again with converged local solves: its last ADMM iteration with the
+  /// cycle's Ipopt cap had a rejected local solve (a command the capped solves could not follow
+  /// from the cold solves, e.g. starting at more than 0.3 m/s).
+  bool startupConverged() const { return startup_converged_; }
   long rejectedSolves() const { return rejected_; }
   /// Cycles commanded from a shifted previous plan, and cycles in the safe stand, since start.
   long fallbackCycles() const { return fallback_cycles_; }
@@ -127,6 +131,7 @@ class MpcController {
   std::vector<double> cycle_s_, residual_;
   int startup_iterations_ = 0;
   double startup_residual_ = 0.0;
+  bool startup_converged_ = false;
   long rejected_ = 0;
   std::function<void(int)> recover_;
   long restarts_ = 0;

@@ -361,7 +361,8 @@ int main(int argc, char** argv) {
                   << runtime->processes().pids()[static_cast<std::size_t>(i)] << ") in " << took << " s\n";
       });
       std::cout << "splitmpc_coordinator: start-up (cold solves + " << mpc->startupIterations()
-                << " ADMM iterations, ||r|| " << mpc->startupResidual() << ") took "
+                << " ADMM iterations" << (mpc->startupConverged() ? " with local solves to convergence" : "")
+                << ", ||r|| " << mpc->startupResidual() << ") took "
                 << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
     }
     lcm::LCM lcm(url);

@@ -257,3 +257,56 @@ TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, sol
   CHECK(std::stod(j[1][base + 3]) == Approx(q0[3]));          // quaternion w first, as in q
   for (std::size_t d = 7; d < 13; ++d) CHECK(std::stod(j[1][base + d]) == Approx(0.0).margin(1e-12));
 }
+
+namespace {
+
+/// The distributed MPC with the shipped partition, settings and cycle budget (N = 50) answering one
+/// standing state while commanded to trot at `velocity` m/s.
+struct StartUp {
+  bool converged = false;
+  double residual = 0.0;
+  long rejected_first_cycle = 0, fallback = 0;
+};
+
+StartUp startAt(double velocity) {
+  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+  const ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  const std::string partition = ocp::partitionPath("quadruped_front_hind");
+  as.ipopt_iterations = ocp::loadCycleBudget(partition).ipopt_iterations;
+  admm::AdmmDriver driver(robot, ocp::loadPartition(partition, robot), os, as);
+  coordinator::MpcSettings ms;
+  ms.gait = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
+  ms.gait.gait = "trot";
+  ms.gait.velocity = Eigen::Vector2d(velocity, 0.0);
+  coordinator::MpcController mpc(driver, robot, ms);
+  std::string why;
+  REQUIRE(mpc.answer(testing::robotStateMessage(robot, robot.nominalConfiguration(), 0, 0.0), 0, &why) ==
+          coordinator::StateCheck::kOk);
+  StartUp out;
+  out.converged = mpc.startupConverged();
+  out.residual = mpc.startupResidual();
+  for (const auto& s : driver.lastSolves()) out.rejected_first_cycle += s.accepted ? 0 : 1;
+  out.fallback = mpc.fallbackCycles();
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a start-up whose capped local solves are rejected runs again with converged ones", "[mpc]") {
+  // At the paper's 0.3 m/s the capped start-up succeeds and is kept as it is.
+  const StartUp slow = startAt(0.3);
+  CHECK_FALSE(slow.converged);
+  CHECK(slow.residual < 0.05);
+  CHECK(slow.rejected_first_cycle == 0);
+  // At 0.5 m/s the first ADMM iteration's capped solves stay above their acceptance bound (a
+  // violation of about 1.3 against 0.5) and, rejected, never move: the residual stayed at 1.71 and
+  // every cycle was a fallback. Run again to convergence, the start-up ends with the consensus
+  // (0.008 measured; bound 0.05, the capped 0.3 m/s start-up's order) and the first cycle's capped
+  // solves are accepted.
+  const StartUp fast = startAt(0.5);
+  CHECK(fast.converged);
+  CHECK(fast.residual < 0.05);
+  CHECK(fast.rejected_first_cycle == 0);
+  CHECK(fast.fallback == 0);
+}
