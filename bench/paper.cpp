@@ -70,6 +70,7 @@ struct Run {
   bool ok = false;
   double fell = NAN, velocity = NAN, ee = NAN, late = NAN;
   double other_cpu = NAN;  // share of the machine's CPU used by other processes during the run
+  double steal = NAN;      // share of the machine's CPU time the host took from this VM during the run
   double fallback = NAN, safe_stand = NAN, rejected = NAN, misses = NAN;
   std::vector<std::string> subsystems;
   std::vector<int> cores;                    // per subsystem, from the coordinator's log
@@ -85,8 +86,10 @@ std::vector<std::string> split(const std::string& line, char sep) {
   return out;
 }
 
-/// The machine's busy and total CPU time so far, s (from /proc/stat).
-void machineCpu(double& busy, double& total) {
+/// The machine's busy, stolen and total CPU time so far, s (from /proc/stat: user nice system idle
+/// iowait irq softirq steal). Steal is time a virtual CPU was ready to run but the host ran
+/// something else.
+void machineCpu(double& busy, double& total, double& steal) {
   std::ifstream f("/proc/stat");
   std::string cpu;
   f >> cpu;
@@ -94,9 +97,9 @@ void machineCpu(double& busy, double& total) {
   for (double& x : v) f >> x;
   total = 0;
   for (double x : v) total += x;
-  busy = total - v[3] - v[4];  // idle, iowait
+  busy = total - v[3] - v[4] - v[7];  // not idle, iowait or steal
   const double hz = static_cast<double>(sysconf(_SC_CLK_TCK));
-  busy /= hz, total /= hz;
+  busy /= hz, total /= hz, steal = v[7] / hz;
 }
 
 /// CPU time (user + system, s) of this process's waited-for descendants so far.
@@ -122,16 +125,19 @@ void execute(Run& r, const std::string& source, double duration) {
                           (r.one_core ? "taskset -c 0 " : "") + "scripts/netns-run bash scripts/lib/demo-inside.sh '" +
                           r.dir + "' " + r.robot + " '' " + coordinator + " -- " + sim + " > '" + r.dir +
                           "/out.txt' 2>&1";
-  double busy0, total0, busy1, total1;
+  double busy0, total0, busy1, total1, steal0, steal1;
   const double ours0 = childrenCpu();
-  machineCpu(busy0, total0);
+  machineCpu(busy0, total0, steal0);
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = std::system(cmd.c_str());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  machineCpu(busy1, total1);
+  machineCpu(busy1, total1, steal1);
   // Busy CPU time of the machine minus that of the run's own processes (every one of them is a
   // waited-for descendant), over the CPU time there was.
-  if (total1 > total0) r.other_cpu = std::max(0.0, (busy1 - busy0) - (childrenCpu() - ours0)) / (total1 - total0);
+  if (total1 > total0) {
+    r.other_cpu = std::max(0.0, (busy1 - busy0) - (childrenCpu() - ours0)) / (total1 - total0);
+    r.steal = (steal1 - steal0) / (total1 - total0);
+  }
 
   const std::string sim_json = readFile(r.dir + "/simulator.json"), coord_json = readFile(r.dir + "/coordinator.json");
   r.fell = summaryValue(sim_json, "fell");
@@ -174,9 +180,9 @@ void execute(Run& r, const std::string& source, double duration) {
   r.ok = rc == 0 && std::isfinite(r.fell) && !r.cycle_s.empty();
   const auto st = splitmpc::bench::summarize(r.cycle_s);
   std::printf("paper: %-32s %s in %.0f s wall: %zu cycles, p50 %.1f ms, p99 %.1f ms; fell %s; fallback %g, "
-              "safe stand %g cycles; other processes used %.0f %% of the CPU meanwhile\n",
+              "safe stand %g cycles; other processes used %.0f %% of the CPU meanwhile, the host %.0f %%\n",
               r.tag.c_str(), r.ok ? "done" : "FAILED", wall, st.count, 1e3 * st.p50, 1e3 * st.p99,
-              r.fell > 0.5 ? "yes" : "no", r.fallback, r.safe_stand, 100 * r.other_cpu);
+              r.fell > 0.5 ? "yes" : "no", r.fallback, r.safe_stand, 100 * r.other_cpu, 100 * r.steal);
   if (!r.ok) std::fprintf(stderr, "paper: run %s failed (exit %d); see %s/out.txt\n", r.tag.c_str(), rc, r.dir.c_str());
   std::fflush(stdout);
 }
@@ -384,8 +390,10 @@ int main(int argc, char** argv) {
         const double share = rt.count ? r->misses / static_cast<double>(rt.count) : NAN;
         const bool target = robot == "quadruped" && mode == "distributed";
         char rt_what[320];
-        std::snprintf(rt_what, sizeof rt_what, "real time, one cycle per 20 ms period, %zu cycles, fell %s, %g fallback and %g safe-stand cycles",
-                      rt.count, r->fell > 0.5 ? "yes" : "no", r->fallback, r->safe_stand);
+        std::snprintf(rt_what, sizeof rt_what,
+                      "real time, one cycle per 20 ms period, %zu cycles, fell %s, %g fallback and %g safe-stand cycles, "
+                      "host steal %.1f %% of the machine",
+                      rt.count, r->fell > 0.5 ? "yes" : "no", r->fallback, r->safe_stand, 100 * r->steal);
         report.add(key + ".realtime_cycle_p99_ms", 1e3 * rt.p99, "ms",
                    std::string(rt_what) + (target ? "; " + goal(1e3 * rt.p99 <= 20.0, "<= 20 ms on " + cores_text) : ""));
         report.add(key + ".deadline_miss_share", share, "-",
@@ -456,6 +464,11 @@ int main(int argc, char** argv) {
     if (std::isfinite(r.other_cpu)) other_max = std::max(other_max, r.other_cpu);
   report.add("machine.other_cpu_share_max", other_max, "-",
              "largest share of the machine's CPU that processes outside a run used during it (others' work on the same cores)");
+  double steal_max = 0;
+  for (const Run& r : runs)
+    if (std::isfinite(r.steal)) steal_max = std::max(steal_max, r.steal);
+  report.add("machine.steal_share_max", steal_max, "-",
+             "largest share of the machine's CPU time the host took from this VM during a run (steal; ~0 on a quiet host)");
   report.write(out_dir);
   std::printf("paper: per-run CSV files in %s/<run>/, index %s/runs.csv (plots: scripts/figures)\n", dir.c_str(), dir.c_str());
   return all_ok ? 0 : 1;
