@@ -61,19 +61,21 @@ void MpcController::start(const Eigen::VectorXd& q, const Eigen::VectorXd& v, do
       if (!s.accepted) return true;
     return false;
   };
+  auto countRejected = [this](const std::vector<admm::IterationRecord>& records) {
+    for (const auto& r : records)
+      for (const auto& s : r.solves) rejected_ += s.accepted ? 0 : 1;
+  };
   // The first ADMM iteration adds the consensus to the cold solves; from a fast command's cold
   // plans the capped local solves may stay above their acceptance bound, and a rejected solve
   // leaves its iterate (and so the next iteration's problem) as it was. Then the start-up runs
   // again with local solves to convergence (settings.cold_max_iter): slower, once.
   startup_converged_ = run.empty() || anyRejected(run.back());
   if (startup_converged_) {
-    for (const auto& r : run)
-      for (const auto& s : r.solves) rejected_ += s.accepted ? 0 : 1;
+    countRejected(run);
     driver_.initialize(q, v, ref);
     run = driver_.run(q, v, ref, driver_.problem(0).settings.cold_max_iter);
   }
-  for (const auto& r : run)
-    for (const auto& s : r.solves) rejected_ += s.accepted ? 0 : 1;
+  countRejected(run);
   startup_iterations_ = static_cast<int>(run.size());
   startup_residual_ = run.empty() ? 0.0 : run.back().residuals.primal;
   started_ = true;

@@ -775,8 +775,8 @@ bool OcpNlp::get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scal
     obj_scaling = std::max(obj_scaling, kScalingMinFactor);
   }
   use_x_scaling = false;
-  if (!start_duals_ || !row_scale_set_) {
-    if (jac_rows_.empty()) {  // the first (cold) solve
+  if (!start_duals_ || jac_rows_.empty()) {  // a cold solve (the first one sizes the structure)
+    if (jac_rows_.empty()) {
       jac_rows_.resize(static_cast<std::size_t>(nnz_jac_));
       jac_values_ = Eigen::VectorXd::Zero(nnz_jac_);
       std::vector<Ipopt::Index> cols(static_cast<std::size_t>(nnz_jac_));
@@ -793,7 +793,6 @@ bool OcpNlp::get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scal
     }
     for (int i = 0; i < m_; ++i)
       row_scale_[i] = row_scale_[i] > kScalingMaxGradient ? std::max(kScalingMaxGradient / row_scale_[i], kScalingMinFactor) : 1.0;
-    row_scale_set_ = true;
   }
   use_g_scaling = row_scaling_;
   if (row_scaling_)

@@ -177,7 +177,7 @@ class OcpNlp : public Ipopt::TNLP {
   Eigen::VectorXd scale_x_, scale_grad_;  // n: the starting point as Ipopt evaluates it, its gradient
   std::vector<Ipopt::Index> jac_rows_;    // nnz: row of each Jacobian entry
   Eigen::VectorXd jac_values_, row_scale_;  // nnz; m: the rows' factors
-  bool row_scaling_ = false, row_scale_set_ = false;
+  bool row_scaling_ = false;
   Result result_;
   double eval_seconds_ = 0.0;
 };
