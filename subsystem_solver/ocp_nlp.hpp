@@ -51,6 +51,17 @@ class OcpNlp : public Ipopt::TNLP {
   };
   const Result& result() const { return result_; }
 
+  /// The iteration cap (Ipopt's max_iter, >= 1) of the next solve; resets the counts below. A
+  /// solve stopped by the cap returns its last iterate whatever the final convergence test finds,
+  /// so the Jacobian that test asks for at that iterate (and nothing else reads: finalize_solution
+  /// takes g and the multipliers) is answered with the values of the previous iterate instead of
+  /// an evaluation. Ipopt's reported final dual infeasibility is then the previous Jacobian's; the
+  /// returned primal-dual point is the same. 0: every Jacobian is evaluated.
+  void setIterationCap(int cap);
+  /// Jacobian evaluations computed and answered with the previous values since setIterationCap.
+  int jacobianEvaluations() const { return jac_evaluations_; }
+  int jacobianReuses() const { return jac_reuses_; }
+
   /// Seconds spent inside the eval_* callbacks since the last resetEvalTime().
   double evalSeconds() const { return eval_seconds_; }
   void resetEvalTime() { eval_seconds_ = 0.0; }
@@ -91,6 +102,12 @@ class OcpNlp : public Ipopt::TNLP {
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor, Ipopt::Index m,
               const Ipopt::Number* lambda, bool new_lambda, Ipopt::Index nele_hess, Ipopt::Index* iRow,
               Ipopt::Index* jCol, Ipopt::Number* values) override;
+  /// Records the iteration and the restoration phase for setIterationCap.
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj_value,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu, Ipopt::Number d_norm,
+                             Ipopt::Number regularization_size, Ipopt::Number alpha_du, Ipopt::Number alpha_pr,
+                             Ipopt::Index ls_trials, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities* ip_cq) override;
   /// Ipopt's gradient-based scaling (nlp_scaling_method user-scaling, SubsystemSolver): the
   /// objective factor min(1, kScalingMaxGradient / max |grad f|) over the free variables at the
   /// starting point, as Ipopt computes it, at every solve; the rows' factors min(1,
@@ -178,6 +195,11 @@ class OcpNlp : public Ipopt::TNLP {
   std::vector<Ipopt::Index> jac_rows_;    // nnz: row of each Jacobian entry
   Eigen::VectorXd jac_values_, row_scale_;  // nnz; m: the rows' factors
   bool row_scaling_ = false;
+  // The capped solve's last Jacobian (setIterationCap).
+  int iteration_cap_ = 0, last_iteration_ = -1, jac_evaluations_ = 0, jac_reuses_ = 0;
+  bool restoration_ = false, have_jacobian_ = false, jacobian_finite_ = false;
+  Eigen::VectorXd last_g_x_;     // n: the point of the last eval_g (the accepted trial point)
+  Eigen::VectorXd last_jacobian_;  // nnz: the values of the last evaluated Jacobian
   Result result_;
   double eval_seconds_ = 0.0;
 };

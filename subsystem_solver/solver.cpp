@@ -93,7 +93,9 @@ SolveResult SubsystemSolver::solve(const Eigen::VectorXd& q0, const Eigen::Vecto
   nlp_->setStartingPoint(guess_x_, guess_zl_, guess_zu_, guess_lambda_, r.warm);
 
   Ipopt::OptionsList& o = *app_->Options();
-  o.SetIntegerValue("max_iter", max_iter >= 0 ? max_iter : (r.warm ? s.max_iter : s.cold_max_iter));
+  const int cap = max_iter >= 0 ? max_iter : (r.warm ? s.max_iter : s.cold_max_iter);
+  o.SetIntegerValue("max_iter", cap);
+  nlp_->setIterationCap(reuse_final_jacobian_ ? cap : 0);
   if (r.warm) {
     o.SetStringValue("warm_start_init_point", "yes");
     o.SetNumericValue("mu_init", s.warm_mu_init);

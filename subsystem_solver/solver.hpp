@@ -77,6 +77,9 @@ class SubsystemSolver {
   StageKktSolver* kktSolver();
   /// Tests: check the residual of every Riccati solve in Ipopt's system (KktStatistics).
   void setResidualCheck(bool on);
+  /// Tests: evaluate the Jacobian of a capped solve's final convergence test too (default: its
+  /// previous values answer it, OcpNlp::setIterationCap).
+  void setFinalJacobianReuse(bool on) { reuse_final_jacobian_ = on; }
 
  private:
   void coldGuess(const Eigen::VectorXd& x0, const Reference& reference);
@@ -90,6 +93,7 @@ class SubsystemSolver {
   Ipopt::SmartPtr<Ipopt::AlgorithmBuilder> builder_;
   bool first_ = true;
   bool has_solution_ = false;
+  bool reuse_final_jacobian_ = true;
   Eigen::VectorXd solution_;
   Eigen::VectorXd guess_x_, guess_zl_, guess_zu_, guess_lambda_;
   CouplingPrices prices_;

@@ -162,3 +162,49 @@ TEST_CASE("receding: the NLP's scaling is Ipopt's gradient-based scaling, withou
   CHECK(scaled.iterations_differ == 0);
   CHECK(scaled.max_difference == 0.0);
 }
+
+TEST_CASE("receding: a capped solve's final convergence test reuses the previous Jacobian, with the same plans",
+          "[receding]") {
+  // The shipped budget of a local solve (2 Ipopt iterations) on the centralized quadruped: the
+  // same 20 warm cycles with the final Jacobian reused (shipped) and evaluated. The returned
+  // iterates must agree bit for bit, and every solve stopped by the cap evaluates one Jacobian
+  // fewer (cap instead of cap + 1).
+  const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
+  const ocp::OcpSettings settings = test::settingsWithNodes(50);
+  const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
+  ocp::SubsystemSolver reuse(problem), evaluate(problem);
+  evaluate.setFinalJacobianReuse(false);
+  const ocp::OcpParameters par = ocp::makeParameters(problem);
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
+  const double t0 = 0.2;
+  constexpr int kCap = 2;
+  int capped = 0;
+  for (int i = 0; i <= 20; ++i) {
+    if (i > 0) {
+      reuse.planState(1, q, v);
+      for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);  // m/s, rad/s
+      reuse.shift();
+      evaluate.shift();
+    }
+    const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
+    const ocp::StartMode mode = i == 0 ? ocp::StartMode::Cold : ocp::StartMode::Warm;
+    const int cap = i == 0 ? -1 : kCap;
+    const ocp::SolveResult a = reuse.solve(q, v, ref, par, mode, cap), b = evaluate.solve(q, v, ref, par, mode, cap);
+    CAPTURE(i);
+    REQUIRE(a.accepted);
+    REQUIRE(b.accepted);
+    CHECK(a.iterations == b.iterations);
+    CHECK((reuse.solution() - evaluate.solution()).cwiseAbs().maxCoeff() == 0.0);
+    const int reused = reuse.nlp().jacobianReuses();
+    CHECK(evaluate.nlp().jacobianReuses() == 0);
+    CHECK(reuse.nlp().jacobianEvaluations() + reused == evaluate.nlp().jacobianEvaluations());
+    CHECK(reused == (a.status == Ipopt::Maximum_Iterations_Exceeded ? 1 : 0));
+    if (a.status == Ipopt::Maximum_Iterations_Exceeded) {
+      ++capped;
+      CHECK(reuse.nlp().jacobianEvaluations() == kCap);
+    }
+  }
+  CHECK(capped >= 18);  // nearly every warm cycle stops at the cap, so the reuse is exercised
+}
