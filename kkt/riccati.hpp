@@ -30,6 +30,11 @@
 
 namespace splitmpc::kkt {
 
+/// The accuracy a solve is refined to and judged by: the residual ratio ||K z - rhs|| / (min(||z||,
+/// 1e6 ||rhs||) + ||rhs||) (max norms; Ipopt's measure of a linear solve, whose residual_ratio_max
+/// the NLP solver sets to this value).
+inline constexpr double kResidualRatioMax = 1e-9;
+
 /// The QP's data, filled by the caller. Blocks hold the active sizes in their top-left corner.
 struct StageQp {
   StageQp() = default;
@@ -81,7 +86,7 @@ class Riccati {
   double residualRatio(const StageQp& qp, const StageSolution& sol);
 
   int refinement_steps = 3;
-  double refinement_tolerance = 1e-10;
+  double refinement_tolerance = kResidualRatioMax;
   /// Refinement steps taken since construction.
   long refinements() const { return refinements_; }
   /// Largest entry of K z - rhs after the last solve, and the largest entry of that solution.

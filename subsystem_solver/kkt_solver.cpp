@@ -318,9 +318,9 @@ bool StageKktSolver::solveOne(const Ipopt::Vector& rx, const Ipopt::Vector& rs, 
       if (r.node < N) qp_.r[ku].noalias() += a * J.segment(nx, nu).transpose();
     }
   }
-  // Refinement target: Ipopt's residual ratio below 1e-10 (its residual_ratio_max) with
-  // Ipopt's right-hand side; the original system's residual equals the reduced one's up to
-  // rounding.
+  // Refinement target: Ipopt's residual ratio below kkt::kResidualRatioMax (its
+  // residual_ratio_max) with Ipopt's right-hand side; the original system's residual equals the
+  // reduced one's up to rounding.
   double rhs_max = 0.0;
   for (Index i = 0; i < n; ++i) rhs_max = std::max(rhs_max, std::abs(rx_[static_cast<std::size_t>(i)]));
   for (Index i = 0; i < mc; ++i) rhs_max = std::max(rhs_max, std::abs(rc_[static_cast<std::size_t>(i)]));
@@ -329,11 +329,11 @@ bool StageKktSolver::solveOne(const Ipopt::Vector& rx, const Ipopt::Vector& rs, 
   const long refined = riccati_.refinements();
   riccati_.solve(qp_, sol_, rhs_max);
   stats_.refinements += riccati_.refinements() - refined;
-  // A solve that refinement could not bring to Ipopt's ratio of 1e-9 is not handed on: the system
+  // A solve that refinement could not bring to that ratio is not handed on: the system
   // goes to the general solver (a nearly singular reduced Hessian, where the recursion's growth
   // outruns its accuracy).
   const double scale = std::min(riccati_.lastSolutionSize(), 1e6 * rhs_max) + rhs_max;
-  if (!(riccati_.lastResidual() <= 1e-9 * scale)) return false;
+  if (!(riccati_.lastResidual() <= kkt::kResidualRatioMax * scale)) return false;
   for (Index i = 0; i < n; ++i) {
     const VarMap& v = var_[static_cast<std::size_t>(i)];
     const auto ku = static_cast<std::size_t>(v.node);

@@ -22,7 +22,7 @@
 // it is the one Ipopt expects. A system where a stage's is not (MUMPS then gives the verdict and
 // Ipopt its inertia correction, as on the MUMPS path), a system outside this shape (restoration
 // phase: D_c, D_d; regularized rows: dc, dd > 0; a Hessian coupling nodes; dependent rows) and a
-// solve that stays above Ipopt's residual ratio of 1e-9 go to the wrapped general solver (Ipopt's
+// solve that stays above Ipopt's residual ratio of kkt::kResidualRatioMax go to the wrapped general solver (Ipopt's
 // MUMPS), and are counted (docs/kkt.md).
 
 #include <vector>

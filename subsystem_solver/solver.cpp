@@ -23,6 +23,9 @@ SubsystemSolver::SubsystemSolver(const OcpProblem& problem) : problem_(problem) 
   // Iterative refinement only when a solve's residual ratio is above residual_ratio_max (the
   // Riccati recursion refines its own solves; Ipopt's default of one step doubles the solves).
   o.SetIntegerValue("min_refinement_steps", 0);
+  // A solve is accurate at a residual ratio of 1e-9 (Ipopt's default 1e-10 refines about half
+  // of the Riccati path's solves once more for no change in the steps that matters).
+  o.SetNumericValue("residual_ratio_max", kkt::kResidualRatioMax);
   // Ipopt's gradient-based scaling, computed by the NLP (OcpNlp::get_scaling_parameters) without
   // the Jacobian evaluation Ipopt's own makes at the start of every solve.
   o.SetStringValue("nlp_scaling_method", "user-scaling");

@@ -6,7 +6,7 @@
 // the general solver (a reduced Hessian not positive definite, or a solve above the residual
 // bound: StageKktSolver). Every Riccati solve handed to Ipopt has a residual in Ipopt's own
 // augmented system below 1e-9 by Ipopt's ratio ||K s - r|| / (min(||s||, 1e6 ||r||) + ||r||) (max
-// norms; the solver refines to 1e-10); MUMPS's own solves of the same kind of systems (10 further
+// norms; kkt::kResidualRatioMax, which both paths refine to); MUMPS's own solves of the same kind of systems (10 further
 // warm cycles with every system handed to it) are reported beside it (about 2e-9 to 7e-9: with
 // barrier terms up to about 1e10 in K, Ipopt refines them).
 #include <catch2/catch.hpp>
@@ -84,7 +84,7 @@ void comparePaths(const std::string& robot_name) {
   WARN(robot_name << ": largest residual ratio of MUMPS's solves " << st.max_fallback_residual);
   CHECK(worst_x <= 1e-6);
   CHECK(worst_dual <= 1e-6);
-  CHECK(riccati_residual <= 1e-9);
+  CHECK(riccati_residual <= 1e-9);  // the requirement (issue 25), whatever kkt::kResidualRatioMax is set to
   CHECK(st.solves > 0);
   CHECK(fallbacks * 100 <= st.factorizations);
 }
