@@ -125,6 +125,7 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
     t.unit_pivot = Eigen::VectorXd::Zero(nx_);
     t.Eu = Eigen::MatrixXd::Zero(nx_, nx_);
     t.lu = Eigen::MatrixXd::Zero(nx_, nx_);
+    t.inv = Eigen::MatrixXd::Zero(nx_, nx_);
     s.AB = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
     s.Hbar = Eigen::MatrixXd::Zero(nx_ + nu_, nx_ + nu_);
     s.P = Eigen::MatrixXd::Zero(nx_, nx_);
@@ -142,6 +143,8 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
   make(first_, nx_);
   PA_ = Eigen::MatrixXd::Zero(nx_, nx_);
   PAB_ = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
+  gather_ = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
+  gather_nx_ = Eigen::VectorXd::Zero(nx_);
   D_ = Eigen::MatrixXd::Zero(ng_max_, nx_ + nu_);
   left_ = Eigen::MatrixXd::Zero(ng_max_, nx_);
   tmp_nu_nx_ = Eigen::MatrixXd::Zero(nmax, nmax);
@@ -166,6 +169,7 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
   scratch_nx_ = Eigen::VectorXd::Zero(nx_);
   tr_a_ = Eigen::VectorXd::Zero(nx_);
   tr_b_ = Eigen::VectorXd::Zero(nx_);
+  tr_z_ = Eigen::VectorXd::Zero(nx_);
   res_q_.assign(static_cast<std::size_t>(N_ + 1), Eigen::VectorXd::Zero(nx_));
   res_r_.assign(static_cast<std::size_t>(N_), Eigen::VectorXd::Zero(nu_));
   res_f_.assign(static_cast<std::size_t>(N_), Eigen::VectorXd::Zero(nx_));
@@ -175,13 +179,11 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
 
 bool Riccati::factorTransition(const Eigen::MatrixXd& E, Transition& t) {
   const int n = nx_;
-  std::fill(t.col_count.begin(), t.col_count.end(), 0);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      if (E(i, j) != 0.0) {
-        ++t.col_count[static_cast<std::size_t>(j)];
-        t.col_row[static_cast<std::size_t>(j)] = i;
-      }
+  for (int j = 0; j < n; ++j) {
+    const auto ju = static_cast<std::size_t>(j);
+    t.col_count[ju] = static_cast<int>((E.col(j).array() != 0.0).count());
+    if (t.col_count[ju] == 1) E.col(j).cwiseAbs().maxCoeff(&t.col_row[ju]);
+  }
   // Rows holding a single-entry column (at most one such column per row, else E is singular).
   std::vector<int>& row_unit = t.perm;  // scratch here: per row, its single-entry column or -1
   std::fill(row_unit.begin(), row_unit.end(), -1);
@@ -217,19 +219,23 @@ bool Riccati::factorTransition(const Eigen::MatrixXd& E, Transition& t) {
   for (int c2 = 0; c2 < t.ncore; ++c2)
     for (int c = 0; c < t.ncore; ++c)
       lu(c, c2) = E(t.core_rows[static_cast<std::size_t>(c)], t.core_cols[static_cast<std::size_t>(c2)]);
-  return luFactor(lu, t.perm);
+  if (!luFactor(lu, t.perm)) return false;
+  // The core's inverse U^{-1} L^{-1} P (columns: the core rows in their order).
+  auto inv = t.inv.topLeftCorner(t.ncore, t.ncore);
+  inv.setZero();
+  for (int c = 0; c < t.ncore; ++c) inv(c, t.perm[static_cast<std::size_t>(c)]) = 1.0;
+  lu.triangularView<Eigen::UnitLower>().solveInPlace(inv);
+  lu.triangularView<Eigen::Upper>().solveInPlace(inv);
+  return inv.allFinite();
 }
 
-void Riccati::solveTransition(const Transition& t, Eigen::Ref<Eigen::MatrixXd> x,
-                              Eigen::Ref<Eigen::MatrixXd> scratch) const {
+void Riccati::solveTransition(const Transition& t, Eigen::Ref<Eigen::MatrixXd> x, Eigen::Ref<Eigen::MatrixXd> scratch,
+                              Eigen::Ref<Eigen::MatrixXd> gather) const {
   const int nc = t.ncore, nu = t.nunit;
-  // Core unknowns: the core rows (permuted by the LU) against the core columns.
-  for (int c = 0; c < nc; ++c)
-    scratch.row(c) = x.row(t.core_rows[static_cast<std::size_t>(t.perm[static_cast<std::size_t>(c)])]);
+  // Core unknowns: the core rows against the core columns.
+  for (int c = 0; c < nc; ++c) gather.row(c) = x.row(t.core_rows[static_cast<std::size_t>(c)]);
   auto core = scratch.topRows(nc);
-  const auto lu = t.lu.topLeftCorner(nc, nc);
-  lu.triangularView<Eigen::UnitLower>().solveInPlace(core);
-  lu.triangularView<Eigen::Upper>().solveInPlace(core);
+  core.noalias() = t.inv.topLeftCorner(nc, nc) * gather.topRows(nc);
   // Single-entry columns from their rows.
   for (int u = 0; u < nu; ++u) scratch.row(nc + u) = x.row(t.unit_rows[static_cast<std::size_t>(u)]);
   if (nu > 0 && nc > 0) scratch.middleRows(nc, nu).noalias() -= t.Eu.topLeftCorner(nu, nc) * core;
@@ -245,12 +251,10 @@ void Riccati::solveTransitionTransposed(const Transition& t, Eigen::Ref<Eigen::V
   auto b = tr_b_.head(nc);
   for (int c = 0; c < nc; ++c) b[c] = y[t.core_cols[static_cast<std::size_t>(c)]];
   if (nu > 0 && nc > 0) b.noalias() -= t.Eu.topLeftCorner(nu, nc).transpose() * a;
-  // (P Ec)' z = b with P Ec = L U: U' L' (P z) = b.
-  const auto lu = t.lu.topLeftCorner(nc, nc);
-  lu.triangularView<Eigen::Upper>().transpose().solveInPlace(b);
-  lu.triangularView<Eigen::UnitLower>().transpose().solveInPlace(b);
-  for (int c = 0; c < nc; ++c)
-    y[t.core_rows[static_cast<std::size_t>(t.perm[static_cast<std::size_t>(c)])]] = b[c];
+  // Ec' z = b: z = Ec^{-T} b, indexed by the core rows.
+  auto z = tr_z_.head(nc);
+  z.noalias() = t.inv.topLeftCorner(nc, nc).transpose() * b;
+  for (int c = 0; c < nc; ++c) y[t.core_rows[static_cast<std::size_t>(c)]] = z[c];
   for (int u = 0; u < nu; ++u) y[t.unit_rows[static_cast<std::size_t>(u)]] = a[u];
 }
 
@@ -376,7 +380,7 @@ FactorStatus Riccati::factor(const StageQp& qp) {
     if (!factorTransition(qp.E[ku], s.tr)) return FactorStatus::Singular;
     s.AB.leftCols(nx_) = -qp.A[ku];
     s.AB.rightCols(nu_) = -qp.B[ku];
-    solveTransition(s.tr, s.AB, PAB_);
+    solveTransition(s.tr, s.AB, PAB_, gather_);
     // Stage Hessian with the cost-to-go of x_{k+1} (lower triangle; Rbar made symmetric).
     PAB_.noalias() = nxt.P * s.AB;
     s.Hbar.topLeftCorner(nx_, nx_) = qp.Q[ku];
@@ -558,7 +562,7 @@ void Riccati::solveFor(const StageQp& qp, const std::vector<Eigen::VectorXd>& q,
     const Stage& s = st_[ku];
     const Stage& nxt = st_[ku + 1];
     chat_[ku] = f[ku];
-    solveTransition(s.tr, chat_[ku], scratch_nx_);
+    solveTransition(s.tr, chat_[ku], scratch_nx_, gather_nx_);
     tmp_nx_ = p_[ku + 1];
     tmp_nx_.noalias() -= nxt.P * chat_[ku];
     Eigen::VectorXd& rbar = rbar_stage_[ku];

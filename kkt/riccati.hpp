@@ -100,7 +100,8 @@ class Riccati {
  private:
   /// E_k factored through its structure: a column of E with a single non-zero (an integration
   /// row's identity on q_{k+1}) is solved by substitution from its row; the other rows and columns
-  /// form the core, factored by LU with partial pivoting (the mass matrix block).
+  /// form the core (the mass matrix block), inverted through its LU with partial pivoting so that
+  /// each solve is one product.
   struct Transition {
     int ncore = 0, nunit = 0;
     std::vector<int> core_rows, core_cols;  // ncore each
@@ -109,6 +110,7 @@ class Riccati {
     Eigen::MatrixXd Eu;                     // nunit x ncore: E(unit rows, core columns)
     Eigen::MatrixXd lu;                     // ncore x ncore (top-left): LU of E(core rows, core columns)
     std::vector<int> perm;                  // ncore: row permutation of the LU
+    Eigen::MatrixXd inv;                    // ncore x ncore: E(core rows, core columns)^{-1}
     std::vector<int> col_count, col_row;    // scratch per column: non-zeros, the row of the last
   };
   struct Stage {
@@ -155,12 +157,15 @@ class Riccati {
   std::vector<Stage> st_;      // N + 1: stage k (index N: node N, only P and G used); plus node 0's
   Stage first_;                // the last problem, in x_0 (nu = nx)
   bool factorTransition(const Eigen::MatrixXd& E, Transition& t);
-  /// x <- E^{-1} x (x: nx x m), scratch of at least x's size.
-  void solveTransition(const Transition& t, Eigen::Ref<Eigen::MatrixXd> x, Eigen::Ref<Eigen::MatrixXd> scratch) const;
+  /// x <- E^{-1} x (x: nx x m); scratch and gather of at least x's size.
+  void solveTransition(const Transition& t, Eigen::Ref<Eigen::MatrixXd> x, Eigen::Ref<Eigen::MatrixXd> scratch,
+                       Eigen::Ref<Eigen::MatrixXd> gather) const;
   /// y <- E^{-T} y.
   void solveTransitionTransposed(const Transition& t, Eigen::Ref<Eigen::VectorXd> y) const;
   // Scratch.
   Eigen::MatrixXd PA_, PAB_, D_, left_, tmp_nu_nx_, tmp_nu_nu_, Du0_, Dx0_;
+  Eigen::MatrixXd gather_;                 // nx x (nx + nu): the core rows of a transition solve
+  Eigen::VectorXd gather_nx_;              // nx: the same for a vector
   Eigen::MatrixXd Sx_, H_, V_, W_, Kp_;  // nu x nx: the stage's feedback terms (factor)
   Eigen::MatrixXd G1_;       // nu x nx: U1^{-1} F, the pivot controls' feedback (u_p = -G1 x at w = 0)
   Eigen::MatrixXd Zp_, Rp_;  // of the stage being factored: Z's pivot rows -U1^{-1} U2 (rank x (nu -
@@ -170,7 +175,7 @@ class Riccati {
   std::vector<Eigen::VectorXd> res_q_, res_r_, res_f_, res_c_;  // residual of a solution (refinement)
   StageSolution corr_;                              // correction of a refinement step
   Eigen::VectorXd d_, td_, w_, tmp_nu_, tmp_nx_, gu_, eta_, scratch_nx_;
-  mutable Eigen::VectorXd tr_a_, tr_b_;  // scratch of the transposed transition solve
+  mutable Eigen::VectorXd tr_a_, tr_b_, tr_z_;  // scratch of the transposed transition solve
   bool factored_ = false;
   long refinements_ = 0;
 };
