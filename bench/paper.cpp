@@ -3,7 +3,7 @@
 // coordinator, solver processes) in its own private network namespace, on a snapshot of the
 // executables (build/bench/paper/bin), trot at 0.3 m/s with random pushes up to 30 N, N = 50,
 // dt = 0.01 s, one MPC cycle (distributed: the partition's `mpc` budget, shipped one ADMM
-// iteration of 1 Ipopt iteration per subsystem, else one ADMM iteration of config/admm.yaml's
+// iteration of 2 Ipopt iterations per subsystem, else one ADMM iteration of config/admm.yaml's
 // ipopt_iterations; centralized: solver.max_iter) per 20 ms control period; the arm robot
 // follows its end-effector spiral. The coordinator writes one CSV row
 // per cycle (--cycle-csv: wall-clock cycle, residual, mode, per-subsystem solve time) and the

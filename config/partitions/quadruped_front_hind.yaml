@@ -11,6 +11,6 @@ robot: quadruped
 subsystems:
   - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}
   - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}
-# Closed loop: 1 ADMM iteration of 1 Ipopt iteration per MPC cycle, the real-time budget on 2 cores
-# with margin for a busy host (100 seeded push trials stand as with 2 and 3: docs/log.md, 2026-12-21).
-mpc: {admm_iterations: 1, ipopt_iterations: 1}
+# Closed loop: 1 ADMM iteration of 2 Ipopt iterations per MPC cycle, the real-time budget on 2 cores
+# (100 seeded push trials stand as with 3: docs/log.md, 2026-12-20, late night).
+mpc: {admm_iterations: 1, ipopt_iterations: 2}

@@ -151,11 +151,11 @@ TEST_CASE("partition: errors name file, key, value and expectation", "[partition
 }
 
 TEST_CASE("partition: the mpc key sets the closed loop's iterations per cycle", "[partition]") {
-  // Shipped: front/hind and front/hind/arm 1 ADMM x 1 Ipopt (docs/log.md, 2026-12-21); unset
+  // Shipped: front/hind 1 ADMM x 2 Ipopt, front/hind/arm 1 x 1 (docs/log.md, 2026-12-21); unset
   // elsewhere.
   const ocp::CycleBudget fh = ocp::loadCycleBudget(ocp::partitionPath("quadruped_front_hind"));
   CHECK(fh.admm_iterations == 1);
-  CHECK(fh.ipopt_iterations == 1);
+  CHECK(fh.ipopt_iterations == 2);
   const ocp::CycleBudget arm = ocp::loadCycleBudget(ocp::partitionPath("quadruped_arm_front_hind_arm"));
   CHECK(arm.admm_iterations == 1);
   CHECK(arm.ipopt_iterations == 1);

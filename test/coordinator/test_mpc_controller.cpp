@@ -268,14 +268,12 @@ struct StartUp {
   long rejected_first_cycle = 0, fallback = 0;
 };
 
-/// The start-up at `velocity` with the shipped front/hind partition and its budget (or
-/// `ipopt_iterations` per local solve when > 0).
-StartUp startAt(double velocity, int ipopt_iterations = 0) {
+StartUp startAt(double velocity) {
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
   const ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
   admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
   const std::string partition = ocp::partitionPath("quadruped_front_hind");
-  as.ipopt_iterations = ipopt_iterations > 0 ? ipopt_iterations : ocp::loadCycleBudget(partition).ipopt_iterations;
+  as.ipopt_iterations = ocp::loadCycleBudget(partition).ipopt_iterations;
   admm::AdmmDriver driver(robot, ocp::loadPartition(partition, robot), os, as);
   coordinator::MpcSettings ms;
   ms.gait = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
@@ -296,19 +294,11 @@ StartUp startAt(double velocity, int ipopt_iterations = 0) {
 }  // namespace
 
 TEST_CASE("a start-up whose capped local solves are rejected runs again with converged ones", "[mpc]") {
-  // With 2 Ipopt iterations per local solve the capped start-up at the paper's 0.3 m/s succeeds
-  // and is kept as it is.
-  const StartUp slow = startAt(0.3, 2);
+  // At the paper's 0.3 m/s the capped start-up succeeds and is kept as it is.
+  const StartUp slow = startAt(0.3);
   CHECK_FALSE(slow.converged);
   CHECK(slow.residual < 0.05);
   CHECK(slow.rejected_first_cycle == 0);
-  // With the shipped single iteration the capped solves of the start-up at 0.3 m/s are rejected
-  // too: it runs again to convergence, and the first cycle's capped solves are accepted.
-  const StartUp shipped = startAt(0.3);
-  CHECK(shipped.converged);
-  CHECK(shipped.residual < 0.05);
-  CHECK(shipped.rejected_first_cycle == 0);
-  CHECK(shipped.fallback == 0);
   // At 0.5 m/s the first ADMM iteration's capped solves stay above their acceptance bound (a
   // violation of about 1.3 against 0.5) and, rejected, never move: the residual stayed at 1.71 and
   // every cycle was a fallback. Run again to convergence, the start-up ends with the consensus
