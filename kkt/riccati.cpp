@@ -120,11 +120,9 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
   const int nmax = std::max(nu_, nx_);
   auto make = [&](Stage& s, int nu) {
     Transition& t = s.tr;
-    for (auto* v : {&t.core_rows, &t.core_cols, &t.unit_rows, &t.unit_cols, &t.perm, &t.col_count, &t.col_row})
-      v->assign(static_cast<std::size_t>(nx_), 0);
+    for (auto* v : {&t.core_rows, &t.core_cols, &t.unit_rows, &t.unit_cols}) v->assign(static_cast<std::size_t>(nx_), 0);
     t.unit_pivot = Eigen::VectorXd::Zero(nx_);
     t.Eu = Eigen::MatrixXd::Zero(nx_, nx_);
-    t.lu = Eigen::MatrixXd::Zero(nx_, nx_);
     t.inv = Eigen::MatrixXd::Zero(nx_, nx_);
     s.AB = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
     s.Hbar = Eigen::MatrixXd::Zero(nx_ + nu_, nx_ + nu_);
@@ -144,6 +142,8 @@ Riccati::Riccati(const StageQp& qp) : N_(qp.N), nx_(qp.nx), nu_(qp.nu) {
   PA_ = Eigen::MatrixXd::Zero(nx_, nx_);
   PAB_ = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
   gather_ = Eigen::MatrixXd::Zero(nx_, nx_ + nu_);
+  core_lu_ = Eigen::MatrixXd::Zero(nx_, nx_);
+  for (auto* v : {&core_perm_, &col_count_, &col_row_}) v->assign(static_cast<std::size_t>(nx_), 0);
   gather_nx_ = Eigen::VectorXd::Zero(nx_);
   D_ = Eigen::MatrixXd::Zero(ng_max_, nx_ + nu_);
   left_ = Eigen::MatrixXd::Zero(ng_max_, nx_);
@@ -181,17 +181,17 @@ bool Riccati::factorTransition(const Eigen::MatrixXd& E, Transition& t) {
   const int n = nx_;
   for (int j = 0; j < n; ++j) {
     const auto ju = static_cast<std::size_t>(j);
-    t.col_count[ju] = static_cast<int>((E.col(j).array() != 0.0).count());
-    if (t.col_count[ju] == 1) E.col(j).cwiseAbs().maxCoeff(&t.col_row[ju]);
+    col_count_[ju] = static_cast<int>((E.col(j).array() != 0.0).count());
+    if (col_count_[ju] == 1) E.col(j).cwiseAbs().maxCoeff(&col_row_[ju]);
   }
   // Rows holding a single-entry column (at most one such column per row, else E is singular).
-  std::vector<int>& row_unit = t.perm;  // scratch here: per row, its single-entry column or -1
+  std::vector<int>& row_unit = core_perm_;  // scratch here: per row, its single-entry column or -1
   std::fill(row_unit.begin(), row_unit.end(), -1);
   for (int j = 0; j < n; ++j) {
     const auto ju = static_cast<std::size_t>(j);
-    if (t.col_count[ju] == 0) return false;
-    if (t.col_count[ju] != 1) continue;
-    int& slot = row_unit[static_cast<std::size_t>(t.col_row[ju])];
+    if (col_count_[ju] == 0) return false;
+    if (col_count_[ju] != 1) continue;
+    int& slot = row_unit[static_cast<std::size_t>(col_row_[ju])];
     if (slot >= 0) return false;
     slot = j;
   }
@@ -209,21 +209,21 @@ bool Riccati::factorTransition(const Eigen::MatrixXd& E, Transition& t) {
   }
   int nc = 0;
   for (int j = 0; j < n; ++j)
-    if (t.col_count[static_cast<std::size_t>(j)] != 1 || row_unit[static_cast<std::size_t>(t.col_row[static_cast<std::size_t>(j)])] != j)
+    if (col_count_[static_cast<std::size_t>(j)] != 1 || row_unit[static_cast<std::size_t>(col_row_[static_cast<std::size_t>(j)])] != j)
       t.core_cols[static_cast<std::size_t>(nc++)] = j;
   if (nc != t.ncore) return false;
   for (int u = 0; u < t.nunit; ++u)
     for (int c = 0; c < t.ncore; ++c)
       t.Eu(u, c) = E(t.unit_rows[static_cast<std::size_t>(u)], t.core_cols[static_cast<std::size_t>(c)]);
-  auto lu = t.lu.topLeftCorner(t.ncore, t.ncore);
+  auto lu = core_lu_.topLeftCorner(t.ncore, t.ncore);
   for (int c2 = 0; c2 < t.ncore; ++c2)
     for (int c = 0; c < t.ncore; ++c)
       lu(c, c2) = E(t.core_rows[static_cast<std::size_t>(c)], t.core_cols[static_cast<std::size_t>(c2)]);
-  if (!luFactor(lu, t.perm)) return false;
+  if (!luFactor(lu, core_perm_)) return false;
   // The core's inverse U^{-1} L^{-1} P (columns: the core rows in their order).
   auto inv = t.inv.topLeftCorner(t.ncore, t.ncore);
   inv.setZero();
-  for (int c = 0; c < t.ncore; ++c) inv(c, t.perm[static_cast<std::size_t>(c)]) = 1.0;
+  for (int c = 0; c < t.ncore; ++c) inv(c, core_perm_[static_cast<std::size_t>(c)]) = 1.0;
   lu.triangularView<Eigen::UnitLower>().solveInPlace(inv);
   lu.triangularView<Eigen::Upper>().solveInPlace(inv);
   return inv.allFinite();

@@ -108,10 +108,7 @@ class Riccati {
     std::vector<int> unit_rows, unit_cols;  // nunit each: row u's single-entry column
     Eigen::VectorXd unit_pivot;             // nunit: E(unit_rows[u], unit_cols[u])
     Eigen::MatrixXd Eu;                     // nunit x ncore: E(unit rows, core columns)
-    Eigen::MatrixXd lu;                     // ncore x ncore (top-left): LU of E(core rows, core columns)
-    std::vector<int> perm;                  // ncore: row permutation of the LU
     Eigen::MatrixXd inv;                    // ncore x ncore: E(core rows, core columns)^{-1}
-    std::vector<int> col_count, col_row;    // scratch per column: non-zeros, the row of the last
   };
   struct Stage {
     Transition tr;             // E_k
@@ -165,6 +162,10 @@ class Riccati {
   // Scratch.
   Eigen::MatrixXd PA_, PAB_, D_, left_, tmp_nu_nx_, tmp_nu_nu_, Du0_, Dx0_;
   Eigen::MatrixXd gather_;                 // nx x (nx + nu): the core rows of a transition solve
+  // Scratch of factorTransition: the core's LU (top-left ncore x ncore) and its row permutation
+  // (also the rows' single-entry columns before), per column of E its non-zeros and the row of one.
+  Eigen::MatrixXd core_lu_;
+  std::vector<int> core_perm_, col_count_, col_row_;
   Eigen::VectorXd gather_nx_;              // nx: the same for a vector
   Eigen::MatrixXd Sx_, H_, V_, W_, Kp_;  // nu x nx: the stage's feedback terms (factor)
   Eigen::MatrixXd G1_;       // nu x nx: U1^{-1} F, the pivot controls' feedback (u_p = -G1 x at w = 0)

@@ -101,6 +101,16 @@ struct ScalingComparison {
   bool rows_scaled = false;
 };
 
+/// The next MPC cycle of two solvers of the same problem: the state becomes `lead`'s node 1 plus a
+/// seeded push on the base twist, and both shift.
+void nextCycle(ocp::SubsystemSolver& lead, ocp::SubsystemSolver& other, Eigen::VectorXd& q, Eigen::VectorXd& v,
+               std::mt19937& rng, std::normal_distribution<double>& n) {
+  lead.planState(1, q, v);
+  for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);  // m/s, rad/s
+  lead.shift();
+  other.shift();
+}
+
 ScalingComparison compareScaling(const ocp::OcpSettings& settings, int cycles) {
   const model::RobotDescription robot = model::loadRobotDescription(test::robotYaml("quadruped"));
   const ocp::OcpProblem problem(robot, ocp::centralized(model::buildModel(robot)), settings);
@@ -121,12 +131,7 @@ ScalingComparison compareScaling(const ocp::OcpSettings& settings, int cycles) {
     out.rows_scaled = probe.denseJacobian(x).cwiseAbs().rowwise().maxCoeff().maxCoeff() > ocp::OcpNlp::kScalingMaxGradient;
   }
   for (int i = 0; i <= cycles; ++i) {
-    if (i > 0) {
-      own.planState(1, q, v);
-      for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);  // m/s, rad/s
-      own.shift();
-      ipopt.shift();
-    }
+    if (i > 0) nextCycle(own, ipopt, q, v, rng, n);
     const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
     const ocp::StartMode mode = i == 0 ? ocp::StartMode::Cold : ocp::StartMode::Warm;
     const ocp::SolveResult a = own.solve(q, v, ref, par, mode), b = ipopt.solve(q, v, ref, par, mode);
@@ -182,12 +187,7 @@ TEST_CASE("receding: a capped solve's final convergence test reuses the previous
   constexpr int kCap = 2;
   int capped = 0;
   for (int i = 0; i <= 20; ++i) {
-    if (i > 0) {
-      reuse.planState(1, q, v);
-      for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);  // m/s, rad/s
-      reuse.shift();
-      evaluate.shift();
-    }
+    if (i > 0) nextCycle(reuse, evaluate, q, v, rng, n);
     const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
     const ocp::StartMode mode = i == 0 ? ocp::StartMode::Cold : ocp::StartMode::Warm;
     const int cap = i == 0 ? -1 : kCap;
