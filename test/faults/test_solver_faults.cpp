@@ -68,6 +68,17 @@ struct TrotRun {
     opt.run_id = run_id;
     return opt;
   }
+  /// Runs cycles until one is commanded from the new consensus ("distributed"), then requires
+  /// three more such cycles: the loop is normal before a fault is injected. The first cycle
+  /// after the start-up is commanded from the shifted start-up plan ("fallback") when one of its
+  /// capped local solves is rejected (violation above admm.yaml's accept_infeasibility).
+  void reachNormal() {
+    int k = 0;
+    while (cycle() != "distributed" && ++k < 5) {
+    }
+    REQUIRE(k < 5);
+    for (int n = 0; n < 3; ++n) CHECK(cycle() == "distributed");
+  }
   /// One MPC cycle; returns the telemetry mode.
   std::string cycle() {
     ++seq;
@@ -82,7 +93,7 @@ void faultAndRecover(int signal_number) {
   runtime::ProcessRuntime& rt = t.rt;
   coordinator::MpcController& mpc = t.mpc;
   auto cycle = [&t] { return t.cycle(); };
-  for (int k = 0; k < 3; ++k) CHECK(cycle() == "distributed");
+  t.reachNormal();
   const pid_t victim = rt.processes().pids()[1];
   ::kill(victim, signal_number);
   const auto t0 = std::chrono::steady_clock::now();
@@ -116,7 +127,7 @@ TEST_CASE("a solver stopped briefly (SIGSTOP then SIGCONT within the timeout) de
   runtime::ProcessRuntime& rt = t.rt;
   coordinator::MpcController& mpc = t.mpc;
   auto cycle = [&t] { return t.cycle(); };
-  for (int k = 0; k < 3; ++k) CHECK(cycle() == "distributed");
+  t.reachNormal();
   const pid_t victim = rt.processes().pids()[0];
   ::kill(victim, SIGSTOP);
   // Continued 150 ms later by another process, while the coordinator waits for its answer.

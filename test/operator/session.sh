@@ -13,7 +13,10 @@
 # Checks, per phase (from its key to the next):
 #   USER_COMMAND: every message from 0.1 s after the key carries the phase's command exactly (the
 #     teleop publishes within milliseconds of a key; 0.1 s simulated is 5 lockstep cycles, each a
-#     distributed MPC solve), and at least 5 messages per phase (10 Hz repeat);
+#     distributed MPC solve), at least 2 per phase, and no gap over 0.25 s of wall-clock time
+#     between two messages (the teleop repeats its command at 10 Hz; a lockstep run's simulated
+#     time runs faster or slower than the wall clock with the machine, so a phase's message count
+#     is not fixed);
 #   the coordinator's accepted commands (its "user command taken" lines): each phase's command
 #     taken within [-0.02, 0.1] s of its key (one 20 ms cycle before: the coordinator logs the
 #     last state it answered), no other command taken, none refused;
@@ -98,10 +101,12 @@ echo "$phases" | awk -v csv="$dir/user_commands.csv" '
   BEGIN { FS = " " }
   { t0[NR] = $1; t1[NR] = $2; vx[NR] = $3; wz[NR] = $4; g[NR] = $5; n = NR }
   END {
-    FS = ","; bad = 0
+    FS = ","; bad = 0; last_wall = -1; max_gap = 0
     while ((getline line < csv) > 0) {
       if (line ~ /^sim_time/) continue
       split(line, f, ",")
+      if (last_wall >= 0 && f[8] - last_wall > max_gap) max_gap = f[8] - last_wall
+      last_wall = f[8]
       for (k = 1; k <= n; ++k) if (f[1] >= t0[k] + 0.1 && f[1] < t1[k]) {
         ++count[k]
         if (f[2] - vx[k] > 1e-9 || vx[k] - f[2] > 1e-9 || f[3] != 0 || f[4] - wz[k] > 1e-9 || wz[k] - f[4] > 1e-9 || f[6] != g[k]) {
@@ -111,8 +116,10 @@ echo "$phases" | awk -v csv="$dir/user_commands.csv" '
     }
     for (k = 1; k <= n; ++k) {
       printf "USER_COMMAND phase %s-%s s (%s m/s, %s rad/s, %s): %d messages\n", t0[k], t1[k], vx[k], wz[k], g[k], count[k]
-      if (count[k] < 5) bad = 1
+      if (count[k] < 2) bad = 1
     }
+    printf "USER_COMMAND: largest wall-clock gap between two messages %.3f s (10 Hz repeat; at most 0.25 s)\n", max_gap
+    if (max_gap > 0.25) bad = 1
     exit bad > 0
   }' || fail "session: the USER_COMMAND messages do not follow the key sequence"
 

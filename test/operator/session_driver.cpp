@@ -4,7 +4,8 @@
 // machine's speed), records every USER_COMMAND message with that sim time, then quits with q.
 //   splitmpc_test_operator_session_driver OUT_DIR END_S TELEOP [TELEOP-ARGS...] -- T=KEYS...
 // T: simulated seconds; KEYS: the bytes typed at once. Writes OUT_DIR/user_commands.csv (sim_time,
-// vx, vy, yaw_rate, base_height, gait, has_ee_target), OUT_DIR/keys.csv (sim_time, keys as typed),
+// vx, vy, yaw_rate, base_height, gait, has_ee_target, wall_time: steady-clock seconds since the
+// driver started), OUT_DIR/keys.csv (sim_time, keys as typed),
 // OUT_DIR/teleop_screen.txt (the last screen drawn) and OUT_DIR/teleop_transcript.bin (every byte
 // the teleop wrote). Exit 0 when the session ran, the teleop left on q with exit code 0 and the
 // terminal restored (canonical mode and echo back, the alternate screen left); 1 otherwise, saying
@@ -38,6 +39,7 @@ struct Step {
 struct Recorder {
   double sim_time = -1.0;  // s, of the last ROBOT_STATE; -1 before the first
   std::chrono::steady_clock::time_point last_state = std::chrono::steady_clock::now();
+  const std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
   std::ofstream commands;
   splitmpc::lcmt_robot_state state;
   splitmpc::lcmt_user_command command;
@@ -52,7 +54,8 @@ struct Recorder {
     ++received;
     commands << sim_time << ',' << command.base_velocity[0] << ',' << command.base_velocity[1] << ','
              << command.yaw_rate << ',' << command.base_height << ',' << command.gait << ','
-             << int(command.has_ee_target) << '\n';
+             << int(command.has_ee_target) << ','
+             << std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() << '\n';
   }
 };
 
@@ -89,7 +92,7 @@ int main(int argc, char** argv) {
   if (!lcm.good()) return fail("cannot open LCM");
   Recorder rec;
   rec.commands.open(out + "/user_commands.csv");
-  rec.commands << "sim_time,vx,vy,yaw_rate,base_height,gait,has_ee_target\n";
+  rec.commands << "sim_time,vx,vy,yaw_rate,base_height,gait,has_ee_target,wall_time\n";
   rec.commands.precision(9);
   std::ofstream keys_csv(out + "/keys.csv");
   keys_csv << "sim_time,keys\n";
