@@ -5,8 +5,8 @@
 // state = nominal configuration with a seeded random base twist (0.1 m/s, rad/s per component);
 // warm start = the centralized plan from the same configuration with another random twist, mapped
 // to every subsystem (AdmmDriver::initialize). Then Algorithm 1 with config/admm.yaml but one Ipopt
-// iteration per subsystem per ADMM iteration (the closed loop's 3 replaced by the paper's single
-// Newton step, the centralized figure's unit), up to 40 iterations.
+// iteration per subsystem per ADMM iteration (the paper's single Newton step, the closed-loop
+// budget of both robots and the centralized figure's unit), up to 40 iterations.
 // Figures per robot:
 //   <robot>.admm.iterations_to_1e-3          first ADMM iteration with ||r||_2 < 1e-3
 //   <robot>.admm.<subsystem>.iteration_ms    median local solve time per ADMM iteration

@@ -2,9 +2,9 @@
 // robots, in one run. Every run is the demo's process set (scripts/lib/demo-inside.sh: simulator,
 // coordinator, solver processes) in its own private network namespace, on a snapshot of the
 // executables (build/bench/paper/bin), trot at 0.3 m/s with random pushes up to 30 N, N = 50,
-// dt = 0.01 s, one MPC cycle (distributed: the partition's `mpc` budget, shipped one ADMM
-// iteration of 2 Ipopt iterations per subsystem, else one ADMM iteration of config/admm.yaml's
-// ipopt_iterations; centralized: solver.max_iter) per 20 ms control period; the arm robot
+// dt = 0.01 s, one MPC cycle (distributed: one ADMM iteration of config/admm.yaml's
+// ipopt_iterations per subsystem, or the robot YAML's tuning.ipopt_iterations, shipped 1 for both
+// robots; centralized: ocp.yaml's solver.max_iter, shipped 3) per 20 ms control period; the arm robot
 // follows its end-effector spiral. The coordinator writes one CSV row
 // per cycle (--cycle-csv: wall-clock cycle, residual, mode, per-subsystem solve time) and the
 // measured joints (--joint-csv); build/bench/paper/runs.csv indexes the runs for scripts/figures.
@@ -13,6 +13,9 @@
 //   lockstep   centralized and distributed (default partition), seeds 1..--seeds: cycle p50, p90,
 //              p99, max (pooled over the seeds), fell, fallback and safe-stand cycles, per-subsystem
 //              solve time p50, coordination overhead (cycle minus the longest solve of the cycle);
+//              and centralized at the distributed budget (solver.max_iter = a subsystem's Ipopt
+//              iterations per cycle, the rest of ocp.yaml as shipped), seed 1: the speed-up at equal
+//              Ipopt iterations;
 //   realtime   centralized and distributed, seed 1, the simulator's shipped state rate (the
 //              coordinator answers the first state of each 20 ms period):
 //              cycle p99 and the share of cycles over the 20 ms period;
@@ -27,7 +30,8 @@
 // from the 1-core run, and the 1-core projection against the 1-core run (a solve that runs slower
 // while the other core is busy, e.g. in a virtual machine, breaks the assumption).
 // Figures: <robot>.<mode>.cycle_{p50,p90,p99,max}_ms, <robot>.speedup_p50 (centralized p50 over
-// distributed p50), <robot>.distributed.realtime_cycle_p99_ms, <robot>.distributed.deadline_miss_share,
+// distributed p50), <robot>.speedup_equal_budget_p50 (the same with the centralized run at the
+// distributed budget, seed 1), <robot>.distributed.realtime_cycle_p99_ms, <robot>.distributed.deadline_miss_share,
 // arm_cycle_ratio (distributed cycle p50 with the arm over without), scaling.* and projection.*;
 // the goals of the issue are in the notes ("met" / "not met", with the core count).
 //
@@ -52,6 +56,9 @@
 #include <vector>
 
 #include "bench/report.hpp"
+#include "coordinator/admm.hpp"
+#include "model/robot_description.hpp"
+#include "subsystem_solver/settings.hpp"
 
 namespace fs = std::filesystem;
 using splitmpc::bench::readFile;
@@ -65,6 +72,7 @@ struct Run {
   std::string robot, mode, partition, clock;  // partition empty: the coordinator's default
   int seed = 1;
   bool one_core = false;
+  int max_iter = 0;  // > 0: centralized with solver.max_iter replaced (a copy of config/ocp.yaml in dir)
   std::string tag, dir;
   // Results
   bool ok = false;
@@ -117,6 +125,25 @@ void execute(Run& r, const std::string& source, double duration) {
   if (r.robot == "quadruped_arm") coordinator += " --ee-task spiral";
   if (!r.partition.empty()) coordinator += " --partition " + r.partition;
   if (r.one_core) coordinator += " --cores 0";
+  if (r.max_iter > 0) {
+    // config/ocp.yaml with its one `max_iter:` line replaced (the loader validates the copy).
+    std::stringstream in(readFile(source + "/config/ocp.yaml")), out;
+    int replaced = 0;
+    for (std::string line; std::getline(in, line);) {
+      const auto key = line.find("max_iter:");
+      if (key != std::string::npos && line.find_first_not_of(' ') == key) {
+        line = line.substr(0, key) + "max_iter: " + std::to_string(r.max_iter);
+        ++replaced;
+      }
+      out << line << '\n';
+    }
+    if (replaced != 1) {
+      std::fprintf(stderr, "paper: config/ocp.yaml has %d `max_iter:` lines (expected 1)\n", replaced);
+      return;
+    }
+    std::ofstream(r.dir + "/ocp.yaml") << out.str();
+    coordinator += " --ocp '" + r.dir + "/ocp.yaml'";
+  }
   coordinator += " --cycle-csv '" + r.dir + "/cycles.csv' --joint-csv '" + r.dir + "/joints.csv' --run-id paper" +
                  std::to_string(::getpid()) + "_" + r.tag;
   char sim[160];
@@ -296,11 +323,25 @@ int main(int argc, char** argv) {
               splitmpc::bench::machineDescription().c_str(), duration, seeds, quick ? " (--quick)" : "");
   std::fflush(stdout);
 
+  // A subsystem's Ipopt iterations per cycle in the distributed MPC, per robot; the centralized MPC's.
+  std::map<std::string, int> budget;
+  int ocp_max_iter = 0;
+  try {
+    ocp_max_iter = splitmpc::ocp::loadOcpSettings(splitmpc::ocp::defaultOcpSettingsPath()).max_iter;
+    const splitmpc::admm::AdmmSettings admm = splitmpc::admm::loadAdmmSettings(splitmpc::admm::defaultAdmmSettingsPath());
+    for (const std::string& r : robots)
+      budget[r] = splitmpc::admm::forRobot(admm, splitmpc::model::loadRobotDescription(source + "/config/robots/" + r + ".yaml"))
+                      .ipopt_iterations;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "splitmpc_bench_paper: %s\n", e.what());
+    return 2;
+  }
   std::vector<Run> runs;
   auto plan = [&](const std::string& robot, const std::string& mode, const std::string& clock, int seed,
-                  const std::string& partition, bool one_core, const std::string& what) {
+                  const std::string& partition, bool one_core, const std::string& what, int max_iter = 0) {
     Run r;
     r.robot = robot, r.mode = mode, r.clock = clock, r.seed = seed, r.partition = partition, r.one_core = one_core;
+    r.max_iter = max_iter;
     r.tag = robot + "_" + what + "_s" + std::to_string(seed);
     r.dir = dir + "/" + r.tag;
     runs.push_back(r);
@@ -310,6 +351,7 @@ int main(int argc, char** argv) {
       for (int s = 1; s <= seeds; ++s) plan(robot, mode, "lockstep", s, "", false, mode);
       if (realtime) plan(robot, mode, "realtime", 1, "", false, std::string(mode) + "_realtime");
     }
+    plan(robot, "centralized", "lockstep", 1, "", false, "centralized_equal_budget", budget.at(robot));
     if (scaling) {
       plan(robot, "distributed", "lockstep", 1, "", true, "distributed_1core");
       plan(robot, "distributed", "lockstep", 1, robot == "quadruped" ? "quadruped_per_leg" : "quadruped_arm_per_leg_arm",
@@ -340,7 +382,8 @@ int main(int argc, char** argv) {
   };
   auto lockstepRuns = [&](const std::string& robot, const std::string& mode) {
     return select([&](const Run& r) {
-      return r.robot == robot && r.mode == mode && r.clock == "lockstep" && r.partition.empty() && !r.one_core;
+      return r.robot == robot && r.mode == mode && r.clock == "lockstep" && r.partition.empty() && !r.one_core &&
+             r.max_iter == 0;
     });
   };
   std::map<std::string, double> p50;  // "<robot>.<mode>": pooled lockstep cycle p50, ms
@@ -409,7 +452,18 @@ int main(int argc, char** argv) {
       std::snprintf(t, sizeof t, "%g", target);
       report.add(robot + ".speedup_p50", speedup, "x",
                  goal(speedup >= target, std::string(">= ") + t + "x on " + cores_text) + "; distributed " +
-                     honesty["distributed"] + " (every distributed cycle runs the partition's ADMM iterations per cycle)");
+                     honesty["distributed"] + "; centralized " + std::to_string(ocp_max_iter) +
+                     " Ipopt iterations per cycle, distributed 1 ADMM iteration of " + std::to_string(budget.at(robot)) +
+                     " per subsystem");
+      for (const Run* r : select([&](const Run& x) { return x.robot == robot && x.max_iter > 0; })) {
+        const double equal = 1e3 * splitmpc::bench::summarize(r->cycle_s).p50;
+        char what[240];
+        std::snprintf(what, sizeof what,
+                      "centralized at the distributed budget (%d Ipopt iteration(s) per cycle), seed 1: cycle p50 %.1f ms, "
+                      "fell %s, %g fallback cycles; over the distributed p50",
+                      r->max_iter, equal, r->fell > 0.5 ? "yes" : "no", r->fallback);
+        report.add(robot + ".speedup_equal_budget_p50", equal / p50[robot + ".distributed"], "x", what);
+      }
     }
   }
   if (p50.count("quadruped.distributed") && p50.count("quadruped_arm.distributed")) {

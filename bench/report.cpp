@@ -110,6 +110,8 @@ std::string Report::write(const std::string& dir) const {
   }
 
   const std::string path = dir + "/" + suite_ + ".json";
+  std::error_code made;
+  std::filesystem::create_directories(dir, made);  // a new --out folder (a failure shows at the open below)
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write benchmark report " + path + ": " + std::strerror(errno));
   out << "{\n  \"suite\": \"" << jsonEscape(suite_) << "\",\n  \"machine\": \"" << jsonEscape(machineDescription())

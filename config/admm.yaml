@@ -11,9 +11,10 @@ sigma_terminal_scale: 0.0 # the proximal weight at the terminal node N is sigma 
                           # newest node of the receding horizon is not held back (docs/distributed.md, "The newest nodes")
 epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^2) < epsilon (m/s, rad/s)
 max_iterations: 20        # ADMM iteration cap of a run to convergence
-ipopt_iterations: 3       # Ipopt iterations of each subsystem per ADMM iteration (the paper: one Newton step; at N = 50 one leaves
-                          # the local solves infeasible, 3 as the centralized MPC's solver.max_iter trot: docs/distributed.md);
-                          # a partition's `mpc: {ipopt_iterations}` overrides it
+ipopt_iterations: 3       # Ipopt iterations of each local solve per ADMM iteration, >= 1 (the paper: one Newton step); the
+                          # closed-loop MPC runs one ADMM iteration per cycle, so this is a subsystem's budget per cycle (the
+                          # centralized MPC's is ocp.yaml's solver.max_iter). A robot YAML's tuning.ipopt_iterations replaces
+                          # it: the quadruped and the arm robot take 1, the real-time budget on 2 cores (docs/log.md)
 coupling_relaxation: 0.5  # beta in (0, 1]: others' trajectories = beta new + (1 - beta) previous (1: the paper)
 accept_infeasibility: 0.5 # a capped local solve is handed on below this constraint violation (row units), in (0, 1)
 split_base_cost: false    # true: base weights divided by the count of subsystems with base rows (the local costs sum to the centralized one); false: full in each

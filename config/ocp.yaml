@@ -29,7 +29,8 @@ solver:
   linear_solver: riccati    # riccati | mumps: what solves Ipopt's augmented system
                             #   riccati: the stage-wise Riccati recursion (kkt/), gauss_newton only
                             #   mumps: Ipopt's general sparse solver
-  max_iter: 3               # Ipopt iterations per warm (MPC) solve
+  max_iter: 3               # Ipopt iterations per warm solve: the centralized MPC's budget per cycle (a subsystem's
+                            #   in the ADMM is admm.yaml's ipopt_iterations)
   cold_max_iter: 200        # Ipopt iterations of a cold solve
   tol: 1.0e-6
   constr_viol_tol: 1.0e-8

@@ -65,6 +65,11 @@ void validateAdmmSettings(const AdmmSettings& s) {
   check(s.adaptive_tau > 1.0, f, "adaptive_rho.tau", formatNumber(s.adaptive_tau) + " is not above 1 (expected tau > 1)");
 }
 
+AdmmSettings forRobot(AdmmSettings settings, const model::RobotDescription& robot) {
+  if (robot.ipopt_iterations) settings.ipopt_iterations = *robot.ipopt_iterations;
+  return settings;
+}
+
 AdmmSettings loadAdmmSettings(const std::string& path) {
   const YAML::Node root = coordinator::yaml::loadFile(path, "an ADMM settings YAML");
   AdmmSettings s;
@@ -674,10 +679,14 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
   return ok;
 }
 
+int AdmmDriver::ipoptIterations() const {
+  return size() == 1 ? problem(0).settings.max_iter : core_->settings().ipopt_iterations;
+}
+
 IterationRecord AdmmDriver::iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
                                     int ipopt_cap) {
   IterationRecord rec;
-  const int cap = ipopt_cap > 0 ? ipopt_cap : core_->settings().ipopt_iterations;
+  const int cap = ipopt_cap > 0 ? ipopt_cap : ipoptIterations();
   transport_->setTick(q0, v0, reference, tick_);
   ++iteration_;
   // All parameters from the previous iterate first (Jacobi order: each solve independent).

@@ -74,7 +74,7 @@ struct AdmmSettings {
   double sigma_terminal_scale = 1.0;
   double epsilon = 1e-3;     // stopping threshold on ||r||_2 (m/s and rad/s mixed), > 0
   int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
-  int ipopt_iterations = 1;  // Ipopt iterations per subsystem per ADMM iteration, >= 1
+  int ipopt_iterations = 3;  // Ipopt iterations per subsystem per ADMM iteration, >= 1 (see forRobot)
   double over_relaxation = 1.0;  // alpha in [1, 2)
   // theta in (0, (1 + sqrt 5) / 2): the dual step, y_i += theta (w_i - z) (1: plain ADMM, the
   // paper). Above 1 the duals integrate the residual faster; for convex problems ADMM converges
@@ -162,6 +162,9 @@ AdmmSettings loadAdmmSettings(const std::string& path);
 void validateAdmmSettings(const AdmmSettings& settings);
 /// config/admm.yaml in the source tree.
 std::string defaultAdmmSettingsPath();
+/// `settings` for `robot`: its YAML's tuning.ipopt_iterations replaces settings.ipopt_iterations
+/// when it sets one.
+AdmmSettings forRobot(AdmmSettings settings, const model::RobotDescription& robot);
 
 /// OCP settings of the local problems of `partition`: with admm.split_base_cost the base terms of
 /// the cost (base position, orientation, linear and angular velocity weights) divided by the number
@@ -301,8 +304,11 @@ class AdmmDriver {
                   const WholeBodyGuess& guess);
   /// Same with staticGuess(q0, v0, reference).
   bool initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference);
+  /// Ipopt iterations of each warm local solve: settings.ipopt_iterations; with one subsystem (the
+  /// centralized MPC, the plain OCP) its OCP settings' max_iter.
+  int ipoptIterations() const;
   /// One ADMM iteration from the robot state (q0 nq, v0 nv) (requires initialize()).
-  /// ipopt_cap > 0: each local solve's Ipopt iteration cap instead of settings.ipopt_iterations.
+  /// ipopt_cap > 0: each local solve's Ipopt iteration cap instead of ipoptIterations().
   IterationRecord iterate(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
                           int ipopt_cap = 0);
   /// Iterates until ||r||_2 < epsilon or max_iterations; returns every iteration's record.

@@ -60,8 +60,6 @@ const char* kUsage =
     "  --ocp FILE            OCP settings (default config/ocp.yaml)\n"
     "  --admm FILE           ADMM settings (default config/admm.yaml)\n"
     "  --nodes N             override the OCP horizon\n"
-    "  --admm-iterations K   ADMM iterations per MPC cycle (default: the partition's mpc key,\n"
-    "                        else 1)\n"
     "  --cores LIST          cores of the solver processes, e.g. 0,1 (default: subsystem i on core\n"
     "                        i mod cores online)\n"
     "  --run-id ID           shared-memory segment /dev/shm/splitmpc_ID (default coord_<pid>)\n"
@@ -217,7 +215,7 @@ int main(int argc, char** argv) {
   config.admm_yaml = splitmpc::admm::defaultAdmmSettingsPath();
   splitmpc::coordinator::StandSettings stand;
   splitmpc::coordinator::MpcSettings mpc_settings;
-  bool kp_set = false, kd_set = false, admm_iterations_set = false;
+  bool kp_set = false, kd_set = false;
   std::optional<Eigen::Vector2d> velocity;
   std::optional<double> yaw_rate;
   std::string ee_task;
@@ -248,7 +246,6 @@ int main(int argc, char** argv) {
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
-      else if (a == "--admm-iterations") mpc_settings.admm_iterations = static_cast<int>(number(a, v, 1, 100)), admm_iterations_set = true;
       else if (a == "--cores") cores_text = v;
       else if (a == "--run-id") run_id = v;
       else if (a == "--log-dir") log_dir = v;
@@ -315,7 +312,6 @@ int main(int argc, char** argv) {
         partition = splitmpc::runtime::partitionArgument(config);
       }
       const splitmpc::runtime::Run run = splitmpc::runtime::loadRun(config);
-      if (!admm_iterations_set && run.cycle.admm_iterations > 0) mpc_settings.admm_iterations = run.cycle.admm_iterations;
       splitmpc::runtime::RuntimeOptions opt;
       opt.run_id = run_id;
       opt.log_dir = log_dir;
@@ -335,7 +331,7 @@ int main(int argc, char** argv) {
       std::cout << "splitmpc_coordinator: robot " << robot.name << ", mode " << mode << ", "
                 << (mode == "centralized" ? std::string("one solver process") : "partition " + partition) << ", N "
                 << run.ocp.nodes << ", " << mpc_settings.admm_iterations << " ADMM iteration(s) x "
-                << (mode == "centralized" ? run.ocp.max_iter : run.admm.ipopt_iterations) << " Ipopt iterations per cycle, segment /dev/shm/" << rt->link().segment().name() << "\n";
+                << driver->ipoptIterations() << " Ipopt iterations per cycle, segment /dev/shm/" << rt->link().segment().name() << "\n";
       if (mode == "distributed")
         std::cout << "splitmpc_coordinator: partition "
                   << (config.partition_rule.empty() ? config.partition_yaml

@@ -649,7 +649,7 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
   const YAML::Node tuning = root["tuning"];
   if (tuning.IsDefined() && !tuning.IsNull()) {
     if (!tuning.IsMap())
-      yaml.fail(tuning, "tuning", "is not a mapping (expected keys step_frequency, step_height, push_max_force)");
+      yaml.fail(tuning, "tuning", "is not a mapping (expected keys step_frequency, step_height, push_max_force, ipopt_iterations)");
     for (const auto& kv : tuning) {
       const std::string key = yaml.string(kv.first, "tuning");
       const std::string path = "tuning." + key;
@@ -662,7 +662,14 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
       if (key == "step_frequency") d.step_frequency = value("Hz", false, "a frequency > 0 Hz");
       else if (key == "step_height") d.step_height = value("m", true, "a height >= 0 m");
       else if (key == "push_max_force") d.push_max_force = value("N", true, "a force >= 0 N");
-      else yaml.fail(kv.first, path, "unknown key '" + key + "' (expected one of: step_frequency, step_height, push_max_force)");
+      else if (key == "ipopt_iterations") {
+        const double v = yaml.number(kv.second, path, "iterations");
+        if (!(v >= 1.0 && v <= 100.0) || v != std::floor(v))
+          yaml.fail(kv.second, path, "value " + formatNumber(v) + " (expected an integer in 1..100)");
+        d.ipopt_iterations = static_cast<int>(v);
+      } else
+        yaml.fail(kv.first, path, "unknown key '" + key +
+                                      "' (expected one of: step_frequency, step_height, push_max_force, ipopt_iterations)");
     }
   }
   return d;

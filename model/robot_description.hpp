@@ -16,11 +16,13 @@
 //   end_effectors: [{name, frame: LINK}, ...]          optional
 //   limits: {JOINT: {lower, upper, velocity, effort}}  optional overrides of the URDF <limit>
 //   nominal: {base_height: m, posture: {JOINT: rad, ...}}  every joint of `joints`
-//   tuning: {step_frequency: Hz, step_height: m, push_max_force: N}   optional, each key optional:
-//                               values of this robot that replace the scaled defaults (the gait's
-//                               dimensionless step frequency and height of config/gait.yaml times
-//                               the nominal base height; config/simulator.yaml's push force per kg
-//                               times the mass); the paper's robots carry the paper's values
+//   tuning: {step_frequency: Hz, step_height: m, push_max_force: N, ipopt_iterations: K}
+//                               optional, each key optional: values of this robot that replace the
+//                               defaults (the gait's dimensionless step frequency and height of
+//                               config/gait.yaml times the nominal base height; config/simulator.yaml's
+//                               push force per kg times the mass; config/admm.yaml's Ipopt iterations
+//                               of each local solve per ADMM iteration, the distributed MPC's budget
+//                               per cycle); the paper's robots carry the paper's values
 //
 // URDF rules (what a published vendor URDF may contain):
 //   * Every non-fixed joint is either in `joints` or in `locked_joints`; otherwise loading fails
@@ -100,8 +102,10 @@ struct RobotDescription {
   double nominal_base_height = 0.0;          // m, base origin above the ground at nominal posture
   Eigen::VectorXd nominal_posture;           // rad, size joints.size(), YAML joint order
   // YAML `tuning` (empty: the scaled default): trot step frequency (Hz, > 0), swing-foot apex above
-  // its stance height (m, >= 0), largest push on the base in the simulator (N, >= 0).
+  // its stance height (m, >= 0), largest push on the base in the simulator (N, >= 0); Ipopt
+  // iterations of each local solve per ADMM iteration (1..100; empty: config/admm.yaml's).
   std::optional<double> step_frequency, step_height, push_max_force;
+  std::optional<int> ipopt_iterations;
 
   /// Number of actuated joints nj (= joints.size()).
   int nj() const { return static_cast<int>(joints.size()); }

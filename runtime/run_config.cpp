@@ -18,7 +18,7 @@ Run loadRun(const RunConfig& config) {
     run.ocp.source = config.ocp_yaml + " (nodes " + std::to_string(config.nodes) + " from the command line)";
     ocp::validateOcpSettings(run.ocp);
   }
-  run.admm = admm::loadAdmmSettings(config.admm_yaml);
+  run.admm = admm::forRobot(admm::loadAdmmSettings(config.admm_yaml), run.robot);
   if (!config.partition_rule.empty()) {
     if (!config.partition_yaml.empty())
       throw ConfigError("--partition: both the rule '" + config.partition_rule + "' and the file '" + config.partition_yaml +
@@ -29,8 +29,6 @@ Run loadRun(const RunConfig& config) {
     run.partition = {ocp::centralized(md)};
   } else {
     run.partition = ocp::loadPartition(config.partition_yaml, run.robot);
-    run.cycle = ocp::loadCycleBudget(config.partition_yaml);
-    if (run.cycle.ipopt_iterations > 0) run.admm.ipopt_iterations = run.cycle.ipopt_iterations;
   }
   return run;
 }

@@ -32,8 +32,7 @@ struct Run {
   model::RobotDescription robot;
   std::vector<ocp::Subsystem> partition;  ///< partition order (centralized: one subsystem)
   ocp::OcpSettings ocp;                   ///< as loaded (with the nodes override)
-  admm::AdmmSettings admm;               ///< ipopt_iterations from the partition's mpc key if it sets one
-  ocp::CycleBudget cycle;                 ///< the partition's mpc key (0s: not set; centralized: not set)
+  admm::AdmmSettings admm;               ///< as loaded, for the robot (admm::forRobot)
 };
 
 /// Sets the partition of `config` from a --partition argument: "auto" (the rule front_hind) or

@@ -59,7 +59,7 @@ YAML::Node loadFile(const std::string& path) {
 std::vector<Subsystem> loadPartition(const std::string& path, const model::RobotDescription& robot) {
   const YAML::Node root = loadFile(path);
   if (!root.IsMap()) throw configError(path, "document", "is not a mapping (expected keys robot, subsystems)");
-  onlyKeys(path, root, "", {"robot", "subsystems", "auto", "mpc"});
+  onlyKeys(path, root, "", {"robot", "subsystems", "auto"});
   const YAML::Node r = root["robot"];
   if (!r.IsDefined()) throw configError(path, "robot", "is missing (expected '" + robot.name + "')");
   if (!r.IsScalar() || r.Scalar() != robot.name)
@@ -172,37 +172,6 @@ std::string describePartition(const model::RobotDescription& robot, const std::v
     out += "  " + s.name + ": joints " + joinNames(joints) + "; contacts " + (contacts.empty() ? "none" : joinNames(contacts)) + "\n";
   }
   return out;
-}
-
-CycleBudget loadCycleBudget(const std::string& path) {
-  const YAML::Node root = loadFile(path);
-  CycleBudget b;
-  if (!root.IsMap() || !root["mpc"].IsDefined()) return b;
-  const YAML::Node m = root["mpc"];
-  if (!m.IsMap()) throw configError(path, where(m, "mpc"), "is not a mapping (expected {admm_iterations, ipopt_iterations})");
-  onlyKeys(path, m, "mpc", {"admm_iterations", "ipopt_iterations"});
-  auto count = [&](const char* key, int max, const char* what) {
-    const YAML::Node n = m[key];
-    if (!n.IsDefined()) return 0;
-    const std::string k = std::string("mpc.") + key;
-    double v = 0.0;
-    bool ok = n.IsScalar();
-    if (ok) {
-      try {
-        v = n.as<double>();
-      } catch (const YAML::Exception&) {
-        ok = false;
-      }
-    }
-    if (!ok || !(v >= 1.0 && v <= max) || v != static_cast<double>(static_cast<int>(v)))
-      throw configError(path, where(n, k),
-                        "'" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "' is not an integer in 1.." + std::to_string(max) +
-                            " (expected " + what + ")");
-    return static_cast<int>(v);
-  };
-  b.admm_iterations = count("admm_iterations", 20, "ADMM iterations per MPC cycle");
-  b.ipopt_iterations = count("ipopt_iterations", 100, "Ipopt iterations per local solve");
-  return b;
 }
 
 std::string partitionPath(const std::string& name) { return std::string(SPLITMPC_OCP_CONFIG_DIR) + "/partitions/" + name + ".yaml"; }

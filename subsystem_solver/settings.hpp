@@ -51,7 +51,7 @@ struct OcpSettings {
   // Solver.
   HessianMode hessian = HessianMode::GaussNewton;
   LinearSolver linear_solver = LinearSolver::Riccati;
-  int max_iter = 3;                  // Ipopt iterations per warm (MPC) solve
+  int max_iter = 3;                  // Ipopt iterations per warm solve (the centralized MPC's per cycle)
   int cold_max_iter = 200;           // Ipopt iterations of a cold solve
   double tol = 1e-6;                 // Ipopt tol (scaled NLP error)
   double constr_viol_tol = 1e-8;     // Ipopt constr_viol_tol (unscaled, constraint units)

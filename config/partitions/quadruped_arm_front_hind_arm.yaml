@@ -5,14 +5,8 @@
 #     - {name: <unique>, joints: [<joint>, ...], contacts: [<contact>, ...]}
 # Every joint and every contact of the robot belongs to exactly one subsystem (no overlap, no gap);
 # a subsystem owns at least one joint; contacts may be empty (e.g. an arm). Names as in the robot YAML.
-#   mpc: {admm_iterations: K, ipopt_iterations: M}  optional: the closed-loop MPC's iterations per cycle
-#                                                    (default 1 ADMM iteration, admm.yaml's ipopt_iterations)
 robot: quadruped_arm
 subsystems:
   - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}
   - {name: hind, joints: [LH_HAA, LH_HFE, LH_KFE, RH_HAA, RH_HFE, RH_KFE], contacts: [LH, RH]}
   - {name: arm, joints: [arm_j1, arm_j2, arm_j3, arm_j4, arm_j5, arm_j6], contacts: []}
-# Closed loop: 1 ADMM iteration of 1 Ipopt iteration per MPC cycle, the real-time budget on 2 cores
-# (front and arm share a core; the robot stands only while a command follows its state by less than
-# about 14 ms: docs/log.md, 2026-12-21).
-mpc: {admm_iterations: 1, ipopt_iterations: 1}

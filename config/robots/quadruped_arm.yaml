@@ -28,3 +28,4 @@ tuning:                          # the paper's protocol for this robot (model/ro
   step_frequency: 1.35           # Hz, trot
   step_height: 0.1               # m, swing-foot apex
   push_max_force: 30.0           # N, largest random push on the base
+  ipopt_iterations: 1            # per local solve and MPC cycle (distributed), the real-time budget on 2 cores

@@ -67,7 +67,14 @@ std::vector<admm::SubsystemIterate> randomIterates(const Problems& p, std::mt199
 TEST_CASE("core: settings are validated with file, key, value and expectation", "[core]") {
   const admm::AdmmSettings s = test::admmSettings();
   CHECK(s.rho > 0.0);
-  CHECK(s.ipopt_iterations == 3);  // config/admm.yaml: three per ADMM iteration, as the centralized MPC's solver.max_iter
+  CHECK(s.ipopt_iterations == 3);  // config/admm.yaml: three per ADMM iteration
+  // The paper's two robots take 1 (their YAML's tuning.ipopt_iterations); a robot without the key
+  // keeps the file's.
+  model::RobotDescription quadruped = test::loadRobot("quadruped");
+  CHECK(admm::forRobot(s, quadruped).ipopt_iterations == 1);
+  CHECK(admm::forRobot(s, test::loadRobot("quadruped_arm")).ipopt_iterations == 1);
+  quadruped.ipopt_iterations.reset();
+  CHECK(admm::forRobot(s, quadruped).ipopt_iterations == 3);
   CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the default is 1)
   CHECK(s.dual_step == 1.6);             // config/admm.yaml: Glowinski's longer dual step (the default is 1)
   CHECK(s.share_correction_fade == 1.0); // config/admm.yaml: the shared correction falls over the horizon (the default is 0)

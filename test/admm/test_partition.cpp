@@ -150,59 +150,16 @@ TEST_CASE("partition: errors name file, key, value and expectation", "[partition
   }
 }
 
-TEST_CASE("partition: the mpc key sets the closed loop's iterations per cycle", "[partition]") {
-  // Shipped: front/hind 1 ADMM x 2 Ipopt, front/hind/arm 1 x 1 (docs/log.md, 2026-12-21); unset
-  // elsewhere.
-  const ocp::CycleBudget fh = ocp::loadCycleBudget(ocp::partitionPath("quadruped_front_hind"));
-  CHECK(fh.admm_iterations == 1);
-  CHECK(fh.ipopt_iterations == 2);
-  const ocp::CycleBudget arm = ocp::loadCycleBudget(ocp::partitionPath("quadruped_arm_front_hind_arm"));
-  CHECK(arm.admm_iterations == 1);
-  CHECK(arm.ipopt_iterations == 1);
-  const ocp::CycleBudget lr = ocp::loadCycleBudget(ocp::partitionPath("quadruped_left_right"));
-  CHECK(lr.admm_iterations == 0);
-  CHECK(lr.ipopt_iterations == 0);
-
-  const std::string body =
+TEST_CASE("partition: the iteration budget per cycle is not a partition key", "[partition]") {
+  // Its homes are admm.yaml's ipopt_iterations with the robot YAML's tuning (a subsystem's,
+  // admm::forRobot) and ocp.yaml's solver.max_iter (the centralized MPC's); a partition file that
+  // sets one is refused like any unknown key.
+  const std::string m = errorOf(
       "robot: quadruped\nsubsystems:\n"
       "  - {name: front, joints: [LF_HAA, LF_HFE, LF_KFE, RF_HAA, RF_HFE, RF_KFE], contacts: [LF, RF]}\n" +
-      std::string(kHind);
-  auto budgetError = [&](const std::string& mpc) {
-    const TempFile f(body + mpc);
-    try {
-      ocp::loadCycleBudget(f.path);
-    } catch (const ConfigError& e) {
-      const std::string m = e.what();
-      CHECK(m.rfind(f.path + ": ", 0) == 0);
-      return m.substr(f.path.size() + 2);
-    }
-    return std::string("no error");
-  };
-  SECTION("one key alone") {
-    const TempFile f(body + "mpc: {admm_iterations: 3}\n");
-    const ocp::CycleBudget b = ocp::loadCycleBudget(f.path);
-    CHECK(b.admm_iterations == 3);
-    CHECK(b.ipopt_iterations == 0);
-    CHECK(ocp::loadPartition(f.path, robot("quadruped")).size() == 2);  // the key is allowed there too
-  }
-  SECTION("zero") {
-    CHECK(budgetError("mpc: {admm_iterations: 0}\n") ==
-          "mpc.admm_iterations (line 5): '0' is not an integer in 1..20 (expected ADMM iterations per MPC cycle)");
-  }
-  SECTION("fraction") {
-    CHECK(budgetError("mpc: {ipopt_iterations: 2.5}\n") ==
-          "mpc.ipopt_iterations (line 5): '2.5' is not an integer in 1..100 (expected Ipopt iterations per local solve)");
-  }
-  SECTION("word") {
-    CHECK(budgetError("mpc: {admm_iterations: two}\n") ==
-          "mpc.admm_iterations (line 5): 'two' is not an integer in 1..20 (expected ADMM iterations per MPC cycle)");
-  }
-  SECTION("unknown key") {
-    CHECK(budgetError("mpc: {admm_iterations: 2, iterations: 2}\n").find("mpc.iterations (line 5): unknown key") == 0);
-  }
-  SECTION("not a mapping") {
-    CHECK(budgetError("mpc: 2\n") == "mpc (line 5): is not a mapping (expected {admm_iterations, ipopt_iterations})");
-  }
+          std::string(kHind) + "mpc: {admm_iterations: 1, ipopt_iterations: 2}\n",
+      robot("quadruped"));
+  CHECK(m == "mpc (line 5): unknown key (expected one of: robot, subsystems, auto)");
 }
 
 namespace {
@@ -248,10 +205,9 @@ TEST_CASE("partition: rules derive the shipped hand-written partitions from the 
 TEST_CASE("partition: `auto: RULE` in a file and its errors", "[partition]") {
   const model::RobotDescription q = robot("quadruped");
   {
-    const TempFile f("robot: quadruped\nauto: left_right\nmpc: {admm_iterations: 2}\n");
+    const TempFile f("robot: quadruped\nauto: left_right\n");
     CHECK(described(q, ocp::loadPartition(f.path, q)) ==
           described(q, ocp::loadPartition(ocp::partitionPath("quadruped_left_right"), q)));
-    CHECK(ocp::loadCycleBudget(f.path).admm_iterations == 2);
   }
   CHECK(errorOf("robot: quadruped\nauto: diagonal\n", q) ==
         "auto (line 2): 'diagonal' is not a partition rule (expected one of: front_hind, left_right, per_leg, "

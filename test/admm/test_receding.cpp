@@ -36,6 +36,7 @@
 #include <fstream>
 
 #include "admm_test_util.hpp"
+#include "coordinator/mpc_controller.hpp"
 #include "subsystem_solver/solver.hpp"
 
 using namespace splitmpc;
@@ -125,11 +126,9 @@ namespace {
 void linearSolversAgree(const std::string& robot_name, const std::string& partition) {
   const model::RobotDescription robot = test::loadRobot(robot_name);
   ocp::OcpSettings os = ocp::loadOcpSettings(std::string(SPLITMPC_CONFIG_DIR) + "/ocp.yaml");
-  admm::AdmmSettings as = test::admmSettings();
+  const admm::AdmmSettings as = admm::forRobot(test::admmSettings(), robot);
   const std::vector<ocp::Subsystem> parts = ocp::loadPartition(ocp::partitionPath(partition), robot);
-  const ocp::CycleBudget budget = ocp::loadCycleBudget(ocp::partitionPath(partition));
-  if (budget.ipopt_iterations > 0) as.ipopt_iterations = budget.ipopt_iterations;
-  const int admm_per_cycle = std::max(1, budget.admm_iterations);
+  const int admm_per_cycle = coordinator::MpcSettings{}.admm_iterations;
   ocp::OcpSettings om = os, orc = os;
   om.linear_solver = ocp::LinearSolver::Mumps;
   orc.linear_solver = ocp::LinearSolver::Riccati;

@@ -26,14 +26,22 @@ lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, doub
   return testing::robotStateMessage(robot, q, seq, t);
 }
 
-/// ADMM settings under which every capped (1-iteration) solve from a perturbed state is rejected:
-/// a violation below 1e-12 is not reached in one iteration; the converged start-up solves are
-/// accepted.
+/// ADMM settings under which every capped solve of one Ipopt iteration (the centralized MPC's
+/// solver.max_iter = 1, see cappedAtOne) from a perturbed state is rejected: a violation below
+/// 1e-12 is not reached in one iteration; the converged start-up solves are accepted.
 admm::AdmmSettings rejectingCappedSolves() {
   admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
   as.accept_infeasibility = 1e-12;
-  as.ipopt_iterations = 1;  // capped after one iteration (three may converge a standing problem)
   return as;
+}
+
+/// The shipped OCP settings at horizon `nodes`, each warm solve capped after one Ipopt iteration
+/// (three may converge a standing problem).
+ocp::OcpSettings cappedAtOne(int nodes) {
+  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  os.nodes = nodes;
+  os.max_iter = 1;
+  return os;
 }
 
 /// The centralized MPC standing, to the safe stand after `max_failed_cycles` failed cycles.
@@ -162,8 +170,7 @@ TEST_CASE("user commands change the references, bad ones are refused and the pre
 
 TEST_CASE("rejected solves fall back to the shifted previous plan, then to the safe stand", "[mpc][faults]") {
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
-  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
-  os.nodes = 10;
+  const ocp::OcpSettings os = cappedAtOne(10);
   admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, rejectingCappedSolves());
   coordinator::MpcController mpc(driver, robot, centralizedStand(3));
   mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
@@ -210,8 +217,7 @@ std::vector<std::vector<std::string>> csvRows(const std::string& text) {
 
 TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, solves, joints, base", "[mpc]") {
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
-  ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
-  os.nodes = 5;
+  const ocp::OcpSettings os = cappedAtOne(5);
   // Every capped solve rejected: a fallback cycle, then the safe stand.
   admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, rejectingCappedSolves());
   coordinator::MpcController mpc(driver, robot, centralizedStand(1));
@@ -268,12 +274,14 @@ struct StartUp {
   long rejected_first_cycle = 0, fallback = 0;
 };
 
-StartUp startAt(double velocity) {
+/// The start-up at `velocity` with the shipped front/hind partition and settings (or
+/// `ipopt_iterations` per local solve when > 0).
+StartUp startAt(double velocity, int ipopt_iterations = 0) {
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
   const ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
-  admm::AdmmSettings as = admm::loadAdmmSettings(admm::defaultAdmmSettingsPath());
+  admm::AdmmSettings as = admm::forRobot(admm::loadAdmmSettings(admm::defaultAdmmSettingsPath()), robot);
   const std::string partition = ocp::partitionPath("quadruped_front_hind");
-  as.ipopt_iterations = ocp::loadCycleBudget(partition).ipopt_iterations;
+  if (ipopt_iterations > 0) as.ipopt_iterations = ipopt_iterations;
   admm::AdmmDriver driver(robot, ocp::loadPartition(partition, robot), os, as);
   coordinator::MpcSettings ms;
   ms.gait = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
@@ -294,11 +302,19 @@ StartUp startAt(double velocity) {
 }  // namespace
 
 TEST_CASE("a start-up whose capped local solves are rejected runs again with converged ones", "[mpc]") {
-  // At the paper's 0.3 m/s the capped start-up succeeds and is kept as it is.
-  const StartUp slow = startAt(0.3);
+  // With 2 Ipopt iterations per local solve the capped start-up at the paper's 0.3 m/s succeeds
+  // and is kept as it is.
+  const StartUp slow = startAt(0.3, 2);
   CHECK_FALSE(slow.converged);
   CHECK(slow.residual < 0.05);
   CHECK(slow.rejected_first_cycle == 0);
+  // With the shipped single iteration the capped solves of the start-up at 0.3 m/s are rejected
+  // too: it runs again to convergence, and the first cycle's capped solves are accepted.
+  const StartUp shipped = startAt(0.3);
+  CHECK(shipped.converged);
+  CHECK(shipped.residual < 0.05);
+  CHECK(shipped.rejected_first_cycle == 0);
+  CHECK(shipped.fallback == 0);
   // At 0.5 m/s the first ADMM iteration's capped solves stay above their acceptance bound (a
   // violation of about 1.3 against 0.5) and, rejected, never move: the residual stayed at 1.71 and
   // every cycle was a fallback. Run again to convergence, the start-up ends with the consensus

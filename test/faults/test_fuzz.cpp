@@ -862,7 +862,7 @@ TEST_CASE("fuzz.yaml_partitions: mutants of every config/partitions file load a 
     for (const auto& [robot_name, rule] : {std::pair<std::string, std::string>{"quadruped_arm", "front_hind_arm"},
                                            std::pair<std::string, std::string>{"solo12", "left_right"}}) {
       const std::string file = originals.file(robot_name + "_auto.yaml");
-      writeFile(file, "robot: " + robot_name + "\nauto: " + rule + "\nmpc: {admm_iterations: 1, ipopt_iterations: 3}\n");
+      writeFile(file, "robot: " + robot_name + "\nauto: " + rule + "\n");
       const model::RobotDescription& robot = robots.at(robot_name);
       fuzzFile("partition", file, dir, kPartitionMutants, seed++,
                [&](const std::string& path) { return partitionProblem(robot, ocp::loadPartition(path, robot)); });

@@ -283,17 +283,20 @@ TEST_CASE("limit and posture errors name the joint and the values", "[robot_desc
   CHECK_THAT(e9, Contains("nominal.posture.L_toe") && Contains("'L_toe' is not in `joints`"));
 }
 
-TEST_CASE("the optional tuning section gives per-robot gait and push values, each checked", "[robot_description]") {
+TEST_CASE("the optional tuning section gives per-robot gait, push and iteration values, each checked", "[robot_description]") {
   const splitmpc::model::RobotDescription plain = loadRobotDescription(splitmpc::test::toyYaml());
   CHECK_FALSE(plain.step_frequency.has_value());
   CHECK_FALSE(plain.step_height.has_value());
   CHECK_FALSE(plain.push_max_force.has_value());
-  const std::string path = writeVariant("tuning_ok", kYaml + "\ntuning: {step_frequency: 1.2, push_max_force: 4.5}\n", kUrdf);
+  CHECK_FALSE(plain.ipopt_iterations.has_value());
+  const std::string path =
+      writeVariant("tuning_ok", kYaml + "\ntuning: {step_frequency: 1.2, push_max_force: 4.5, ipopt_iterations: 2}\n", kUrdf);
   const splitmpc::model::RobotDescription tuned = loadRobotDescription(path);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
   CHECK(tuned.step_frequency == 1.2);
   CHECK_FALSE(tuned.step_height.has_value());
   CHECK(tuned.push_max_force == 4.5);
+  CHECK(tuned.ipopt_iterations == 2);
 
   const auto tuningError = [](const char* tag, const std::string& tuning) {
     return variantError(writeVariant(tag, kYaml + "\ntuning: " + tuning + "\n", kUrdf));
@@ -303,6 +306,10 @@ TEST_CASE("the optional tuning section gives per-robot gait and push values, eac
   CHECK_THAT(tuningError("tuning_negative", "{step_height: -0.1}"),
              Contains("tuning.step_height") && Contains("value -0.1 (expected a height >= 0 m)"));
   CHECK_THAT(tuningError("tuning_inf", "{push_max_force: .inf}"), Contains("tuning.push_max_force"));
+  CHECK_THAT(tuningError("tuning_iterations", "{ipopt_iterations: 1.5}"),
+             Contains("tuning.ipopt_iterations") && Contains("value 1.5 (expected an integer in 1..100)"));
+  CHECK_THAT(tuningError("tuning_no_iterations", "{ipopt_iterations: 0}"),
+             Contains("tuning.ipopt_iterations") && Contains("value 0 (expected an integer in 1..100)"));
   CHECK_THAT(tuningError("tuning_key", "{step_length: 0.2}"),
              Contains("tuning.step_length") && Contains("unknown key 'step_length'"));
   CHECK_THAT(tuningError("tuning_list", "[1.35]"), Contains("tuning") && Contains("is not a mapping"));
