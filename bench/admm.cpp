@@ -1,4 +1,4 @@
-// Bench suite admm: consensus ADMM over subsystems (coordinator/admm.hpp) next to the centralized
+// Bench suite admm: consensus ADMM over subsystems (admm/admm.hpp) next to the centralized
 // OCP of the same problem, on one core with one BLAS thread.
 //
 // Problem (both robots): standing reference, the paper's horizon (N = 50, dt = 10 ms), initial
@@ -23,7 +23,7 @@
 #include <vector>
 
 #include "bench/report.hpp"
-#include "coordinator/admm.hpp"
+#include "admm/admm.hpp"
 #include "model/robot_description.hpp"
 #include "subsystem_solver/partition.hpp"
 #include "subsystem_solver/reference.hpp"

@@ -55,8 +55,8 @@
 #include <thread>
 #include <vector>
 
+#include "admm/settings.hpp"
 #include "bench/report.hpp"
-#include "coordinator/admm.hpp"
 #include "model/robot_description.hpp"
 #include "subsystem_solver/settings.hpp"
 

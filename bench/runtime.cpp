@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 
+#include "admm/admm.hpp"
 #include "bench/report.hpp"
 #include "ipc/link.hpp"
 #include "model/robot_description.hpp"

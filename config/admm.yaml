@@ -1,4 +1,4 @@
-# Consensus ADMM over the subsystems of a partition (coordinator/admm.hpp documents every key; all
+# Consensus ADMM over the subsystems of a partition (admm/settings.hpp documents every key; all
 # keys optional, unknown keys refused). These are the closed-loop settings with which the distributed
 # MPC trots (docs/distributed.md); Algorithm 1 as in the paper (replicated base rows, split base
 # weights, rho 50, one Ipopt iteration): test/admm/test_convergence.cpp.
@@ -20,9 +20,9 @@ accept_infeasibility: 0.5 # a capped local solve is handed on below this constra
 split_base_cost: false    # true: base weights divided by the count of subsystems with base rows (the local costs sum to the centralized one); false: full in each
 free_contactless_base: true  # a subsystem without contacts (arm) leaves its base dynamics rows free (its base copy follows the consensus, no base cost)
 coupling_prices: false    # true: each local cost prices its joints and forces by the others' base-row multipliers (fixed point = centralized
-                          # optimum; needs converged local solves: with 1 Ipopt iteration at N = 50 the ADMM does not converge, see admm.hpp)
+                          # optimum; needs converged local solves: with 1 Ipopt iteration at N = 50 the ADMM does not converge, see admm/settings.hpp)
 share_base_correction: true # true: each of the S_b subsystems with base rows closes 1 / S_b of the base-wrench gap of the last iterate
-                             # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm.hpp
+                             # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm/settings.hpp
 share_correction_fade: 1.0  # in [0, 1]: interval k counts them 1 + (S_b - 1) (1 - fade k / N) times (0: S_b at every interval); the
                              # newest intervals' changes are contact events that differ between the subsystems (docs/distributed.md,
                              # "The shared correction over the horizon")

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "coordinator/yaml_util.hpp"
 #include "model/config_error.hpp"
+#include "model/yaml_util.hpp"
 
 namespace splitmpc::coordinator {
 
@@ -121,7 +121,7 @@ GaitSettings loadGaitSettings(const std::string& path) {
   return s;
 }
 
-std::string defaultGaitSettingsPath() { return std::string(SPLITMPC_ADMM_CONFIG_DIR) + "/gait.yaml"; }
+std::string defaultGaitSettingsPath() { return std::string(SPLITMPC_GAIT_CONFIG_DIR) + "/gait.yaml"; }
 
 ReferenceGenerator::ReferenceGenerator(const model::RobotDescription& robot, const model::Model& model, int N, double dt,
                                        GaitSettings settings)

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "coordinator/admm.hpp"
+#include "admm/admm.hpp"
 #include "coordinator/gait.hpp"
 #include "coordinator/stand_controller.hpp"
 #include "model/robot_description.hpp"

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "coordinator/transport.hpp"
+#include "admm/transport.hpp"
 #include "ipc/link.hpp"
 #include "runtime/run_config.hpp"
 #include "runtime/shm_transport.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "coordinator/admm.hpp"
+#include "admm/settings.hpp"
 #include "ipc/layout_spec.hpp"
 #include "model/robot_description.hpp"
 #include "subsystem_solver/partition.hpp"

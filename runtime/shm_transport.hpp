@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "coordinator/transport.hpp"
+#include "admm/transport.hpp"
 #include "ipc/link.hpp"
 #include "subsystem_solver/problem.hpp"
 

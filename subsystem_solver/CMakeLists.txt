@@ -16,7 +16,3 @@ target_link_libraries(splitmpc_subsystem_solver PUBLIC splitmpc_model splitmpc_k
 # config/ocp.yaml is read from the source tree at run time (defaultOcpSettingsPath).
 target_compile_definitions(splitmpc_subsystem_solver PRIVATE SPLITMPC_OCP_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
 
-# The solver process of the multi-process runtime (its loop lives in runtime/).
-add_executable(splitmpc_subsystem_solver_exe splitmpc_subsystem_solver_main.cpp)
-set_target_properties(splitmpc_subsystem_solver_exe PROPERTIES OUTPUT_NAME splitmpc_subsystem_solver)
-target_link_libraries(splitmpc_subsystem_solver_exe PRIVATE splitmpc_runtime)

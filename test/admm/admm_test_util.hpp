@@ -2,7 +2,7 @@
 // Shared set-up of the ADMM tests: robots, partitions, settings and the CSV output folder.
 #include <string>
 
-#include "coordinator/admm.hpp"
+#include "admm/admm.hpp"
 #include "model/robot_description.hpp"
 #include "subsystem_solver/partition.hpp"
 #include "subsystem_solver/settings.hpp"

@@ -1,7 +1,7 @@
 // Fig. 5: the converged distributed solution matches the centralized solution of the same problem
 // (same initial state, reference and OCP settings): base trajectory, joint trajectories and the
 // first-node torques.
-// The fixed point is the centralized optimum only with the coupling prices (admm.hpp), an option
+// The fixed point is the centralized optimum only with the coupling prices (admm/settings.hpp), an option
 // that is off in config/admm.yaml (not robust with one Ipopt iteration per ADMM iteration at N =
 // 50); the checked cases turn it on, and the default settings' distance is reported beside them.
 // Without prices a subsystem ignores how its joints and forces enter the others' copies of the
@@ -123,7 +123,7 @@ TEST_CASE("centralized: with coupling prices the converged front/hind/arm soluti
   CHECK(m.torque_share <= 0.05);
 }
 
-// Wrench sharing (admm.hpp): the fixed point is the centralized optimum itself, so the bounds are
+// Wrench sharing (admm/settings.hpp): the fixed point is the centralized optimum itself, so the bounds are
 // ten times tighter than issue 5's (measured while this was written, 80 iterations: quadruped
 // 0.0 mm, 0.1 mrad, torques 0.04 % of the limit; with arm 0.0 mm, 0.1 mrad, 0.10 %). With the
 // replicated rows (prices or not) the distance stays at millimetres and 1 to 2 centiradians

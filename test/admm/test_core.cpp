@@ -13,6 +13,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "admm/in_process_transport.hpp"
 #include "admm_test_util.hpp"
 #include "model/config_error.hpp"
 #include "subsystem_solver/ocp_nlp.hpp"

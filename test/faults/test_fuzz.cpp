@@ -41,7 +41,7 @@
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
-#include "coordinator/admm.hpp"
+#include "admm/admm.hpp"
 #include "coordinator/gait.hpp"
 #include "lcmtypes/decode_checked.hpp"
 #include "coordinator/mpc_controller.hpp"

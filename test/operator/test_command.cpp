@@ -9,7 +9,7 @@
 #include <random>
 #include <string>
 
-#include "coordinator/admm.hpp"
+#include "admm/admm.hpp"
 #include "coordinator/gait.hpp"
 #include "coordinator/mpc_controller.hpp"
 #include "model/config_error.hpp"

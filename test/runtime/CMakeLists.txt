@@ -7,7 +7,7 @@ add_executable(splitmpc_test_runtime
   test_no_alloc.cpp
   test_cpu_latency.cpp
 )
-target_link_libraries(splitmpc_test_runtime PRIVATE splitmpc_test_alloc_counter splitmpc_runtime Catch2::Catch2)
+target_link_libraries(splitmpc_test_runtime PRIVATE splitmpc_test_alloc_counter splitmpc_runtime splitmpc_coordinator Catch2::Catch2)
 target_include_directories(splitmpc_test_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(splitmpc_test_runtime PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}"
   SPLITMPC_COORDINATOR_EXE="$<TARGET_FILE:splitmpc_coordinator_exe>"

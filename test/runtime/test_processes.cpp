@@ -12,7 +12,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "coordinator/admm.hpp"
+#include "admm/admm.hpp"
 #include "runtime/process_runtime.hpp"
 #include "runtime_test_util.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
-// Reading the coordinator's YAML files (config/admm.yaml, config/gait.yaml): typed scalars and key
-// checks whose errors name the file, the key (with its line) and the expectation.
+// Reading settings YAML files (config/admm.yaml, config/gait.yaml, config/teleop.yaml): typed
+// scalars and key checks whose errors name the file, the key (with its line) and the expectation.
 
 #include <cmath>
 #include <string>
@@ -10,7 +10,7 @@
 
 #include "model/config_error.hpp"
 
-namespace splitmpc::coordinator::yaml {
+namespace splitmpc::yaml {
 
 inline std::string at(const YAML::Node& node, const std::string& key) {
   if (node.IsDefined() && node.Mark().line >= 0) return key + " (line " + std::to_string(node.Mark().line + 1) + ")";
@@ -71,4 +71,4 @@ inline bool boolean(const std::string& file, const YAML::Node& node, const std::
 }
 
 
-}  // namespace splitmpc::coordinator::yaml
+}  // namespace splitmpc::yaml

@@ -1,8 +1,8 @@
 #pragma once
 // How the ADMM driver reaches the solvers of its subsystems (Algorithm 1's local updates): in this
-// process (InProcessTransport, sequential) or in one solver process per subsystem over the run's
-// shared-memory segment (runtime/shm_transport.hpp). The driver writes the same sequence of calls
-// to either, so for the same problem both give the same iterates.
+// process (InProcessTransport, admm/in_process_transport.hpp, sequential) or in one solver process
+// per subsystem over the run's shared-memory segment (runtime/shm_transport.hpp). The driver
+// writes the same sequence of calls to either, so for the same problem both give the same iterates.
 //
 // Protocol: setTick() once per tick (and whenever the state or reference changes), then for every
 // subsystem start(i, ...) followed, for every subsystem, by finish(i). Jobs of different subsystems
@@ -64,28 +64,6 @@ class SubsystemTransport {
   /// After a TransportError: waits (briefly) for every job still pending and forgets them, so that
   /// new jobs can start. Default: nothing pending can outlive a call (in-process).
   virtual void abandonPending() {}
-};
-
-/// One SubsystemSolver per subsystem in this process; start() runs the job at once.
-class InProcessTransport : public SubsystemTransport {
- public:
-  /// `problems` must outlive the transport.
-  explicit InProcessTransport(const std::vector<const ocp::OcpProblem*>& problems);
-  int size() const override { return static_cast<int>(solvers_.size()); }
-  void setTick(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const ocp::Reference& reference,
-               std::uint64_t tick) override;
-  void start(int i, Job job, const ocp::OcpParameters& parameters, int max_iter, std::uint64_t iteration) override;
-  const ocp::SolveResult& finish(int i) override;
-  const Eigen::VectorXd& plan(int i) const override { return solvers_[static_cast<std::size_t>(i)]->solution(); }
-  const ocp::CouplingPrices& prices(int i) const override { return solvers_[static_cast<std::size_t>(i)]->prices(); }
-  ocp::SubsystemSolver& solver(int i) { return *solvers_[static_cast<std::size_t>(i)]; }
-
- private:
-  std::vector<std::unique_ptr<ocp::SubsystemSolver>> solvers_;
-  std::vector<ocp::SolveResult> results_;
-  std::vector<bool> pending_;
-  Eigen::VectorXd q0_, v0_;
-  ocp::Reference reference_;
 };
 
 /// Builds the transport for the driver's problems (one per subsystem, partition order).
