@@ -11,22 +11,24 @@
 
 namespace splitmpc::admm {
 
-/// Settings of the ADMM (config/admm.yaml; every key optional, unknown keys refused).
+/// Settings of the ADMM (config/admm.yaml; every key optional, unknown keys refused). The defaults
+/// are the shipped closed-loop values of config/admm.yaml; the paper's Algorithm 1 is
+/// config/admm_paper.yaml.
 struct AdmmSettings {
-  double rho = 50.0;         // consensus weight (cost 0.5 rho_k |v_base_k - (z_k - y_i,k)|^2), > 0
+  double rho = 10.0;         // consensus weight (cost 0.5 rho_k |v_base_k - (z_k - y_i,k)|^2), > 0
   // rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (ocp::consensusScale; 1: rho at every
   // node, as in the paper). In the receding horizon, with one ADMM iteration per cycle, a node k
   // from the end has had only k ADMM iterations since it entered the horizon, and the residual
   // sits at the newest nodes; a stiffer consensus there lets them catch up, while the first
   // nodes, whose plan is applied, keep rho.
   // shift() keeps rho_k y_k (the unscaled dual) of a node as it moves one node earlier.
-  double rho_tail_scale = 1.0;
+  double rho_tail_scale = 30.0;
   double sigma = 1.0;        // proximal weight (cost 0.5 sigma |x_i - x_i^prev|^2), >= 0
   // The proximal weight at the terminal node N is sigma * sigma_terminal_scale, >= 0 (1: sigma at
   // every node, as in the paper). In the receding horizon the terminal node is the newest and
   // least converged one; the proximal term there slows its consensus (docs/distributed.md, "The
   // newest nodes: their duals and the proximal term").
-  double sigma_terminal_scale = 1.0;
+  double sigma_terminal_scale = 0.0;
   double epsilon = 1e-3;     // stopping threshold on ||r||_2 (m/s and rad/s mixed), > 0
   int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
   int ipopt_iterations = 3;  // Ipopt iterations per subsystem per ADMM iteration, >= 1 (see forRobot)
@@ -39,7 +41,7 @@ struct AdmmSettings {
   // the y_i take the step; the sharing dual u (wrench_sharing) keeps step 1. In the
   // receding horizon with one ADMM iteration per cycle the duals follow a moving problem, and a
   // longer step lets them keep up (docs/distributed.md, "The dual step").
-  double dual_step = 1.0;
+  double dual_step = 1.6;
   bool adaptive_rho = false;     // residual balancing
   double adaptive_mu = 10.0;     // > 1: rescale when one residual exceeds mu times the other
   double adaptive_tau = 2.0;     // > 1: rho multiplied (divided) by tau, scaled duals divided (multiplied)
@@ -50,13 +52,13 @@ struct AdmmSettings {
   // + (1 - beta) * (what was handed before) (1: the owner's last iterate, as in the paper). Below 1
   // it damps the Jacobi over-correction of the coupling (two subsystems correcting the same base
   // error with their own forces at once).
-  double coupling_relaxation = 1.0;
+  double coupling_relaxation = 0.5;
   // Base terms of the cost (base position, orientation, twist weights) in every local problem
   // with base rows: false = the full weights in each (every such subsystem carries the whole base
   // dynamics, so the centralized optimum is a fixed point with zero duals up to the rows a
   // subsystem does not have); true = divided by the number of subsystems with base rows (the
   // local costs sum to the centralized one). A free copy of the base (below) has none either way.
-  bool split_base_cost = true;
+  bool split_base_cost = false;
   // A subsystem without contacts (an arm) leaves its base dynamics rows free: its coupling wrench
   // (eq. 7a) is whatever makes its copy of the base follow the consensus, and its effect on the
   // base reaches the others through its joint trajectories (and the coupling prices). With the
@@ -82,7 +84,7 @@ struct AdmmSettings {
   // in full with its own forces, as if the others' forces stayed fixed, and in closed loop with one
   // ADMM iteration per cycle the correction is applied S_b times (the front/hind force split
   // oscillates with period two cycles). Exact at a fixed point.
-  bool share_base_correction = false;
+  bool share_base_correction = true;
   // The shared correction falls over the horizon: interval k counts its own forces'
   // change 1 + (S_b - 1) (1 - share_correction_fade k / N) times (ocp::forceShareAt), in [0, 1]
   // (0: S_b times at every interval). A correction of the measured state is the same for every
@@ -91,7 +93,7 @@ struct AdmmSettings {
   // opposite directions (at a landing, lateral forces between the two halves), so counting
   // one's own change S_b times doubles their disagreement (docs/distributed.md, "The shared
   // correction over the horizon"). Exact at a fixed point, like the correction itself.
-  double share_correction_fade = 0.0;
+  double share_correction_fade = 1.0;
   // Wrench sharing (sharing ADMM on the base dynamics): the base rows of each of the S_b
   // subsystems with base rows carry a share s_i (6 per interval, row units): rows_i = s_i +
   // sum_{j != i} s_j^prev, and the coupling sum_i s_i = 0 (the whole robot's base rows) is
@@ -102,11 +104,11 @@ struct AdmmSettings {
   // -(S_b - 1) / S_b of its rows' multipliers times their base derivatives (the rows count S_b
   // times on the base), and a subsystem without base rows (the arm with free_contactless_base)
   // pays the mean of the others' prices on its joints. With replicated hard rows
-  // (the default) the split of the rows' multiplier between the copies is free and the fixed
+  // (wrench_sharing false) the split of the rows' multiplier between the copies is free and the fixed
   // point is not unique (docs/distributed.md). Combines with share_base_correction (the own forces'
   // conditions then take back (S_b - 1) of their own prices), not with coupling_prices.
-  bool wrench_sharing = false;
-  double share_weight = 1e3;  // w, 1 / (row unit)^2 (rows are dt times a wrench: dt N, dt N m), > 0
+  bool wrench_sharing = true;
+  double share_weight = 100.0;  // w, 1 / (row unit)^2 (rows are dt times a wrench: dt N, dt N m), > 0
   std::string source = "<defaults>";  // file or "<defaults>", for error messages
 };
 

@@ -20,8 +20,12 @@ inline ocp::OcpSettings ocpSettings(int nodes) {
   return s;
 }
 
-/// config/admm.yaml.
+/// config/admm.yaml (the shipped closed-loop settings).
 inline admm::AdmmSettings admmSettings() { return admm::loadAdmmSettings(std::string(SPLITMPC_CONFIG_DIR) + "/admm.yaml"); }
+/// config/admm_paper.yaml (the paper's Algorithm 1).
+inline admm::AdmmSettings paperSettings() {
+  return admm::loadAdmmSettings(std::string(SPLITMPC_CONFIG_DIR) + "/admm_paper.yaml");
+}
 
 /// Folder of the CSV files in the build tree (created if missing).
 std::string outputDir();

@@ -22,22 +22,19 @@ constexpr int kIterations = 20;
 // label must stay under about 3 minutes on 2 cores).
 constexpr int kNodes = 20;
 
-/// Algorithm 1 as in the paper: replicated base rows with the others' last iterate (eq. 10), base
-/// weights split over the subsystems with base rows, rho 50 at every node, the dual step 1, one Ipopt
-/// iteration per ADMM iteration. The shipped config/admm.yaml holds the closed-loop settings instead (wrench sharing
-/// with the shared correction and the full base weights in every local cost with base rows, rho
-/// 10 growing over the horizon, 3 Ipopt iterations); with those of before 69c6ddb (one rho for
-/// every node) the mean residual of these trials levelled off at about 7e-3 (quadruped) and 2e-2
-/// (with arm) after 20 iterations (docs/distributed.md).
+/// Algorithm 1 as in the paper (config/admm_paper.yaml): replicated base rows with the others' last
+/// iterate (eq. 10), base weights split over the subsystems with base rows, rho 50 at every node,
+/// the dual step 1, one Ipopt iteration per ADMM iteration. The shipped config/admm.yaml holds the
+/// closed-loop settings instead (wrench sharing with the shared correction and the full base
+/// weights in every local cost with base rows, rho 10 growing over the horizon); with those of
+/// before 69c6ddb (one rho for every node) the mean residual of these trials levelled off at about
+/// 7e-3 (quadruped) and 2e-2 (with arm) after 20 iterations (docs/distributed.md). One departure
+/// from the paper: the others' trajectories are relaxed (coupling_relaxation 0.5, as shipped); with
+/// the paper's 1 (the owners' last iterates as they are) no trial of either robot reaches 1e-3
+/// within the 20 iterations.
 admm::AdmmSettings algorithmOneSettings() {
-  admm::AdmmSettings as = test::admmSettings();
-  as.wrench_sharing = false;
-  as.share_base_correction = false;
-  as.split_base_cost = true;
-  as.rho = 50.0;
-  as.rho_tail_scale = 1.0;  // the paper's rho, the same at every node
-  as.dual_step = 1.0;       // the paper's dual update y += v - z (config/admm.yaml ships 1.6)
-  as.ipopt_iterations = 1;
+  admm::AdmmSettings as = test::paperSettings();
+  as.coupling_relaxation = 0.5;
   return as;
 }
 

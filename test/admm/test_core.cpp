@@ -65,6 +65,30 @@ std::vector<admm::SubsystemIterate> randomIterates(const Problems& p, std::mt199
 
 }  // namespace
 
+TEST_CASE("core: the settings' defaults are config/admm.yaml's values, and the paper's file differs", "[core]") {
+  const admm::AdmmSettings d, shipped = test::admmSettings(), paper = test::paperSettings();
+  auto same = [](const admm::AdmmSettings& a, const admm::AdmmSettings& b) {
+    return a.rho == b.rho && a.rho_tail_scale == b.rho_tail_scale && a.sigma == b.sigma &&
+           a.sigma_terminal_scale == b.sigma_terminal_scale && a.epsilon == b.epsilon &&
+           a.max_iterations == b.max_iterations && a.ipopt_iterations == b.ipopt_iterations &&
+           a.over_relaxation == b.over_relaxation && a.dual_step == b.dual_step && a.adaptive_rho == b.adaptive_rho &&
+           a.adaptive_mu == b.adaptive_mu && a.adaptive_tau == b.adaptive_tau &&
+           a.accept_infeasibility == b.accept_infeasibility && a.coupling_relaxation == b.coupling_relaxation &&
+           a.split_base_cost == b.split_base_cost && a.free_contactless_base == b.free_contactless_base &&
+           a.coupling_prices == b.coupling_prices && a.share_base_correction == b.share_base_correction &&
+           a.share_correction_fade == b.share_correction_fade && a.wrench_sharing == b.wrench_sharing &&
+           a.share_weight == b.share_weight;
+  };
+  CHECK(same(d, shipped));
+  CHECK_FALSE(same(d, paper));
+  // The paper's Algorithm 1: replicated base rows with split base weights, one rho and one Newton step.
+  CHECK_FALSE(paper.wrench_sharing);
+  CHECK(paper.split_base_cost);
+  CHECK(paper.rho_tail_scale == 1.0);
+  CHECK(paper.dual_step == 1.0);
+  CHECK(paper.ipopt_iterations == 1);
+}
+
 TEST_CASE("core: settings are validated with file, key, value and expectation", "[core]") {
   const admm::AdmmSettings s = test::admmSettings();
   CHECK(s.rho > 0.0);
@@ -76,9 +100,9 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(admm::forRobot(s, test::loadRobot("quadruped_arm")).ipopt_iterations == 1);
   quadruped.ipopt_iterations.reset();
   CHECK(admm::forRobot(s, quadruped).ipopt_iterations == 3);
-  CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the default is 1)
-  CHECK(s.dual_step == 1.6);             // config/admm.yaml: Glowinski's longer dual step (the default is 1)
-  CHECK(s.share_correction_fade == 1.0); // config/admm.yaml: the shared correction falls over the horizon (the default is 0)
+  CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the paper: 1)
+  CHECK(s.dual_step == 1.6);             // config/admm.yaml: Glowinski's longer dual step (the paper: 1)
+  CHECK(s.share_correction_fade == 1.0); // config/admm.yaml: the shared correction falls over the horizon
   CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");
   CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
@@ -107,7 +131,7 @@ TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift
   const Problems p("quadruped", "quadruped_front_hind", N);
   std::mt19937 rng(11);
   const std::vector<admm::SubsystemIterate> it0 = randomIterates(p, rng), it1 = randomIterates(p, rng);
-  admm::AdmmSettings s;
+  admm::AdmmSettings s = test::paperSettings();
   s.rho = 10.0;
   s.rho_tail_scale = 4.0;
   s.sigma_terminal_scale = 0.25;
@@ -163,7 +187,7 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   const Problems p("quadruped_arm", "quadruped_arm_front_hind_arm", 6);
   std::mt19937 rng(3);
   const std::vector<admm::SubsystemIterate> it0 = randomIterates(p, rng), it1 = randomIterates(p, rng);
-  admm::AdmmSettings s;
+  admm::AdmmSettings s = test::paperSettings();
   s.rho = 10.0;
   s.over_relaxation = 1.5;
   s.coupling_relaxation = 1.0;
@@ -229,7 +253,7 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   CHECK((core.dual(1).rightCols(2) - y_before.rightCols(2)).norm() == 0.0);
 
   // Adaptive rho: a primal residual far above the dual one multiplies rho by tau and divides y.
-  admm::AdmmSettings ad;
+  admm::AdmmSettings ad = test::paperSettings();
   ad.rho = 1e-3;  // dual residual rho sqrt(S) |dz| tiny against the primal one
   ad.adaptive_rho = true;
   admm::AdmmCore c2(p.ptrs, ad);
@@ -344,7 +368,7 @@ TEST_CASE("core: shift(next) gives the new last interval the next stance set, th
   for (auto& it : its) it.forces.row(2).setConstant(0.0), it.forces.row(5).setConstant(0.0);
   its[0].forces(2, k) = 120.0;
   its[1].forces(5, k) = 100.0;
-  admm::AdmmCore core(p.ptrs, admm::AdmmSettings{});
+  admm::AdmmCore core(p.ptrs, test::paperSettings());
   core.initialize(its);
   const Eigen::VectorXd before = core.contactForces().col(k);
   const double load = before[2] + before[5] + before[8] + before[11];
