@@ -27,7 +27,10 @@ share_correction_fade: 1.0  # in [0, 1]: interval k counts them 1 + (S_b - 1) (1
                              # newest intervals' changes are contact events that differ between the subsystems (docs/distributed.md,
                              # "The shared correction over the horizon")
 wrench_sharing: true     # true: sharing ADMM on the base rows (each subsystem's rows = its share + the others'; one dual u): the
-                          # fixed point is the centralized optimum with split_base_cost true (docs/distributed.md); excludes coupling_prices
+                          # fixed point is the centralized optimum with split_base_cost true and share_base_correction false
+                          # (test/admm/test_centralized.cpp); with the shipped split_base_cost false every local cost carries the
+                          # full base weights, so the shipped fixed point is the optimum of a problem whose base tracking counts
+                          # once per subsystem with base rows (docs/distributed.md); excludes coupling_prices
 share_weight: 100.0       # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0; 100 holds
                           # roll and yaw in the push trials (30: the trunk rolls away, docs/distributed.md, "Share weight 100")
 over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
