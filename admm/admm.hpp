@@ -49,11 +49,11 @@
 #include "admm/settings.hpp"
 #include "admm/transport.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/reference.hpp"
-#include "subsystem_solver/settings.hpp"
-#include "subsystem_solver/solver.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/reference.hpp"
+#include "ocp/settings.hpp"
+#include "ocp/solver.hpp"
+#include "ocp/subsystem.hpp"
 
 namespace splitmpc::admm {
 

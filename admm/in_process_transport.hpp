@@ -9,9 +9,9 @@
 #include <Eigen/Core>
 
 #include "admm/transport.hpp"
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/reference.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/reference.hpp"
+#include "ocp/solver.hpp"
 
 namespace splitmpc::admm {
 

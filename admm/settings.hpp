@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "model/robot_description.hpp"
-#include "subsystem_solver/settings.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/settings.hpp"
+#include "ocp/subsystem.hpp"
 
 namespace splitmpc::admm {
 

@@ -17,9 +17,9 @@
 
 #include <Eigen/Core>
 
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/reference.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/reference.hpp"
+#include "ocp/solver.hpp"
 
 namespace splitmpc::admm {
 

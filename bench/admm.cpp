@@ -25,10 +25,10 @@
 #include "bench/report.hpp"
 #include "admm/admm.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/reference.hpp"
-#include "subsystem_solver/settings.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/reference.hpp"
+#include "ocp/settings.hpp"
+#include "ocp/solver.hpp"
 
 using namespace splitmpc;
 

@@ -1,4 +1,4 @@
-// Suite `ocp`: the centralized whole-body MPC on Ipopt (subsystem_solver/), N = 50, dt = 0.01 s,
+// Suite `ocp`: the centralized whole-body MPC on Ipopt (ocp/), N = 50, dt = 0.01 s,
 // one core (pinned), one BLAS thread. Per robot (quadruped, quadruped_arm):
 //   <robot>.centralized.cold_solve_ms        cold solve to convergence (median of 3)
 //   <robot>.centralized.cold_iterations      its Ipopt iterations
@@ -43,10 +43,10 @@
 #include <vector>
 
 #include "bench/report.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
-#include "subsystem_solver/reference.hpp"
-#include "subsystem_solver/settings.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/ocp_nlp.hpp"
+#include "ocp/reference.hpp"
+#include "ocp/settings.hpp"
+#include "ocp/solver.hpp"
 
 namespace {
 

@@ -58,7 +58,7 @@
 #include "admm/settings.hpp"
 #include "bench/report.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/settings.hpp"
 
 namespace fs = std::filesystem;
 using splitmpc::bench::readFile;

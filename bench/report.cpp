@@ -226,7 +226,7 @@ double numberArgument(int argc, char** argv, const std::string& flag, double fal
 std::string snapshotDemoExecutables(const std::string& build, const std::string& bin) {
   namespace fs = std::filesystem;
   for (const char* e : {"coordinator/splitmpc_coordinator", "simulator/splitmpc_simulator",
-                        "subsystem_solver/splitmpc_subsystem_solver"}) {
+                        "runtime/splitmpc_subsystem_solver"}) {
     std::error_code ec;
     fs::create_directories(fs::path(bin + "/" + e).parent_path(), ec);
     if (!ec) fs::copy_file(build + "/" + e, bin + "/" + e, fs::copy_options::overwrite_existing, ec);
@@ -237,7 +237,7 @@ std::string snapshotDemoExecutables(const std::string& build, const std::string&
 
 void useDemoExecutables(const std::string& bin) {
   ::setenv("SPLITMPC_BUILD", bin.c_str(), 1);
-  ::setenv("SPLITMPC_SOLVER_EXE", (bin + "/subsystem_solver/splitmpc_subsystem_solver").c_str(), 1);
+  ::setenv("SPLITMPC_SOLVER_EXE", (bin + "/runtime/splitmpc_subsystem_solver").c_str(), 1);
 }
 
 }  // namespace splitmpc::bench

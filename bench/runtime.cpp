@@ -24,8 +24,8 @@
 #include "ipc/link.hpp"
 #include "model/robot_description.hpp"
 #include "runtime/process_runtime.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/settings.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-# Whole-body OCP (subsystem_solver/settings.hpp documents every key; all keys optional).
+# Whole-body OCP (ocp/settings.hpp documents every key; all keys optional).
 horizon:
   nodes: 50                 # N shooting intervals
   dt: 0.01                  # s

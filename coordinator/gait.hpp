@@ -21,7 +21,7 @@
 
 #include "model/model.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/reference.hpp"
+#include "ocp/reference.hpp"
 
 namespace splitmpc::coordinator {
 

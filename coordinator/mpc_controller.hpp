@@ -25,7 +25,7 @@
 #include "splitmpc/lcmt_mpc_telemetry.hpp"
 #include "splitmpc/lcmt_robot_state.hpp"
 #include "splitmpc/lcmt_user_command.hpp"
-#include "subsystem_solver/reference.hpp"
+#include "ocp/reference.hpp"
 
 namespace splitmpc::coordinator {
 

@@ -32,8 +32,8 @@
 #include "model/config_error.hpp"
 #include "runtime/cpu_latency.hpp"
 #include "runtime/process_runtime.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/settings.hpp"
 
 namespace {
 

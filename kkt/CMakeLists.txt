@@ -1,5 +1,5 @@
 # kkt: the stage-wise Riccati recursion for the Newton systems of optimal control problems (knows
-# neither Ipopt nor the robot; subsystem_solver/kkt_solver.cpp maps Ipopt's system onto it).
+# neither Ipopt nor the robot; ocp/kkt_solver.cpp maps Ipopt's system onto it).
 add_library(splitmpc_kkt riccati.cpp)
 target_include_directories(splitmpc_kkt PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(splitmpc_kkt PUBLIC Eigen3::Eigen)

@@ -1,6 +1,6 @@
 #pragma once
 // The limbs of a robot read off its kinematic tree, and their grouping by a named rule: what a
-// partition `auto: RULE` (subsystem_solver/partition.hpp) and the coordinator's `--partition auto`
+// partition `auto: RULE` (ocp/partition.hpp) and the coordinator's `--partition auto`
 // turn into ADMM subsystems.
 //
 // A leg is the set of joints on the paths from the base to its contact frames: contacts whose paths

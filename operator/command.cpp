@@ -8,7 +8,7 @@
 #include "model/config_error.hpp"
 #include "model/model.hpp"
 #include "model/yaml_util.hpp"
-#include "subsystem_solver/reference.hpp"
+#include "ocp/reference.hpp"
 
 namespace splitmpc::teleop {
 

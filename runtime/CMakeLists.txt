@@ -7,14 +7,13 @@
 #                            pinning and replacing the solver processes, the CPU latency request
 add_library(splitmpc_run_config run_config.cpp)
 target_include_directories(splitmpc_run_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(splitmpc_run_config PUBLIC splitmpc_admm splitmpc_ipc splitmpc_subsystem_solver)
+target_link_libraries(splitmpc_run_config PUBLIC splitmpc_admm splitmpc_ipc splitmpc_ocp)
 
 add_library(splitmpc_solver_service solver_service.cpp)
 target_link_libraries(splitmpc_solver_service PUBLIC splitmpc_run_config)
 
 add_executable(splitmpc_subsystem_solver_exe splitmpc_subsystem_solver_main.cpp)
-set_target_properties(splitmpc_subsystem_solver_exe PROPERTIES OUTPUT_NAME splitmpc_subsystem_solver
-  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/subsystem_solver)
+set_target_properties(splitmpc_subsystem_solver_exe PROPERTIES OUTPUT_NAME splitmpc_subsystem_solver)
 target_link_libraries(splitmpc_subsystem_solver_exe PRIVATE splitmpc_solver_service)
 
 add_library(splitmpc_runtime

@@ -1,8 +1,8 @@
 #include "runtime/run_config.hpp"
 
 #include "model/config_error.hpp"
-#include "subsystem_solver/packing.hpp"
-#include "subsystem_solver/partition.hpp"
+#include "ocp/packing.hpp"
+#include "ocp/partition.hpp"
 
 namespace splitmpc::runtime {
 

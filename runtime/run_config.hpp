@@ -9,10 +9,10 @@
 #include "admm/settings.hpp"
 #include "ipc/layout_spec.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/settings.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/settings.hpp"
+#include "ocp/subsystem.hpp"
 
 namespace splitmpc::runtime {
 

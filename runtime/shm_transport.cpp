@@ -5,7 +5,7 @@
 
 #include "ipc/segment.hpp"
 
-#include "subsystem_solver/packing.hpp"
+#include "ocp/packing.hpp"
 
 namespace splitmpc::runtime {
 

@@ -12,7 +12,7 @@
 
 #include "admm/transport.hpp"
 #include "ipc/link.hpp"
-#include "subsystem_solver/problem.hpp"
+#include "ocp/problem.hpp"
 
 namespace splitmpc::runtime {
 

@@ -10,8 +10,8 @@
 
 #include "ipc/link.hpp"
 #include "model/config_error.hpp"
-#include "subsystem_solver/packing.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/packing.hpp"
+#include "ocp/solver.hpp"
 
 namespace splitmpc::runtime {
 

@@ -10,8 +10,8 @@
 #include "ipc/layout_spec.hpp"
 #include "model/config_error.hpp"
 #include "runtime/solver_service.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/settings.hpp"
 
 namespace {
 

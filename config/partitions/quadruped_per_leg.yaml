@@ -1,4 +1,4 @@
-# Partition of a robot into ADMM subsystems (subsystem_solver/partition.hpp, loadPartition).
+# Partition of a robot into ADMM subsystems (ocp/partition.hpp, loadPartition).
 # Schema:
 #   robot: <name of config/robots/<name>.yaml>      the partition is refused for another robot
 #   subsystems:                                      one local OCP each, in this order

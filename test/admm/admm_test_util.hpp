@@ -4,8 +4,8 @@
 
 #include "admm/admm.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/settings.hpp"
 
 namespace splitmpc::test {
 

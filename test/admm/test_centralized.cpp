@@ -18,7 +18,7 @@
 
 #include "admm_test_util.hpp"
 #include "ocp_test_util.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/solver.hpp"
 
 using namespace splitmpc;
 

@@ -16,7 +16,7 @@
 #include "admm/in_process_transport.hpp"
 #include "admm_test_util.hpp"
 #include "model/config_error.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
+#include "ocp/ocp_nlp.hpp"
 
 using namespace splitmpc;
 

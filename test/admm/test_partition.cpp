@@ -10,7 +10,7 @@
 
 #include "model/config_error.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/partition.hpp"
+#include "ocp/partition.hpp"
 
 using namespace splitmpc;
 

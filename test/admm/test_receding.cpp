@@ -37,7 +37,7 @@
 
 #include "admm_test_util.hpp"
 #include "coordinator/mpc_controller.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/solver.hpp"
 
 using namespace splitmpc;
 

@@ -13,8 +13,8 @@
 
 #include "common/robot_state.hpp"
 #include "coordinator/mpc_controller.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/settings.hpp"
 
 using namespace splitmpc;
 

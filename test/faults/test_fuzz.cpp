@@ -54,8 +54,8 @@
 #include "model/robot_description.hpp"
 #include "runtime/solver_processes.hpp"
 #include "simulator/simulator_config.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/settings.hpp"
 
 using namespace splitmpc;
 namespace fs = std::filesystem;

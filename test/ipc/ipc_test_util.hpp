@@ -35,7 +35,7 @@ inline bool hasPrefix(const std::string& s, const std::vector<std::string>& pref
 }
 
 /// The spec of `robot` split into `parts` with horizon N. Sizes follow the subsystem OCP's layout
-/// (subsystem_solver/layout.hpp): per node x = [q_base 7, q_own n, v_base 6, v_own n], per interval
+/// (ocp/layout.hpp): per node x = [q_base 7, q_own n, v_base 6, v_own n], per interval
 /// u = [tau_own n, lambda 3c]; rows per interval (6 + n) + (7 + n) + 4c + 4c. Parameters: the other
 /// subsystems' primal trajectories plus the consensus target and the own scaled dual ((N+1) x 6
 /// each). References: base pose and twist per node ((N+1) x 13).

@@ -14,9 +14,9 @@
 #include "model/configuration.hpp"
 #include "model/kinematics.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/reference.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/reference.hpp"
+#include "ocp/settings.hpp"
 
 namespace splitmpc::test {
 

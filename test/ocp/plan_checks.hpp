@@ -9,7 +9,7 @@
 #include "model/configuration.hpp"
 #include "model/dynamics.hpp"
 #include "model/kinematics.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/solver.hpp"
 
 namespace splitmpc::test {
 

@@ -15,8 +15,8 @@
 #include <coin-or/IpIpoptApplication.hpp>
 
 #include "ocp_test_util.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/ocp_nlp.hpp"
+#include "ocp/subsystem.hpp"
 
 using namespace splitmpc;
 

@@ -14,10 +14,10 @@
 #include <coin-or/IpIpoptApplication.hpp>
 
 #include "ocp_test_util.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
-#include "subsystem_solver/partition.hpp"
-#include "subsystem_solver/solver.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/ocp_nlp.hpp"
+#include "ocp/partition.hpp"
+#include "ocp/solver.hpp"
+#include "ocp/subsystem.hpp"
 
 using namespace splitmpc;
 

@@ -14,8 +14,8 @@
 #include <random>
 
 #include "ocp_test_util.hpp"
-#include "subsystem_solver/kkt_solver.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/kkt_solver.hpp"
+#include "ocp/solver.hpp"
 
 using namespace splitmpc;
 

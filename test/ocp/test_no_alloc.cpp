@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "ocp_test_util.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
+#include "ocp/ocp_nlp.hpp"
 
 #include "common/alloc_counter.hpp"
 

@@ -8,8 +8,8 @@
 
 #include "model/config_error.hpp"
 #include "ocp_test_util.hpp"
-#include "subsystem_solver/layout.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/layout.hpp"
+#include "ocp/subsystem.hpp"
 
 using namespace splitmpc;
 

@@ -5,7 +5,7 @@
 #include "model/kinematics.hpp"
 #include "ocp_test_util.hpp"
 #include "plan_checks.hpp"
-#include "subsystem_solver/solver.hpp"
+#include "ocp/solver.hpp"
 
 using namespace splitmpc;
 

@@ -16,7 +16,7 @@
 #include "model/model.hpp"
 #include "model/robot_description.hpp"
 #include "operator/command.hpp"
-#include "subsystem_solver/settings.hpp"
+#include "ocp/settings.hpp"
 
 using namespace splitmpc;
 using teleop::Key;

@@ -8,7 +8,7 @@
 #include "ipc/segment.hpp"
 #include "model/robot_description.hpp"
 #include "runtime/run_config.hpp"
-#include "subsystem_solver/partition.hpp"
+#include "ocp/partition.hpp"
 
 namespace splitmpc::test {
 

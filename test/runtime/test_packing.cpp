@@ -1,11 +1,11 @@
-// subsystem_solver/packing: parameters and references survive the flat layout of the segment
+// ocp/packing: parameters and references survive the flat layout of the segment
 // bitwise, and wrong sizes are refused before anything is written.
 #include <catch2/catch.hpp>
 
 #include <random>
 
 #include "runtime_test_util.hpp"
-#include "subsystem_solver/packing.hpp"
+#include "ocp/packing.hpp"
 
 using namespace splitmpc;
 

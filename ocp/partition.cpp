@@ -1,4 +1,4 @@
-#include "subsystem_solver/partition.hpp"
+#include "ocp/partition.hpp"
 
 #include <algorithm>
 #include <set>

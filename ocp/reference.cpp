@@ -1,4 +1,4 @@
-#include "subsystem_solver/reference.hpp"
+#include "ocp/reference.hpp"
 
 #include <cmath>
 #include <stdexcept>

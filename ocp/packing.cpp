@@ -1,4 +1,4 @@
-#include "subsystem_solver/packing.hpp"
+#include "ocp/packing.hpp"
 
 #include <stdexcept>
 #include <string>

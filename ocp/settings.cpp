@@ -1,4 +1,4 @@
-#include "subsystem_solver/settings.hpp"
+#include "ocp/settings.hpp"
 
 #include <cmath>
 #include <fstream>

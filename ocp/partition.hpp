@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "model/robot_description.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/subsystem.hpp"
 
 namespace splitmpc::ocp {
 

@@ -1,4 +1,4 @@
-#include "subsystem_solver/problem.hpp"
+#include "ocp/problem.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -10,10 +10,10 @@
 #include <Eigen/Core>
 #include <coin-or/IpIpoptApplication.hpp>
 
-#include "subsystem_solver/kkt_solver.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/reference.hpp"
+#include "ocp/kkt_solver.hpp"
+#include "ocp/ocp_nlp.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/reference.hpp"
 
 namespace splitmpc::ocp {
 

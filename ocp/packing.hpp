@@ -9,8 +9,8 @@
 
 #include <Eigen/Core>
 
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/reference.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/reference.hpp"
 
 namespace splitmpc::ocp {
 

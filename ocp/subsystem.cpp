@@ -1,4 +1,4 @@
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/subsystem.hpp"
 
 #include <algorithm>
 

@@ -2,7 +2,7 @@
 // Every gradient below is the analytical gradient of the Jacobian code in ocp_nlp.cpp (same
 // formulas, contracted with the multipliers), evaluated on AutoDiffScalar so that its derivative
 // with respect to the seeded raw variables is the Hessian block.
-#include "subsystem_solver/ocp_nlp_hessian.hpp"
+#include "ocp/ocp_nlp_hessian.hpp"
 
 #include <algorithm>
 #include <cmath>

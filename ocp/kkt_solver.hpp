@@ -33,7 +33,7 @@
 #include <coin-or/IpTNLPAdapter.hpp>
 
 #include "kkt/riccati.hpp"
-#include "subsystem_solver/problem.hpp"
+#include "ocp/problem.hpp"
 
 namespace splitmpc::ocp {
 

@@ -31,7 +31,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "model/model.hpp"
-#include "subsystem_solver/ocp_nlp.hpp"
+#include "ocp/ocp_nlp.hpp"
 
 namespace splitmpc::ocp {
 

@@ -1,4 +1,4 @@
-#include "subsystem_solver/kkt_solver.hpp"
+#include "ocp/kkt_solver.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <coin-or/IpExpansionMatrix.hpp>
 #include <coin-or/IpTripletHelper.hpp>
 
-#include "subsystem_solver/scoped_timer.hpp"
+#include "ocp/scoped_timer.hpp"
 
 namespace splitmpc::ocp {
 

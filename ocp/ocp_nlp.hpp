@@ -17,8 +17,8 @@
 #include <coin-or/IpTNLP.hpp>
 
 #include "model/model.hpp"
-#include "subsystem_solver/problem.hpp"
-#include "subsystem_solver/reference.hpp"
+#include "ocp/problem.hpp"
+#include "ocp/reference.hpp"
 
 namespace splitmpc::ocp {
 

@@ -10,9 +10,9 @@
 
 #include "model/model.hpp"
 #include "model/robot_description.hpp"
-#include "subsystem_solver/layout.hpp"
-#include "subsystem_solver/settings.hpp"
-#include "subsystem_solver/subsystem.hpp"
+#include "ocp/layout.hpp"
+#include "ocp/settings.hpp"
+#include "ocp/subsystem.hpp"
 
 namespace splitmpc::ocp {
 

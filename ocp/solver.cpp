@@ -1,4 +1,4 @@
-#include "subsystem_solver/solver.hpp"
+#include "ocp/solver.hpp"
 
 #include <chrono>
 #include <stdexcept>

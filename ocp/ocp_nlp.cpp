@@ -1,6 +1,6 @@
-#include "subsystem_solver/ocp_nlp.hpp"
-#include "subsystem_solver/ocp_nlp_hessian.hpp"
-#include "subsystem_solver/scoped_timer.hpp"
+#include "ocp/ocp_nlp.hpp"
+#include "ocp/ocp_nlp_hessian.hpp"
+#include "ocp/scoped_timer.hpp"
 
 #include <algorithm>
 #include <cmath>
