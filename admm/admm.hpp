@@ -1,7 +1,7 @@
 #pragma once
 // Consensus ADMM over the subsystems of a partition (paper sec. III-B, eq. 11-14, Algorithm 1).
 //
-// Every subsystem i solves its local OCP (subsystem_solver) for its own joints and contacts with
+// Every subsystem i solves its local OCP (ocp/) for its own joints and contacts with
 // the full rigid-body model; the joints and contacts it does not own enter as parameters from
 // their owners' last iterate (eq. 10). The shared variable is the base twist at every node
 // (6 x (N+1), base frame): z is the consensus, y_i the scaled dual of subsystem i.

@@ -1,4 +1,4 @@
-# subsystem_solver: the whole-body OCP of one subsystem (or of the whole robot) on Ipopt.
+# ocp: the whole-body OCP of one subsystem (or of the whole robot) on Ipopt.
 add_library(splitmpc_ocp
   settings.cpp
   subsystem.cpp

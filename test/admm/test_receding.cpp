@@ -36,7 +36,6 @@
 #include <fstream>
 
 #include "admm_test_util.hpp"
-#include "coordinator/mpc_controller.hpp"
 #include "ocp/solver.hpp"
 
 using namespace splitmpc;
@@ -117,8 +116,8 @@ void receding(const std::string& robot_name, const std::string& partition, doubl
 
 namespace {
 
-/// The shipped closed loop's ADMM (config/admm.yaml, config/ocp.yaml, N = 50, the partition's
-/// iterations per cycle) on the Riccati and on the MUMPS path, side by side: a start-up to
+/// The shipped closed loop's ADMM (config/admm.yaml for the robot, config/ocp.yaml, N = 50, one
+/// ADMM iteration per cycle) on the Riccati and on the MUMPS path, side by side: a start-up to
 /// convergence and 40 receding cycles with every subsystem's Ipopt iterations equal and its plan
 /// equal to 1e-6 relative (both paths solve each Newton system to about 1e-9; the bound leaves
 /// room for the rounding of chained ADMM iterations and cycles), and no system of a local problem
@@ -128,7 +127,6 @@ void linearSolversAgree(const std::string& robot_name, const std::string& partit
   ocp::OcpSettings os = ocp::loadOcpSettings(std::string(SPLITMPC_CONFIG_DIR) + "/ocp.yaml");
   const admm::AdmmSettings as = admm::forRobot(test::admmSettings(), robot);
   const std::vector<ocp::Subsystem> parts = ocp::loadPartition(ocp::partitionPath(partition), robot);
-  const int admm_per_cycle = coordinator::MpcSettings{}.admm_iterations;
   ocp::OcpSettings om = os, orc = os;
   om.linear_solver = ocp::LinearSolver::Mumps;
   orc.linear_solver = ocp::LinearSolver::Riccati;
@@ -148,7 +146,6 @@ void linearSolversAgree(const std::string& robot_name, const std::string& partit
     ref = ocp::trotReference(robot, md, os.nodes, os.dt, t0 + i * os.dt);
     dm.shift(ref);
     dr.shift(ref);
-    for (int j = 0; j < admm_per_cycle; ++j) {
     const admm::IterationRecord a = dm.iterate(q, v, ref), b = dr.iterate(q, v, ref);
     for (int s = 0; s < dm.size(); ++s) {
       INFO(robot_name << " " << partition << " cycle " << i << " subsystem " << s << " status mumps "
@@ -161,7 +158,6 @@ void linearSolversAgree(const std::string& robot_name, const std::string& partit
       const Eigen::VectorXd& pr = dr.plan(s);
       worst = std::max(worst, (pr - pm).cwiseAbs().maxCoeff() / std::max(1.0, pm.cwiseAbs().maxCoeff()));
       ++solves;
-    }
     }
   }
   WARN(robot_name << " " << partition << ": " << solves << " local solves, largest relative plan gap Riccati/MUMPS "
