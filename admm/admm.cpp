@@ -71,14 +71,14 @@ WholeBodyGuess planGuess(const ocp::OcpProblem& p, const Eigen::VectorXd& soluti
 // ---------------------------------------------------------------------------------------------
 
 namespace {
-/// f(m) for every matrix of a CouplingPrices.
+/// f(m) for every matrix of a BaseRowPrices.
 template <typename F>
-void forEachMatrix(ocp::CouplingPrices& p, F&& f) {
+void forEachMatrix(ocp::BaseRowPrices& p, F&& f) {
   for (Eigen::MatrixXd* m : {&p.q, &p.v, &p.a, &p.forces, &p.base_q, &p.base_v, &p.base_a}) f(*m);
 }
-/// f(a_m, b_m) for the matching matrices of two CouplingPrices.
+/// f(a_m, b_m) for the matching matrices of two BaseRowPrices.
 template <typename F>
-void forEachPair(ocp::CouplingPrices& a, const ocp::CouplingPrices& b, F&& f) {
+void forEachPair(ocp::BaseRowPrices& a, const ocp::BaseRowPrices& b, F&& f) {
   f(a.q, b.q);
   f(a.v, b.v);
   f(a.a, b.a);
@@ -123,17 +123,15 @@ AdmmCore::AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings se
   z_prev_ = z_;
   w_sum_ = z_;
   y_.assign(static_cast<std::size_t>(S), z_);
-  w_.assign(static_cast<std::size_t>(S), z_);
   joint_q_ = Eigen::MatrixXd::Zero(md.nj, N_ + 1);
   joint_v_ = Eigen::MatrixXd::Zero(md.nj, N_ + 1);
   joint_a_ = Eigen::MatrixXd::Zero(md.nj, N_);
   forces_ = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(md.contact_frames.size()), N_);
   share_dual_ = Eigen::MatrixXd::Zero(6, N_);
   share_sum_ = share_dual_;
-  prices_ = ocp::makeCouplingPrices(*problems_[0]);  // sizes from the robot and N only
+  prices_ = ocp::makeBaseRowPrices(*problems_[0]);  // sizes from the robot and N only
   price_sum_ = prices_;
   for (int i = 0; i < size(); ++i) base_row_subsystems_ += hasBaseRows(i) ? 1 : 0;
-  rho_ = settings_.rho;
 }
 
 void AdmmCore::assemble(double beta) {
@@ -164,7 +162,7 @@ void AdmmCore::assemble(double beta) {
   // eigenvalue (1 - S_b) / (1 + S_b) (-1/3 for two subsystems with base rows).
   forEachMatrix(price_sum_, [](Eigen::MatrixXd& m) { m.setZero(); });
   for (std::size_t i = 0; i < problems_.size(); ++i) {
-    const ocp::CouplingPrices& pr = iterates_[i].prices;
+    const ocp::BaseRowPrices& pr = iterates_[i].prices;
     if (!hasBaseRows(static_cast<int>(i)) || pr.q.rows() != prices_.q.rows() || pr.q.cols() != prices_.q.cols()) continue;
     forEachPair(price_sum_, pr, [](Eigen::MatrixXd& sum, const Eigen::MatrixXd& m) { sum += m; });
   }
@@ -189,7 +187,6 @@ void AdmmCore::initialize(const std::vector<SubsystemIterate>& iterates) {
   for (auto& y : y_) y.setZero();
   share_dual_.setZero();
   sumShares();
-  rho_ = settings_.rho;
 }
 
 void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
@@ -205,17 +202,20 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   }
   for (std::size_t b = 0; b < p.other_contacts.size(); ++b)
     out.other_forces.middleRows(3 * static_cast<Eigen::Index>(b), 3) = forces_.middleRows(3 * p.other_contacts[b], 3);
-  out.twist_target = z_ - y_[static_cast<std::size_t>(i)];
-  // One subsystem (the centralized MPC) is the plain OCP of eq. (6): no consensus, no proximal term.
+  // The consensus term 0.5 rho_k |v_base_k - (z_k - y_i,k)|^2 and the proximal term
+  // 0.5 sigma_k |x_k - x_k^prev|^2. One subsystem (the centralized MPC) is the plain OCP of
+  // eq. (6): no consensus, no proximal term.
   const bool single = size() == 1;
-  out.rho = single ? 0.0 : rho_;
-  out.rho_tail_scale = settings_.rho_tail_scale;
-  out.proximal_x = iterates_[static_cast<std::size_t>(i)].x;
-  out.sigma = single ? 0.0 : settings_.sigma;
-  out.sigma_terminal_scale = settings_.sigma_terminal_scale;
-  out.force_share = settings_.share_base_correction && hasBaseRows(i) ? std::max(1, base_row_subsystems_) : 1.0;
-  out.force_share_fade = settings_.share_correction_fade;
-  out.own_forces = iterates_[static_cast<std::size_t>(i)].forces;
+  out.twist_target = z_ - y_[static_cast<std::size_t>(i)];
+  out.state_target = iterates_[static_cast<std::size_t>(i)].x;
+  for (int k = 0; k <= N_; ++k) {
+    out.twist_weight[k] = single ? 0.0 : settings_.rho * consensusScale(settings_.rho_tail_scale, k, N_);
+    out.state_weight[k] = single ? 0.0 : (k == N_ ? settings_.sigma * settings_.sigma_terminal_scale : settings_.sigma);
+  }
+  // The shared correction: the own forces' change from the last iterate counts c_k times.
+  const bool correction = settings_.share_base_correction && hasBaseRows(i) && base_row_subsystems_ > 1;
+  for (int k = 0; k < N_; ++k) out.base_force_scale[k] = correction ? sharedCorrection(base_row_subsystems_, k, N_) : 1.0;
+  out.base_force_reference = iterates_[static_cast<std::size_t>(i)].forces;
   if (settings_.wrench_sharing) {
     sharingParameters(i, out);
     return;
@@ -224,11 +224,11 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
   const ocp::Layout& L = p.layout;
   const double inv_dt = 1.0 / p.settings.dt;
   const bool own = hasBaseRows(i);
-  const ocp::CouplingPrices& mine = iterates_[static_cast<std::size_t>(i)].prices;
+  const ocp::BaseRowPrices& mine = iterates_[static_cast<std::size_t>(i)].prices;
   auto own_price = [&](const Eigen::MatrixXd& m, int r, int k) {
     return own && m.rows() > r && m.cols() > k ? m(r, k) : 0.0;
   };
-  const ocp::CouplingPrices& M = prices_;
+  const ocp::BaseRowPrices& M = prices_;
   auto jp = [&](const Eigen::MatrixXd& total, const Eigen::MatrixXd& m, int r, int k) {
     return total(r, k) - own_price(m, r, k);
   };
@@ -253,14 +253,14 @@ void AdmmCore::parameters(int i, ocp::OcpParameters& out) const {
           [&](int k) { return share * M.base_a(d, k) - own_price(mine.base_a, d, k); });
     for (int k = 0; k <= N_; ++k) out.linear_cost[L.q(k) + 6] += share * M.base_q(6, k) - own_price(mine.base_q, 6, k);
   }
-  // Forces: with the shared correction the own base rows weigh the own forces force_share times,
-  // so their multipliers are 1 / force_share of an unshared solve's; the own share taken off M is
+  // Forces: with the shared correction the own base rows weigh the own forces c_k times, so their
+  // multipliers are 1 / c_k of an uncorrected solve's; the own share taken off M is
   // scaled back (at a fixed point the forces then see exactly the sum of the multipliers, M).
   for (int c = 0; c < L.nc; ++c) {
     const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
     for (int k = 0; k < N_; ++k)
       for (int d = 0; d < 3; ++d)
-        out.linear_cost[L.lambda(k, c) + d] += M.forces(3 * cg + d, k) - ocp::forceShareAt(out, k, N_) * own_price(mine.forces, 3 * cg + d, k);
+        out.linear_cost[L.lambda(k, c) + d] += M.forces(3 * cg + d, k) - out.base_force_scale[k] * own_price(mine.forces, 3 * cg + d, k);
   }
 }
 
@@ -276,12 +276,12 @@ void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
   const ocp::Layout& L = p.layout;
   const SubsystemIterate& it = iterates_[static_cast<std::size_t>(i)];
   const double S = std::max(1, base_row_subsystems_), inv_dt = 1.0 / p.settings.dt;
-  out.share_weight = settings_.share_weight;
+  out.share_tracking_weight = settings_.share_weight;
   out.linear_cost.setZero();
   if (!hasBaseRows(i)) {
     // No base rows (the arm): its joints pay the mean of the others' prices, w u d(rows)/d(joint)
     // at a fixed point (M: their sum, not averaged over iterations with wrench_sharing).
-    const ocp::CouplingPrices& M = prices_;
+    const ocp::BaseRowPrices& M = prices_;
     for (int a = 0; a < L.nj; ++a) {
       const int j = p.subsystem.joints[static_cast<std::size_t>(a)];
       addCoordinatePrices(
@@ -293,19 +293,19 @@ void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
   }
   const Eigen::MatrixXd& mine_share = shares_[static_cast<std::size_t>(i)];
   if (L.ns != 6 || mine_share.cols() != N_) return;
-  out.others_share = share_sum_ - mine_share;
+  out.share_offset = share_sum_ - mine_share;
   out.share_target = mine_share - share_sum_ / S - share_dual_;
   // Base: the S copies of the rows add S w u d(rows)/d(base) to the summed base conditions;
   // each copy takes back (S - 1) / S of its own last base prices.
-  const ocp::CouplingPrices& mine = it.prices;
+  const ocp::BaseRowPrices& mine = it.prices;
   if (mine.base_q.cols() != N_ + 1) return;
-  // With share_base_correction the own forces count force_share times in the own rows: their
-  // conditions take back (force_share - 1) of their own prices (at a fixed point: w u once).
-  if (out.force_share > 1.0)
+  // With share_base_correction the own forces count c_k times in the own rows: their conditions
+  // take back (c_k - 1) of their own prices (at a fixed point: w u once).
+  if (settings_.share_base_correction && base_row_subsystems_ > 1)
     for (int c = 0; c < L.nc; ++c) {
       const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
       for (int k = 0; k < N_; ++k)
-        for (int d = 0; d < 3; ++d) out.linear_cost[L.lambda(k, c) + d] -= (ocp::forceShareAt(out, k, N_) - 1.0) * mine.forces(3 * cg + d, k);
+        for (int d = 0; d < 3; ++d) out.linear_cost[L.lambda(k, c) + d] -= (out.base_force_scale[k] - 1.0) * mine.forces(3 * cg + d, k);
     }
   const double back = -(S - 1.0) / S;
   for (int d = 0; d < 6; ++d)
@@ -321,18 +321,16 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
   iterates_ = iterates;
   assemble(settings_.coupling_relaxation);
   const int S = size();
-  const double alpha = settings_.over_relaxation;
   z_prev_ = z_;
   w_sum_.setZero();
   for (int i = 0; i < S; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    w_[ui] = alpha * iterates_[ui].twist + (1.0 - alpha) * z_prev_;
-    w_sum_ += w_[ui] + y_[ui];
+    w_sum_ += iterates_[ui].twist + y_[ui];
   }
   z_ = w_sum_ / static_cast<double>(S);
   for (int i = 0; i < S; ++i) {
     const auto ui = static_cast<std::size_t>(i);
-    y_[ui] += settings_.dual_step * (w_[ui] - z_);
+    y_[ui] += settings_.dual_step * (iterates_[ui].twist - z_);
   }
   Residuals r;
   if (settings_.wrench_sharing) {
@@ -350,19 +348,8 @@ Residuals AdmmCore::update(const std::vector<SubsystemIterate>& iterates) {
   r.pairwise = std::sqrt(pair2);
   double dual2 = 0.0;
   for (int k = 0; k <= N_; ++k)
-    dual2 += std::pow(rho_ * ocp::consensusScale(settings_.rho_tail_scale, k, N_), 2) * (z_.col(k) - z_prev_.col(k)).squaredNorm();
+    dual2 += std::pow(settings_.rho * consensusScale(settings_.rho_tail_scale, k, N_), 2) * (z_.col(k) - z_prev_.col(k)).squaredNorm();
   r.dual = std::sqrt(static_cast<double>(S) * dual2);
-  if (settings_.adaptive_rho) {
-    const double tau = settings_.adaptive_tau, mu = settings_.adaptive_mu;
-    if (r.primal > mu * r.dual) {
-      rho_ *= tau;
-      for (auto& y : y_) y /= tau;
-    } else if (r.dual > mu * r.primal) {
-      rho_ /= tau;
-      for (auto& y : y_) y *= tau;
-    }
-  }
-  r.rho = rho_;
   return r;
 }
 
@@ -373,10 +360,10 @@ void AdmmCore::shift() {
   // Duals: node k < N - 1 takes node k + 1's and keeps its unscaled dual rho_{k+1} y. The new last
   // interior node N - 1 keeps the dual it held and the terminal node keeps its own: the terminal
   // node's dual balances the copies' terminal costs (terminal_scale), a worse guess for an interior
-  // node than an interior node's dual (docs/distributed.md, "The newest nodes").
+  // node than an interior node's dual (docs/distributed.md, "What shift() keeps").
   const double t = settings_.rho_tail_scale;
   for (int k = 0; k + 1 < N_; ++k) {
-    const double ratio = ocp::consensusScale(t, k + 1, N_) / ocp::consensusScale(t, k, N_);  // exactly 1 at t = 1
+    const double ratio = consensusScale(t, k + 1, N_) / consensusScale(t, k, N_);  // exactly 1 at t = 1
     for (auto& y : y_) y.col(k) = ratio * y.col(k + 1);
   }
   for (auto& it : iterates_) {
@@ -492,12 +479,12 @@ bool AdmmDriver::initialize(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0
     // Wrench sharing: the cold plans keep their shares at 0 (others' shares 0 too), i.e. each
     // satisfies the whole robot's base rows with the guess of the others; the shares then start
     // consistent (their sum is 0). With a zero weight the rows would be free in the cold solve.
-    par.share_weight = kColdShareWeight;
+    par.share_tracking_weight = kColdShareWeight;
     // A copy of the base without rows carries no cost of its own (OcpProblem): in the cold solve
     // it follows the reference twist with the consensus weight, else it would be left anywhere.
     if (!p.base_rows) {
       par.twist_target = reference.base_twist;
-      par.rho = core_->settings().rho;
+      par.twist_weight.setConstant(core_->settings().rho);
     }
     transport_->start(i, Job::Cold, par, -1, iteration_);
   }

@@ -8,27 +8,26 @@
 //
 // One ADMM iteration n (AdmmCore, transport-free; the order of operations is fixed):
 //   1. for i = 0..S-1 (independent, may run in parallel): parameters(i) built from the iterate of
-//      n-1 only (others' q, v, a, forces; twist_target = z - y_i; rho; proximal_x = own x; sigma;
-//      linear_cost = the coupling prices on its own variables, see below); the subsystem solves
-//      warm-started with settings.ipopt_iterations Ipopt iterations.
+//      n-1 only: the others' q, v, a and forces; the consensus term (twist_target = z - y_i,
+//      twist_weight_k = rho_k); the proximal term (state_target = own x, state_weight = sigma,
+//      sigma * sigma_terminal_scale at node N); the shared correction (base_force_scale,
+//      base_force_reference = own forces); the share block (wrench_sharing); the linear cost of
+//      the prices (below). The subsystem solves warm-started with settings.ipopt_iterations Ipopt
+//      iterations.
 // Coupling prices (settings.coupling_prices): every subsystem replicates the base dynamics rows
 // with the others' quantities fixed, so without them the fixed point is a Nash equilibrium: each
 // local problem ignores how its joints and forces enter the others' copies of the base rows. Each
 // accepted solve reports pi_j = mu_j^T d(base rows_j)/d(every joint, force and base coordinate)
-// (ocp::CouplingPrices); the core keeps M <- (1 - g) M + g sum_j pi_j over the S_b subsystems with
+// (ocp::BaseRowPrices); the core keeps M <- (1 - g) M + g sum_j pi_j over the S_b subsystems with
 // base rows, g = 4 S_b / (1 + S_b)^2, and charges subsystem i the linear cost (M - pi_i) on its
 // joints and forces (M for one without base rows), plus (M / S_b - pi_i) on its base coordinates
 // (these add up to zero over the subsystems and balance the consensus duals). At a fixed point the
-// local optimality conditions add up to the centralized ones. Measured (test_centralized.cpp, N =
-// 20, 3 Ipopt iterations per ADMM iteration): without prices the converged quadruped plan is
-// 6.6 mm / 0.019 rad / 5.7 % of the torque limit away from the centralized one, with them 4.8 mm /
-// 0.011 rad / 3.3 %. They are an option (off by default, see AdmmSettings::coupling_prices).
-//   2. update(iterates): for i = 0..S-1 in order, w_i = alpha v_i + (1 - alpha) z^{n-1}; then
-//      z^n = (1/S) sum_i (w_i + y_i) (summed in subsystem order); y_i += theta (w_i - z^n)
-//      (theta = dual_step, 1 in the paper);
-//      primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual s = sqrt(S sum_k rho_k^2 |z^n_k - z^{n-1}_k|^2),
-//      pairwise (eq. 11) sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2); with adaptive rho, rho and y are
-//      rescaled after the residuals (residual balancing).
+// local optimality conditions add up to the centralized ones (test_centralized.cpp).
+//   2. update(iterates): z^n = (1/S) sum_i (v_i + y_i) (summed in subsystem order);
+//      y_i += theta (v_i - z^n) (theta = dual_step, 1 in the paper); with wrench_sharing
+//      u += mean_i s_i; residuals: primal ||r||_2 = sqrt(sum_i sum_k |v_i,k - z^n_k|^2), dual
+//      s = sqrt(S sum_k rho_k^2 |z^n_k - z^{n-1}_k|^2), pairwise (eq. 11)
+//      sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2).
 //   3. stop when ||r||_2 < epsilon or at settings.max_iterations.
 // A process that runs subsystem i (issue 6) needs, to reproduce the iterates: its robot, subsystem,
 // OCP settings (subsystemSettings) and solver history; the initial state and reference of the tick;
@@ -80,7 +79,7 @@ struct SubsystemIterate {
   Eigen::Matrix<double, 6, Eigen::Dynamic> twist;  // base twist, 6 x (N+1), base frame
   Eigen::MatrixXd x;       // states x_k, nx_i x (N+1), layout order (proximal target)
   Eigen::MatrixXd share;   // wrench_sharing: its share of the base rows, 6 x N (else 0 x N), row units
-  ocp::CouplingPrices prices;  // what its base rows charge the others' joints and forces
+  ocp::BaseRowPrices prices;  // what its base rows charge the others' joints and forces
 };
 
 /// Fills `out` from an NLP vector of `problem` (layout.numVariables()).
@@ -91,7 +90,6 @@ struct Residuals {
   double primal = 0.0;    // ||r||_2 = sqrt(sum_i,k |v_i,k - z_k|^2)
   double dual = 0.0;      // sqrt(S sum_k rho_k^2 |z^n_k - z^{n-1}_k|^2)
   double pairwise = 0.0;  // eq. 11: sqrt(sum_{i<j} sum_k |v_i,k - v_j,k|^2)
-  double rho = 0.0;       // rho used in the NEXT iteration (after adaptation)
   double base_rows = 0.0; // wrench_sharing: ||sum_i s_i||_F, the whole robot's base rows (row units)
 };
 
@@ -101,11 +99,11 @@ class AdmmCore {
   /// `problems` (one per subsystem, same robot and horizon) must outlive the core.
   AdmmCore(std::vector<const ocp::OcpProblem*> problems, AdmmSettings settings);
 
-  /// Sets the iterates, z = mean of the base twists (subsystem order), y = 0, rho = settings.rho.
+  /// Sets the iterates, z = mean of the base twists (subsystem order), y = 0.
   void initialize(const std::vector<SubsystemIterate>& iterates);
-  /// Parameters of subsystem i for its next solve, from the current iterates, z, y_i and rho.
+  /// Parameters of subsystem i for its next solve, from the current iterates, z and y_i.
   void parameters(int i, ocp::OcpParameters& out) const;
-  /// Takes the new iterates of every subsystem, updates z, y (and rho); returns the residuals.
+  /// Takes the new iterates of every subsystem, updates z and y (and u); returns the residuals.
   Residuals update(const std::vector<SubsystemIterate>& iterates);
   /// Moves z and the iterates one node earlier (last node repeated; a and forces: last kept);
   /// y_k = y_{k+1} rho_{k+1} / rho_k for k < N - 1 (each node keeps its unscaled dual), while the
@@ -121,7 +119,6 @@ class AdmmCore {
 
   int size() const { return static_cast<int>(problems_.size()); }
   const AdmmSettings& settings() const { return settings_; }
-  double rho() const { return rho_; }
   const Eigen::Matrix<double, 6, Eigen::Dynamic>& consensus() const { return z_; }
   const Eigen::Matrix<double, 6, Eigen::Dynamic>& dual(int i) const { return y_[static_cast<std::size_t>(i)]; }
   const std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>>& duals() const { return y_; }
@@ -145,15 +142,14 @@ class AdmmCore {
   std::vector<const ocp::OcpProblem*> problems_;
   AdmmSettings settings_;
   int N_ = 0;
-  double rho_ = 0.0;
   std::vector<SubsystemIterate> iterates_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> z_, z_prev_, w_sum_;
-  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> y_, w_;
+  std::vector<Eigen::Matrix<double, 6, Eigen::Dynamic>> y_;
   Eigen::MatrixXd joint_q_, joint_v_, joint_a_, forces_;
   Eigen::MatrixXd share_dual_, share_sum_;  // wrench_sharing: u and sum_i s_i (6 x N)
   std::vector<Eigen::MatrixXd> shares_;     // the shares handed on (coupling_relaxation like the joints)
   // Coupling prices: M, averaged over the iterations (see assemble), and the scratch sum.
-  ocp::CouplingPrices prices_, price_sum_;
+  ocp::BaseRowPrices prices_, price_sum_;
   int base_row_subsystems_ = 0;  // S_b
   bool prices_started_ = false;
 };

@@ -26,7 +26,7 @@ class InProcessTransport : public SubsystemTransport {
   void start(int i, Job job, const ocp::OcpParameters& parameters, int max_iter, std::uint64_t iteration) override;
   const ocp::SolveResult& finish(int i) override;
   const Eigen::VectorXd& plan(int i) const override { return solvers_[static_cast<std::size_t>(i)]->solution(); }
-  const ocp::CouplingPrices& prices(int i) const override { return solvers_[static_cast<std::size_t>(i)]->prices(); }
+  const ocp::BaseRowPrices& prices(int i) const override { return solvers_[static_cast<std::size_t>(i)]->prices(); }
   ocp::SubsystemSolver& solver(int i) { return *solvers_[static_cast<std::size_t>(i)]; }
 
  private:

@@ -38,25 +38,16 @@ void validateAdmmSettings(const AdmmSettings& s) {
   check(s.max_iterations >= 1, f, "max_iterations", std::to_string(s.max_iterations) + " is below 1 (expected an integer >= 1)");
   check(s.ipopt_iterations >= 1, f, "ipopt_iterations",
         std::to_string(s.ipopt_iterations) + " is below 1 (expected an integer >= 1)");
-  check(s.over_relaxation >= 1.0 && s.over_relaxation < 2.0, f, "over_relaxation",
-        formatNumber(s.over_relaxation) + " is outside [1, 2) (expected alpha in [1, 2))");
   check(s.dual_step > 0.0 && s.dual_step < kGoldenRatio, f, "dual_step",
         formatNumber(s.dual_step) + " is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
-  check(s.dual_step == 1.0 || s.over_relaxation == 1.0, f, "dual_step",
-        formatNumber(s.dual_step) + " together with over_relaxation " + formatNumber(s.over_relaxation) +
-            " (expected one of the two at 1: the pair diverges in bench admm)");
   check(s.accept_infeasibility > 0.0 && s.accept_infeasibility < 1.0, f, "accept_infeasibility",
         formatNumber(s.accept_infeasibility) + " is outside (0, 1) (expected a violation bound in (0, 1))");
   check(s.coupling_relaxation > 0.0 && s.coupling_relaxation <= 1.0, f, "coupling_relaxation",
         formatNumber(s.coupling_relaxation) + " is outside (0, 1] (expected beta in (0, 1])");
-  check(s.share_correction_fade >= 0.0 && s.share_correction_fade <= 1.0, f, "share_correction_fade",
-        formatNumber(s.share_correction_fade) + " is outside [0, 1] (expected the fall of the shared correction over the horizon, in [0, 1])");
   check(s.share_weight > 0.0 && std::isfinite(s.share_weight), f, "share_weight",
         formatNumber(s.share_weight) + " is not a positive number (expected w > 0, 1 / row unit^2)");
   check(!(s.wrench_sharing && s.coupling_prices), f, "wrench_sharing",
         "true together with coupling_prices (expected one of the two: sharing makes the prices unnecessary)");
-  check(s.adaptive_mu > 1.0, f, "adaptive_rho.mu", formatNumber(s.adaptive_mu) + " is not above 1 (expected mu > 1)");
-  check(s.adaptive_tau > 1.0, f, "adaptive_rho.tau", formatNumber(s.adaptive_tau) + " is not above 1 (expected tau > 1)");
 }
 
 AdmmSettings forRobot(AdmmSettings settings, const model::RobotDescription& robot) {
@@ -69,9 +60,9 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   AdmmSettings s;
   s.source = path;
   if (root.IsNull()) return s;
-  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "over_relaxation", "dual_step", "adaptive_rho",
+  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "dual_step",
                            "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
-                           "coupling_prices", "share_base_correction", "share_correction_fade", "wrench_sharing", "share_weight"});
+                           "coupling_prices", "share_base_correction", "wrench_sharing", "share_weight"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["rho_tail_scale"]) s.rho_tail_scale = number(path, root["rho_tail_scale"], "rho_tail_scale");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");
@@ -79,7 +70,6 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["epsilon"]) s.epsilon = number(path, root["epsilon"], "epsilon");
   if (root["max_iterations"]) s.max_iterations = integer(path, root["max_iterations"], "max_iterations");
   if (root["ipopt_iterations"]) s.ipopt_iterations = integer(path, root["ipopt_iterations"], "ipopt_iterations");
-  if (root["over_relaxation"]) s.over_relaxation = number(path, root["over_relaxation"], "over_relaxation");
   if (root["dual_step"]) s.dual_step = number(path, root["dual_step"], "dual_step");
   if (root["accept_infeasibility"]) s.accept_infeasibility = number(path, root["accept_infeasibility"], "accept_infeasibility");
   if (root["split_base_cost"]) s.split_base_cost = boolean(path, root["split_base_cost"], "split_base_cost");
@@ -88,17 +78,9 @@ AdmmSettings loadAdmmSettings(const std::string& path) {
   if (root["coupling_prices"]) s.coupling_prices = boolean(path, root["coupling_prices"], "coupling_prices");
   if (root["share_base_correction"])
     s.share_base_correction = boolean(path, root["share_base_correction"], "share_base_correction");
-  if (root["share_correction_fade"])
-    s.share_correction_fade = number(path, root["share_correction_fade"], "share_correction_fade");
   if (root["wrench_sharing"]) s.wrench_sharing = boolean(path, root["wrench_sharing"], "wrench_sharing");
   if (root["share_weight"]) s.share_weight = number(path, root["share_weight"], "share_weight");
   if (root["coupling_relaxation"]) s.coupling_relaxation = number(path, root["coupling_relaxation"], "coupling_relaxation");
-  if (const YAML::Node a = root["adaptive_rho"]) {
-    onlyKeys(path, a, "adaptive_rho", {"enabled", "mu", "tau"});
-    if (a["enabled"]) s.adaptive_rho = boolean(path, a["enabled"], "adaptive_rho.enabled");
-    if (a["mu"]) s.adaptive_mu = number(path, a["mu"], "adaptive_rho.mu");
-    if (a["tau"]) s.adaptive_tau = number(path, a["tau"], "adaptive_rho.tau");
-  }
   validateAdmmSettings(s);
   return s;
 }
@@ -125,7 +107,7 @@ ocp::OcpSettings subsystemSettings(const ocp::OcpSettings& settings, const std::
   s.free_base_dynamics = free_base;
   // Wrench sharing needs two subsystems at least; one (the centralized problem) keeps its rows.
   const bool sharing = admm.wrench_sharing && num_subsystems > 1;
-  s.coupling_prices = admm.coupling_prices || sharing;  // sharing uses the own base prices
+  s.base_row_prices = admm.coupling_prices || sharing;  // sharing uses the own base prices
   s.base_share = sharing;  // (subsystems with base rows only, see OcpProblem)
   return s;
 }

@@ -16,7 +16,7 @@ namespace splitmpc::admm {
 /// config/admm_paper.yaml.
 struct AdmmSettings {
   double rho = 10.0;         // consensus weight (cost 0.5 rho_k |v_base_k - (z_k - y_i,k)|^2), > 0
-  // rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (ocp::consensusScale; 1: rho at every
+  // rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (consensusScale; 1: rho at every
   // node, as in the paper). In the receding horizon, with one ADMM iteration per cycle, a node k
   // from the end has had only k ADMM iterations since it entered the horizon, and the residual
   // sits at the newest nodes; a stiffer consensus there lets them catch up, while the first
@@ -26,25 +26,19 @@ struct AdmmSettings {
   double sigma = 1.0;        // proximal weight (cost 0.5 sigma |x_i - x_i^prev|^2), >= 0
   // The proximal weight at the terminal node N is sigma * sigma_terminal_scale, >= 0 (1: sigma at
   // every node, as in the paper). In the receding horizon the terminal node is the newest and
-  // least converged one; the proximal term there slows its consensus (docs/distributed.md, "The
-  // newest nodes: their duals and the proximal term").
+  // least converged one; the proximal term there slows its consensus (docs/distributed.md,
+  // "sigma, sigma_terminal_scale").
   double sigma_terminal_scale = 0.0;
   double epsilon = 1e-3;     // stopping threshold on ||r||_2 (m/s and rad/s mixed), > 0
   int max_iterations = 20;   // ADMM iteration cap of run(), >= 1
   int ipopt_iterations = 3;  // Ipopt iterations per subsystem per ADMM iteration, >= 1 (see forRobot)
-  double over_relaxation = 1.0;  // alpha in [1, 2)
-  // theta in (0, (1 + sqrt 5) / 2): the dual step, y_i += theta (w_i - z) (1: plain ADMM, the
+  // theta in (0, (1 + sqrt 5) / 2): the dual step, y_i += theta (v_i - z) (1: plain ADMM, the
   // paper). Above 1 the duals integrate the residual faster; for convex problems ADMM converges
-  // for every theta below the golden ratio (Glowinski's step; Fortin and Glowinski 1983), with
-  // over_relaxation 1. Together with over_relaxation 1.5 the ADMM diverges (bench admm, N = 50:
-  // ||r|| 4.7 after 40 iterations with theta 1.6), so a theta other than 1 requires alpha 1. Only
-  // the y_i take the step; the sharing dual u (wrench_sharing) keeps step 1. In the
-  // receding horizon with one ADMM iteration per cycle the duals follow a moving problem, and a
-  // longer step lets them keep up (docs/distributed.md, "The dual step").
+  // for every theta below the golden ratio (Glowinski's step; Fortin and Glowinski 1983). Only the
+  // y_i take the step; the sharing dual u (wrench_sharing) keeps step 1. In the receding horizon
+  // with one ADMM iteration per cycle the duals follow a moving problem, and a longer step lets
+  // them keep up (docs/distributed.md, "dual_step").
   double dual_step = 1.6;
-  bool adaptive_rho = false;     // residual balancing
-  double adaptive_mu = 10.0;     // > 1: rescale when one residual exceeds mu times the other
-  double adaptive_tau = 2.0;     // > 1: rho multiplied (divided) by tau, scaled duals divided (multiplied)
   // A local solve capped at ipopt_iterations is handed on when its largest constraint violation
   // (row units, see ocp::SolveResult) is below this, in (0, 1) (replaces the OCP settings' value).
   double accept_infeasibility = 0.5;
@@ -68,32 +62,25 @@ struct AdmmSettings {
   // consensus of the ADMM iterations, not to this start guess). Applies when the partition has
   // two subsystems or more and one of them has contacts.
   bool free_contactless_base = true;
-  // Coupling prices (ocp::CouplingPrices): each local cost gets the other subsystems' base-row
+  // Coupling prices (ocp::BaseRowPrices): each local cost gets the other subsystems' base-row
   // multipliers times the derivatives of their base rows with respect to its joints and forces, so
   // that the fixed point is the centralized optimum rather than a Nash equilibrium of the local
   // problems (with split_base_cost). See AdmmCore::parameters. Off by default: the prices come
-  // from the local multipliers, which one Ipopt iteration per ADMM iteration leaves far from
-  // converged; at N = 50 with one Ipopt iteration the ADMM then does not converge (bench admm:
-  // ||r|| 0.14 after 40 iterations against 1e-3 in 14 without prices). With 3 Ipopt iterations
-  // at N = 20 they take the fixed point to the centralized optimum (test_centralized.cpp).
+  // from the local multipliers and are only as good as the local solves; with one Ipopt
+  // iteration per ADMM iteration the ADMM does not converge with them (docs/log.md).
+  // test_centralized.cpp runs them with converged local solves.
   bool coupling_prices = false;
-  // Shared correction of the base wrench (ocp::OcpParameters::force_share): each of the S_b
-  // subsystems with base rows counts its own contact forces S_b times their change from its last
-  // iterate in its base rows, so that it closes 1 / S_b of the base-wrench gap and the S_b
-  // corrections add up to one. Without it every subsystem corrects an error of the measured state
-  // in full with its own forces, as if the others' forces stayed fixed, and in closed loop with one
-  // ADMM iteration per cycle the correction is applied S_b times (the front/hind force split
-  // oscillates with period two cycles). Exact at a fixed point.
+  // Shared correction of the base wrench (ocp::OcpParameters::base_force_scale, filled by
+  // sharedCorrection): each of the S_b subsystems with base rows counts the change of its own
+  // contact forces from its last iterate c_k times in its base rows, c_k = 1 + (S_b - 1)(1 - k/N)
+  // at interval k, so that at the first intervals it closes 1 / S_b of the base-wrench gap and the
+  // S_b corrections add up to one. Without it every subsystem corrects an error of the measured
+  // state in full with its own forces, as if the others' forces stayed fixed, and in closed loop
+  // with one ADMM iteration per cycle the correction is applied S_b times (the front/hind force
+  // split oscillates with period two cycles). The factor falls to about 1 at the newest
+  // intervals, where the force changes are the contact events entering the horizon, which differ
+  // between the subsystems (docs/distributed.md, "The shared correction"). Exact at a fixed point.
   bool share_base_correction = true;
-  // The shared correction falls over the horizon: interval k counts its own forces'
-  // change 1 + (S_b - 1) (1 - share_correction_fade k / N) times (ocp::forceShareAt), in [0, 1]
-  // (0: S_b times at every interval). A correction of the measured state is the same for every
-  // subsystem and sits at the first intervals; at the newest intervals the force changes are the
-  // contact events entering the horizon, and there the subsystems change their forces in
-  // opposite directions (at a landing, lateral forces between the two halves), so counting
-  // one's own change S_b times doubles their disagreement (docs/distributed.md, "The shared
-  // correction over the horizon"). Exact at a fixed point, like the correction itself.
-  double share_correction_fade = 1.0;
   // Wrench sharing (sharing ADMM on the base dynamics): the base rows of each of the S_b
   // subsystems with base rows carry a share s_i (6 per interval, row units): rows_i = s_i +
   // sum_{j != i} s_j^prev, and the coupling sum_i s_i = 0 (the whole robot's base rows) is
@@ -105,12 +92,24 @@ struct AdmmSettings {
   // times on the base), and a subsystem without base rows (the arm with free_contactless_base)
   // pays the mean of the others' prices on its joints. With replicated hard rows
   // (wrench_sharing false) the split of the rows' multiplier between the copies is free and the fixed
-  // point is not unique (docs/distributed.md). Combines with share_base_correction (the own forces'
+  // point is not unique (docs/distributed.md, "Why wrench sharing"). Combines with share_base_correction (the own forces'
   // conditions then take back (S_b - 1) of their own prices), not with coupling_prices.
   bool wrench_sharing = true;
   double share_weight = 100.0;  // w, 1 / (row unit)^2 (rows are dt times a wrench: dt N, dt N m), > 0
   std::string source = "<defaults>";  // file or "<defaults>", for error messages
 };
+
+/// Factor of the consensus weight at node k of N: 1 + (tail_scale - 1) k / N, from 1 at node 0 to
+/// tail_scale at node N (AdmmSettings::rho_tail_scale).
+inline double consensusScale(double tail_scale, int k, int N) {
+  return 1.0 + (tail_scale - 1.0) * static_cast<double>(k) / static_cast<double>(N);
+}
+
+/// The shared correction's factor at interval k of N for S_b subsystems with base rows:
+/// 1 + (S_b - 1)(1 - k / N) (AdmmSettings::share_base_correction; 1 for S_b = 1).
+inline double sharedCorrection(int base_row_subsystems, int k, int N) {
+  return 1.0 + (base_row_subsystems - 1.0) * (1.0 - 1.0 * k / N);
+}
 
 /// Reads and validates an ADMM settings YAML. Throws splitmpc::ConfigError naming the file, the
 /// key, the value and the expectation.

@@ -60,7 +60,7 @@ class SubsystemTransport {
   virtual const Eigen::VectorXd& plan(int i) const = 0;
   /// Coupling prices of subsystem i's current plan (zero unless the OCP settings compute them),
   /// valid after finish(i).
-  virtual const ocp::CouplingPrices& prices(int i) const = 0;
+  virtual const ocp::BaseRowPrices& prices(int i) const = 0;
   /// After a TransportError: waits (briefly) for every job still pending and forgets them, so that
   /// new jobs can start. Default: nothing pending can outlive a call (in-process).
   virtual void abandonPending() {}

@@ -13,8 +13,8 @@
 //   <robot>.<subsystem>.ipopt_iteration_ms   the same: one Ipopt iteration per local solve
 //   <robot>.admm.subsystem_iteration_ms_max  median over ADMM iterations of the slowest subsystem
 //   <robot>.centralized.iteration_ms         median warm centralized solve of 1 Ipopt iteration
-//   <robot>.admm.{adaptive_rho, over_relaxation_1.5, coupling_relaxation_1,
-//                 rho_tail_scale_1, dual_step_1}.iterations_to_1e-3   the options against the default
+//   <robot>.admm.{coupling_relaxation_1, rho_tail_scale_1, dual_step_1}.iterations_to_1e-3
+//                                            the options against the default
 #include <algorithm>
 #include <cstdlib>
 #include <iostream>
@@ -115,18 +115,6 @@ void benchRobot(const std::string& name, const std::string& partition, bench::Re
              "median over ADMM iterations of the slowest subsystem (sequential driver, 1 core)");
   report.add(p + "centralized.iteration_ms", bench::summarize(central_ms).p50, "ms", "median of 15 warm solves capped at 1 Ipopt iteration");
 
-  admm::AdmmSettings adaptive = as;
-  adaptive.adaptive_rho = true;
-  const Run a = runAdmm(robot, parts, os, adaptive, central, guess, q0, v0, ref);
-  report.add(p + "admm.adaptive_rho.iterations_to_1e-3", a.to_eps, "iterations",
-             "residual balancing mu " + std::to_string(as.adaptive_mu) + ", tau " + std::to_string(as.adaptive_tau) +
-                 "; final ||r|| " + std::to_string(a.final_residual));
-  admm::AdmmSettings over = as;
-  over.over_relaxation = 1.5;
-  over.dual_step = 1.0;  // validateAdmmSettings refuses a dual step other than 1 with alpha above 1
-  const Run o = runAdmm(robot, parts, os, over, central, guess, q0, v0, ref);
-  report.add(p + "admm.over_relaxation_1.5.iterations_to_1e-3", o.to_eps, "iterations",
-             "alpha 1.5 (dual step 1); final ||r|| " + std::to_string(o.final_residual));
   admm::AdmmSettings plain = as;
   plain.coupling_relaxation = 1.0;
   const Run c = runAdmm(robot, parts, os, plain, central, guess, q0, v0, ref);

@@ -1,14 +1,14 @@
 # Consensus ADMM over the subsystems of a partition (admm/settings.hpp documents every key; all
 # keys optional, unknown keys refused). These are the closed-loop settings with which the distributed
-# MPC trots (docs/distributed.md); Algorithm 1 as in the paper (replicated base rows, split base
-# weights, rho 50, one Ipopt iteration): test/admm/test_convergence.cpp.
+# MPC trots (docs/distributed.md, "The settings"); Algorithm 1 as in the paper (replicated base rows,
+# split base weights, rho 50, one Ipopt iteration) is config/admm_paper.yaml.
 rho: 10.0                 # weight of the consensus term 0.5 rho_k |v_base_i,k - (z_k - y_i,k)|^2 at node 0, s^2/m^2 (and s^2/rad^2)
 rho_tail_scale: 30.0      # rho_k = rho (1 + (rho_tail_scale - 1) k / N), >= 1 (1: rho at every node, the paper): the newest nodes
-                          # of the receding horizon have had the fewest ADMM iterations (docs/distributed.md, "A consensus weight
-                          # growing over the horizon")
+                          # of the receding horizon have had the fewest ADMM iterations (docs/distributed.md, "rho,
+                          # rho_tail_scale")
 sigma: 1.0                # weight of the proximal term 0.5 sigma |x_i,k - x_i,k^prev|^2 (per state unit^-2)
 sigma_terminal_scale: 0.0 # the proximal weight at the terminal node N is sigma * this, >= 0 (1: sigma at every node, the paper); 0: the
-                          # newest node of the receding horizon is not held back (docs/distributed.md, "The newest nodes")
+                          # newest node of the receding horizon is not held back (docs/distributed.md, "sigma, sigma_terminal_scale")
 epsilon: 1.0e-3           # stop when ||r||_2 = sqrt(sum_i,k |v_base_i,k - z_k|^2) < epsilon (m/s, rad/s)
 max_iterations: 20        # ADMM iteration cap of a run to convergence
 ipopt_iterations: 3       # Ipopt iterations of each local solve per ADMM iteration, >= 1 (the paper: one Newton step); the
@@ -22,22 +22,14 @@ free_contactless_base: true  # a subsystem without contacts (arm) leaves its bas
 coupling_prices: false    # true: each local cost prices its joints and forces by the others' base-row multipliers (fixed point = centralized
                           # optimum; needs converged local solves: with 1 Ipopt iteration at N = 50 the ADMM does not converge, see admm/settings.hpp)
 share_base_correction: true # true: each of the S_b subsystems with base rows closes 1 / S_b of the base-wrench gap of the last iterate
-                             # (its own forces count S_b times their change in its base rows); exact at a fixed point; see admm/settings.hpp
-share_correction_fade: 1.0  # in [0, 1]: interval k counts them 1 + (S_b - 1) (1 - fade k / N) times (0: S_b at every interval); the
-                             # newest intervals' changes are contact events that differ between the subsystems (docs/distributed.md,
-                             # "The shared correction over the horizon")
+                             # at the first intervals (its own forces count 1 + (S_b - 1)(1 - k / N) times their change in the base
+                             # rows of interval k); exact at a fixed point; see admm/settings.hpp
 wrench_sharing: true     # true: sharing ADMM on the base rows (each subsystem's rows = its share + the others'; one dual u): the
                           # fixed point is the centralized optimum with split_base_cost true and share_base_correction false
                           # (test/admm/test_centralized.cpp); with the shipped split_base_cost false every local cost carries the
                           # full base weights, so the shipped fixed point is the optimum of a problem whose base tracking counts
-                          # once per subsystem with base rows (docs/distributed.md); excludes coupling_prices
+                          # once per subsystem with base rows (docs/distributed.md, "What a fixed point satisfies"); excludes coupling_prices
 share_weight: 100.0       # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0; 100 holds
-                          # roll and yaw in the push trials (30: the trunk rolls away, docs/distributed.md, "Share weight 100")
-over_relaxation: 1.0      # alpha in [1, 2): v_hat = alpha v_i + (1 - alpha) z_prev (1: plain ADMM)
-dual_step: 1.6            # theta in (0, 1.618): y_i += theta (v_hat_i - z) (1: plain ADMM, the paper); the duals of the receding
-                          # horizon keep up with the moving problem (docs/distributed.md, "The dual step"); other than 1 only
-                          # with over_relaxation 1 (the pair diverges)
-adaptive_rho:             # residual balancing (Boyd et al. 2011, sec. 3.4.1)
-  enabled: false
-  mu: 10.0                # rescale when one residual exceeds mu times the other (> 1)
-  tau: 2.0                # factor of the rescaling (> 1); the scaled duals are divided by it
+                          # roll and yaw in the push trials (docs/distributed.md, "wrench_sharing, share_weight"; the trials: docs/log.md)
+dual_step: 1.6            # theta in (0, 1.618): y_i += theta (v_i - z) (1: plain ADMM, the paper); the duals of the receding
+                          # horizon keep up with the moving problem (docs/distributed.md, "dual_step")

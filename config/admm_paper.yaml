@@ -17,12 +17,6 @@ split_base_cost: true
 free_contactless_base: true
 coupling_prices: false
 share_base_correction: false
-share_correction_fade: 0.0
 wrench_sharing: false
 share_weight: 1000.0
-over_relaxation: 1.0
 dual_step: 1.0
-adaptive_rho:
-  enabled: false
-  mu: 10.0
-  tau: 2.0

@@ -40,4 +40,4 @@ solver:
   warm_mult_bound_push: 1.0e-6
   accept_infeasibility: 1.0e-2   # a capped solve is handed on only below this violation
   print_level: 0
-  mumps_permuting_scaling: 0     # MUMPS analysis without MC64 permutation/scaling (faster here)
+  mumps_permuting_scaling: 0     # MUMPS analysis without MC64 permutation/scaling (why: ocp/settings.hpp)

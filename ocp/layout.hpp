@@ -6,8 +6,8 @@
 //   x_k = [q_base (7: position m, world; quaternion w x y z, raw, base->world), q_own (n, rad),
 //          v_base (6: linear m/s, angular rad/s, base frame), v_own (n, rad/s)]
 //   u_k = [tau_own (n, Nm), lambda_c (3 per owned contact, N, world frame),
-//          s_k (ns = 0 or 6: this subsystem's share of the base dynamics rows, row units; ADMM
-//          option wrench_sharing)]   (k < N only)
+//          s_k (ns = 0 or 6: this subsystem's share of the base dynamics rows, row units; the
+//          share block of OcpParameters)]   (k < N only)
 // stored node after node: [x_0 u_0 x_1 u_1 ... x_{N-1} u_{N-1} x_N].
 //
 // Constraint rows, one block per interval k = 0..N-1:

@@ -243,7 +243,7 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
   const int ncontacts = static_cast<int>(md.contact_frames.size());
   for (int k = 0; k < L_.N; ++k) {
     // Dynamics: dt * (rnea(q, v, a) - sum_c J_c^T lambda_c - S tau) on base and owned rows.
-    const double share_k = forceShareAt(par_, k, L_.N);
+    const double share_k = par_.base_force_scale[k];
     assemble(x, k);
     assembleAcceleration(x, k);
     model::rnea(md, data_, qfull_, vfull_, afull_);
@@ -254,14 +254,14 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
       tau_.noalias() -= J6_.topRows<3>().transpose() * lam;
       const int lc = contact_local_[static_cast<std::size_t>(c)];
       if (lc >= 0 && share_k != 1.0) {
-        // Shared correction: base rows count (share - 1) (lambda - own_forces) more of the own force.
-        const Eigen::Vector3d extra = (share_k - 1.0) * (lam - par_.own_forces.block<3, 1>(3 * lc, k));
+        // Scaled own force: base rows count (c_k - 1) (lambda - reference) more of it.
+        const Eigen::Vector3d extra = (share_k - 1.0) * (lam - par_.base_force_reference.block<3, 1>(3 * lc, k));
         tau_.head<6>().noalias() -= J6_.topLeftCorner<3, 6>().transpose() * extra;
       }
     }
     const int rd = L_.dynamics(k);
     for (int i = 0; i < 6; ++i) g[rd + i] = dt * tau_[i];
-    for (int i = 0; i < L_.ns; ++i) g[rd + i] -= x[L_.share(k, i)] + par_.others_share(i, k);
+    for (int i = 0; i < L_.ns; ++i) g[rd + i] -= x[L_.share(k, i)] + par_.share_offset(i, k);
     for (int a = 0; a < L_.nj; ++a)
       g[rd + 6 + a] = dt * (tau_[6 + p_.subsystem.joints[static_cast<std::size_t>(a)]] - x[L_.tau(k, a)]);
 
@@ -310,7 +310,7 @@ void OcpNlp::computeConstraints(const double* x, double* g) {
 void OcpNlp::computeNodeDynamicsDerivatives(const double* x, int k) {
   const model::Model& md = p_.model;
   const double dt = p_.settings.dt;
-  const double share_k = forceShareAt(par_, k, L_.N);
+  const double share_k = par_.base_force_scale[k];
   assemble(x, k);
   assembleAcceleration(x, k);
   model::computeRNEADerivatives(md, data_, qfull_, vfull_, afull_);
@@ -321,8 +321,8 @@ void OcpNlp::computeNodeDynamicsDerivatives(const double* x, int k) {
     model::addJacobianTransposeForceDerivative(md, data_, md.contact_frames[c], minus_lam, Dq_);
     const int lc = contact_local_[c];
     if (lc >= 0 && share_k != 1.0) {
-      // d/dq of the shared correction's extra base-row term (rows 0..5 only).
-      const Eigen::Vector3d minus_extra = -(share_k - 1.0) * (-minus_lam - par_.own_forces.block<3, 1>(3 * lc, k));
+      // d/dq of the scaled own force's extra base-row term (rows 0..5 only).
+      const Eigen::Vector3d minus_extra = -(share_k - 1.0) * (-minus_lam - par_.base_force_reference.block<3, 1>(3 * lc, k));
       DqShare_.setZero();
       model::addJacobianTransposeForceDerivative(md, data_, md.contact_frames[c], minus_extra, DqShare_);
       Dq_.topRows<6>() += DqShare_.topRows<6>();
@@ -389,7 +389,7 @@ void OcpNlp::forEachJacobianEntry(const double* x, bool compute, Emit&& emit) {
   for (int k = 0; k < L_.N; ++k) {
     // Dynamics rows.
     if (compute) computeNodeDynamicsDerivatives(x, k);
-    const double share_k = forceShareAt(par_, k, L_.N);
+    const double share_k = par_.base_force_scale[k];
     for (int r = 0; r < L_.dynamicsRows(); ++r) {
       const int row = L_.dynamics(k) + r;
       const int i = r < 6 ? r : 6 + joints[static_cast<std::size_t>(r - 6)];
@@ -409,7 +409,7 @@ void OcpNlp::forEachJacobianEntry(const double* x, bool compute, Emit&& emit) {
       for (int c = 0; c < L_.nc; ++c) {
         const auto cf = static_cast<std::size_t>(p_.subsystem.contacts[static_cast<std::size_t>(c)]);
         if (!p_.contact_support[cf][static_cast<std::size_t>(i)]) continue;
-        const double share = i < 6 ? share_k : 1.0;  // shared correction (OcpParameters::force_share)
+        const double share = i < 6 ? share_k : 1.0;  // OcpParameters::base_force_scale
         for (int d = 0; d < 3; ++d) emit(row, L_.lambda(k, c) + d, -dt * share * Jc_[cf](d, i));
       }
       for (int b = 0; b < 6; ++b) emit(row, L_.v(k + 1) + b, Mn_(i, b));
@@ -536,18 +536,17 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
       term(v0 + i, -1, x[v0 + i] - ref_.base_twist(i, k),
            s * (i < 3 ? W.base_linear_velocity[i] : W.base_angular_velocity[i - 3]));
     for (int a = 0; a < L_.nj; ++a) term(L_.jointVelocity(k, a), -1, x[L_.jointVelocity(k, a)], s * W.joint_velocity);
-    if (par_.rho > 0.0) {
-      const double rho_k = par_.rho * consensusScale(par_.rho_tail_scale, k, L_.N);
-      for (int i = 0; i < 6; ++i) term(v0 + i, -1, x[v0 + i] - par_.twist_target(i, k), rho_k);
-    }
-    const double sigma_k = k == L_.N ? par_.sigma * par_.sigma_terminal_scale : par_.sigma;
-    if (sigma_k > 0.0)
+    const double twist_k = par_.twist_weight[k];
+    if (twist_k > 0.0)
+      for (int i = 0; i < 6; ++i) term(v0 + i, -1, x[v0 + i] - par_.twist_target(i, k), twist_k);
+    const double state_k = par_.state_weight[k];
+    if (state_k > 0.0)
       for (int i = 0; i < L_.nx(); ++i)
-        term(L_.x(k) + i, i < L_.nq() ? i : -1, x[L_.x(k) + i] - par_.proximal_x(i, k), sigma_k);
+        term(L_.x(k) + i, i < L_.nq() ? i : -1, x[L_.x(k) + i] - par_.state_target(i, k), state_k);
     if (k < L_.N) {
       for (int a = 0; a < L_.nj; ++a) term(L_.tau(k, a), -1, x[L_.tau(k, a)], W.joint_torque);
       for (int r = 0; r < L_.ns; ++r)
-        term(L_.share(k, r), -1, x[L_.share(k, r)] - par_.share_target(r, k), par_.share_weight);
+        term(L_.share(k, r), -1, x[L_.share(k, r)] - par_.share_target(r, k), par_.share_tracking_weight);
       for (int c = 0; c < L_.nc; ++c) {
         const int cf = p_.subsystem.contacts[static_cast<std::size_t>(c)];
         const bool stance = ref_.stance(cf, k);
@@ -557,7 +556,7 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
         }
       }
     }
-    // Coupling prices of the ADMM (linear in x): over the node's variables.
+    // The linear cost term over the node's variables.
     if (par_.linear_cost.size() == n_) {
       const int o = L_.x(k), len = L_.nodeSize(k);
       f += par_.linear_cost.segment(o, len).dot(Eigen::Map<const Eigen::VectorXd>(x + o, len));
@@ -596,7 +595,7 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
   return f;
 }
 
-void OcpNlp::couplingPrices(const Eigen::VectorXd& x, const Eigen::Ref<const Eigen::VectorXd>& lambda, CouplingPrices& out) {
+void OcpNlp::baseRowPrices(const Eigen::VectorXd& x, const Eigen::Ref<const Eigen::VectorXd>& lambda, BaseRowPrices& out) {
   const model::Model& md = p_.model;
   const double dt = p_.settings.dt;
   out.q.setZero();

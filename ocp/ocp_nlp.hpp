@@ -79,9 +79,9 @@ class OcpNlp : public Ipopt::TNLP {
   /// Structural non-zeros of eval_h for the configured Hessian mode (lower triangle).
   int hessianNonZeros() const { return nnz_h_; }
 
-  /// The coupling prices of the plan x with constraint multipliers lambda (m), for the parameters
-  /// last set (see CouplingPrices). Allocates nothing once `out` has makeCouplingPrices' sizes.
-  void couplingPrices(const Eigen::VectorXd& x, const Eigen::Ref<const Eigen::VectorXd>& lambda, CouplingPrices& out);
+  /// The prices of the base rows for the plan x with constraint multipliers lambda (m), for the parameters
+  /// last set (see BaseRowPrices). Allocates nothing once `out` has makeBaseRowPrices' sizes.
+  void baseRowPrices(const Eigen::VectorXd& x, const Eigen::Ref<const Eigen::VectorXd>& lambda, BaseRowPrices& out);
 
   /// Full robot configuration (nq, normalized quaternion) and velocity (nv) at node k of the NLP
   /// vector x, joints not owned taken from the parameters.
@@ -167,7 +167,7 @@ class OcpNlp : public Ipopt::TNLP {
   // Scratch (sized once).
   Eigen::VectorXd qfull_, vfull_, afull_, tau_;
   Eigen::MatrixXd Dq_, Dv_, Mn_;        // nv x nv: scaled dynamics derivatives (tangent)
-  Eigen::MatrixXd DqShare_;             // nv x nv: d/dq of the shared correction's term (force_share)
+  Eigen::MatrixXd DqShare_;             // nv x nv: d/dq of the scaled own force's term (base_force_scale)
   Eigen::MatrixXd DqBase_;              // nv x 7: raw base columns of Dq_
   std::vector<Eigen::MatrixXd> Jc_;     // per contact (YAML): 6 x nv LWA Jacobian
   Eigen::MatrixXd J6_, dvdq_, dvdv_;    // 6 x nv

@@ -201,7 +201,7 @@ void OcpNlp::ExactHessian::intervalDynamics(const double* x, const double* lambd
   const auto& joints = p_.subsystem.joints;
   const OcpParameters& par = nlp_.par_;
   const double dt = p_.settings.dt;
-  const double share_k = forceShareAt(par, k, L_.N);  // shared correction (OcpParameters::force_share)
+  const double share_k = par.base_force_scale[k];  // OcpParameters::base_force_scale
   const int nq = L_.nq(), nv = L_.nv(), nx = L_.nx(), nj = L_.nj;
   ADVec z(nz_);
   for (int i = 0; i < nz_; ++i) {
@@ -239,11 +239,11 @@ void OcpNlp::ExactHessian::intervalDynamics(const double* x, const double* lambd
                              : constant(-par.other_forces(3 * nlp_.contact_other_[c] + d, k), nz_);
     model::addJacobianTransposeForceDerivative(md, ad_interval_, md.contact_frames[c], minus_lam, Dq);
     if (lc >= 0 && share_k != 1.0) {
-      // Shared correction (OcpParameters::force_share): base rows also carry
-      // -J^T (share - 1) (lambda - own_forces).
+      // Scaled own force (OcpParameters::base_force_scale): base rows also carry
+      // -J^T (c_k - 1) (lambda - reference).
       model::Vec3<AD> minus_extra;
       for (int d = 0; d < 3; ++d)
-        minus_extra[d] = (minus_lam[d] + constant(par.own_forces(3 * lc + d, k), nz_)) * (share_k - 1.0);
+        minus_extra[d] = (minus_lam[d] + constant(par.base_force_reference(3 * lc + d, k), nz_)) * (share_k - 1.0);
       model::MatrixX<AD> extra = model::MatrixX<AD>::Constant(md.nv, md.nv, constant(0.0, nz_));
       model::addJacobianTransposeForceDerivative(md, ad_interval_, md.contact_frames[c], minus_extra, extra);
       for (int r = 0; r < 6; ++r)

@@ -43,18 +43,15 @@ void walkParameters(P& par, C& c) {
   c.matrix(par.other_a);
   c.matrix(par.other_forces);
   c.matrix(par.twist_target);
-  c.scalar(par.rho);
-  c.scalar(par.rho_tail_scale);
-  c.matrix(par.proximal_x);
-  c.scalar(par.sigma);
-  c.scalar(par.sigma_terminal_scale);
-  c.matrix(par.own_forces);
-  c.scalar(par.force_share);
-  c.scalar(par.force_share_fade);
+  c.matrix(par.twist_weight);
+  c.matrix(par.state_target);
+  c.matrix(par.state_weight);
+  c.matrix(par.base_force_scale);
+  c.matrix(par.base_force_reference);
   c.matrix(par.linear_cost);
-  c.matrix(par.others_share);
+  c.matrix(par.share_offset);
   c.matrix(par.share_target);
-  c.scalar(par.share_weight);
+  c.scalar(par.share_tracking_weight);
 }
 
 template <typename P, typename C>
@@ -62,13 +59,13 @@ void walkPrices(P& pr, C& c) {
   for (auto* m : {&pr.q, &pr.v, &pr.a, &pr.forces, &pr.base_q, &pr.base_v, &pr.base_a}) c.matrix(*m);
 }
 
-void checkPrices(const OcpProblem& problem, const CouplingPrices& pr, const char* who) {
+void checkPrices(const OcpProblem& problem, const BaseRowPrices& pr, const char* who) {
   const int N = problem.layout.N;
   const Eigen::Index nj = problem.model.nj, nf = 3 * static_cast<Eigen::Index>(problem.model.contact_frames.size());
   auto is = [](const Eigen::MatrixXd& m, Eigen::Index r, Eigen::Index c) { return m.rows() == r && m.cols() == c; };
   if (!(is(pr.q, nj, N + 1) && is(pr.v, nj, N + 1) && is(pr.a, nj, N) && is(pr.forces, nf, N) &&
         is(pr.base_q, 7, N + 1) && is(pr.base_v, 6, N + 1) && is(pr.base_a, 6, N)))
-    throw std::invalid_argument(std::string(who) + ": the prices' sizes differ from makeCouplingPrices' for subsystem " +
+    throw std::invalid_argument(std::string(who) + ": the prices' sizes differ from makeBaseRowPrices' for subsystem " +
                                 problem.subsystem.name);
 }
 
@@ -109,20 +106,20 @@ void unpackParameters(const OcpProblem& problem, const double* in, OcpParameters
 }
 
 std::int64_t packedPriceSize(const OcpProblem& problem) {
-  if (!problem.settings.coupling_prices) return 0;
-  CouplingPrices p = makeCouplingPrices(problem);
+  if (!problem.settings.base_row_prices) return 0;
+  BaseRowPrices p = makeBaseRowPrices(problem);
   Counter c;
   walkPrices(p, c);
   return c.n;
 }
 
-void packPrices(const OcpProblem& problem, const CouplingPrices& prices, double* out) {
+void packPrices(const OcpProblem& problem, const BaseRowPrices& prices, double* out) {
   checkPrices(problem, prices, "packPrices");
   Cursor<true> c{out};
-  walkPrices(const_cast<CouplingPrices&>(prices), c);  // Pack only reads
+  walkPrices(const_cast<BaseRowPrices&>(prices), c);  // Pack only reads
 }
 
-void unpackPrices(const OcpProblem& problem, const double* in, CouplingPrices& prices) {
+void unpackPrices(const OcpProblem& problem, const double* in, BaseRowPrices& prices) {
   checkPrices(problem, prices, "unpackPrices");
   Cursor<false> c{in};
   walkPrices(prices, c);

@@ -1,5 +1,5 @@
 #pragma once
-// A partition of the robot into ADMM subsystems, declared in YAML (config/partitions/*.yaml):
+// A partition of the robot into subsystems, declared in YAML (config/partitions/*.yaml):
 //
 //   robot: quadruped
 //   subsystems:
@@ -7,7 +7,7 @@
 //     - {name: hind,  joints: [LH_HAA, ...], contacts: [LH, RH]}
 //
 // Every joint and contact of the robot belongs to exactly one subsystem; a subsystem owns at least
-// one joint; contacts may be empty. The order of `subsystems` is the order of the ADMM iterates.
+// one joint; contacts may be empty. The order of `subsystems` is the order of the subsystems everywhere (solvers, iterates, logs).
 //
 // Instead of `subsystems`, a file may name a rule that derives them from the kinematic tree and
 // the contacts (model/limbs.hpp: legs grouped by where their feet are, the other joints an arm):

@@ -14,9 +14,9 @@ OcpProblem::OcpProblem(const model::RobotDescription& robot, Subsystem sub, OcpS
   base_rows = !(settings.free_base_dynamics && subsystem.nc() == 0);
   if (!base_rows) {
     // A copy of the base without dynamics rows is no physical trajectory: a tracking cost on it
-    // would pull the consensus toward the reference with nothing to back it (the subsystems with
-    // contacts carry the base cost). It has no tracking cost of its own (the consensus and
-    // proximal terms, and its end-effector cost, still act on it).
+    // would pull the base toward the reference with nothing to back it (the subsystems with
+    // contacts carry the base cost). It has no tracking cost of its own (the twist and state
+    // terms of OcpParameters, and its end-effector cost, still act on it).
     settings.weights.base_position.setZero();
     settings.weights.base_orientation.setZero();
     settings.weights.base_linear_velocity.setZero();
@@ -78,17 +78,20 @@ OcpParameters makeParameters(const OcpProblem& p) {
   r.other_a = Eigen::MatrixXd::Zero(no, N);
   r.other_forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.other_contacts.size()), N);
   r.twist_target = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, N + 1);
-  r.proximal_x = Eigen::MatrixXd::Zero(p.layout.nx(), N + 1);
-  r.own_forces = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.layout.nc), N);
+  r.twist_weight = Eigen::VectorXd::Zero(N + 1);
+  r.state_target = Eigen::MatrixXd::Zero(p.layout.nx(), N + 1);
+  r.state_weight = Eigen::VectorXd::Zero(N + 1);
+  r.base_force_scale = Eigen::VectorXd::Ones(N);
+  r.base_force_reference = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(p.layout.nc), N);
   r.linear_cost = Eigen::VectorXd::Zero(p.layout.numVariables());
-  r.others_share = Eigen::MatrixXd::Zero(p.layout.ns, N);
+  r.share_offset = Eigen::MatrixXd::Zero(p.layout.ns, N);
   r.share_target = Eigen::MatrixXd::Zero(p.layout.ns, N);
   return r;
 }
 
-CouplingPrices makeCouplingPrices(const OcpProblem& p) {
+BaseRowPrices makeBaseRowPrices(const OcpProblem& p) {
   const int N = p.layout.N;
-  CouplingPrices r;
+  BaseRowPrices r;
   r.q = Eigen::MatrixXd::Zero(p.model.nj, N + 1);
   r.v = Eigen::MatrixXd::Zero(p.model.nj, N + 1);
   r.a = Eigen::MatrixXd::Zero(p.model.nj, N);
@@ -114,23 +117,27 @@ void checkParameters(const OcpProblem& p, const OcpParameters& r) {
   same(r.other_a, no, N, "other_a");
   same(r.other_forces, nf, N, "other_forces");
   same(r.twist_target, 6, N + 1, "twist_target");
-  same(r.proximal_x, p.layout.nx(), N + 1, "proximal_x");
-  same(r.own_forces, 3 * static_cast<Eigen::Index>(p.layout.nc), N, "own_forces");
+  same(r.twist_weight, N + 1, 1, "twist_weight");
+  same(r.state_target, p.layout.nx(), N + 1, "state_target");
+  same(r.state_weight, N + 1, 1, "state_weight");
+  same(r.base_force_scale, N, 1, "base_force_scale");
+  same(r.base_force_reference, 3 * static_cast<Eigen::Index>(p.layout.nc), N, "base_force_reference");
   same(r.linear_cost, p.layout.numVariables(), 1, "linear_cost");
-  same(r.others_share, p.layout.ns, N, "others_share");
+  same(r.share_offset, p.layout.ns, N, "share_offset");
   same(r.share_target, p.layout.ns, N, "share_target");
-  if (!(r.share_weight >= 0.0) || !std::isfinite(r.share_weight))
-    throw std::invalid_argument("OcpParameters: share_weight must be finite and >= 0");
-  if (!(r.rho >= 0.0) || !(r.sigma >= 0.0) || !std::isfinite(r.rho) || !std::isfinite(r.sigma))
-    throw std::invalid_argument("OcpParameters: rho and sigma must be finite and >= 0");
-  if (!(r.sigma_terminal_scale >= 0.0) || !std::isfinite(r.sigma_terminal_scale))
-    throw std::invalid_argument("OcpParameters: sigma_terminal_scale must be finite and >= 0");
-  if (!(r.rho_tail_scale >= 1.0) || !std::isfinite(r.rho_tail_scale))
-    throw std::invalid_argument("OcpParameters: rho_tail_scale must be finite and >= 1");
-  if (!(r.force_share >= 1.0) || !std::isfinite(r.force_share))
-    throw std::invalid_argument("OcpParameters: force_share must be finite and >= 1");
-  if (!(r.force_share_fade >= 0.0 && r.force_share_fade <= 1.0))
-    throw std::invalid_argument("OcpParameters: force_share_fade must be in [0, 1]");
+  auto weights = [](const Eigen::VectorXd& w, const char* name) {
+    for (Eigen::Index k = 0; k < w.size(); ++k)
+      if (!(w[k] >= 0.0) || !std::isfinite(w[k]))
+        throw std::invalid_argument(std::string("OcpParameters.") + name + "[" + std::to_string(k) + "] is " +
+                                    std::to_string(w[k]) + " (expected a finite weight >= 0)");
+  };
+  weights(r.twist_weight, "twist_weight");
+  weights(r.state_weight, "state_weight");
+  if (!(r.share_tracking_weight >= 0.0) || !std::isfinite(r.share_tracking_weight))
+    throw std::invalid_argument("OcpParameters.share_tracking_weight is " + std::to_string(r.share_tracking_weight) +
+                                " (expected a finite weight >= 0)");
+  if (!r.base_force_scale.allFinite())
+    throw std::invalid_argument("OcpParameters.base_force_scale has a value that is not finite");
 }
 
 }  // namespace splitmpc::ocp

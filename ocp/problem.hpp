@@ -1,7 +1,7 @@
 #pragma once
 // The immutable description of one subsystem OCP (model, subsystem, settings, layout and the
 // structural facts derived from them once) and the per-solve parameters through which the joints
-// and contacts the subsystem does not own enter (issue 5's decomposed dynamics and ADMM terms).
+// and contacts the subsystem does not own enter, with the generic cost and base-row terms.
 
 #include <string>
 #include <vector>
@@ -27,7 +27,7 @@ struct OcpProblem {
   Subsystem subsystem;
   OcpSettings settings;
   Layout layout;
-  /// False for a subsystem without contacts when settings.free_base_dynamics (an arm in the ADMM):
+  /// False for a subsystem without contacts when settings.free_base_dynamics (an arm in a split):
   /// its 6 base dynamics rows are free and its copy of the base has no tracking cost of its own.
   bool base_rows = true;
 
@@ -46,65 +46,45 @@ struct OcpProblem {
   std::vector<int> local_joint;
 };
 
-/// Factor of the consensus weight at node k of N: 1 + (tail_scale - 1) k / N, from 1 at node 0 to
-/// tail_scale at node N (AdmmSettings::rho_tail_scale).
-inline double consensusScale(double tail_scale, int k, int N) {
-  return 1.0 + (tail_scale - 1.0) * static_cast<double>(k) / static_cast<double>(N);
-}
-
-/// Per-solve parameters (all sizes fixed by the problem; see makeParameters).
+/// Per-solve parameters (all sizes fixed by the problem; see makeParameters). Besides the joints
+/// and contacts the subsystem does not own, they are generic terms of the cost and of the base
+/// dynamics rows that a caller fills (the terms by which a split of the robot keeps its
+/// subsystems consistent); zero weights, unit force scales and zero offsets leave the plain OCP.
 struct OcpParameters {
+  // The joints and contacts not owned (decomposed dynamics, eq. 10 of the paper).
   Eigen::MatrixXd other_q;       // n_other x (N+1), rad: angles of the joints not owned
   Eigen::MatrixXd other_v;       // n_other x (N+1), rad/s
   Eigen::MatrixXd other_a;       // n_other x N, rad/s^2: (v_{k+1} - v_k) / dt of the others' plan
   Eigen::MatrixXd other_forces;  // 3 n_other_contacts x N, N, world: forces of the contacts not owned
-  Eigen::Matrix<double, 6, Eigen::Dynamic> twist_target;  // 6 x (N+1), base frame: ADMM consensus target
-  double rho = 0.0;              // weight of 0.5 rho_k |v_base_k - twist_target_k|^2 at node 0
-  double rho_tail_scale = 1.0;   // >= 1: rho_k = rho * consensusScale(rho_tail_scale, k, N) (1: rho at every node)
-  Eigen::MatrixXd proximal_x;    // nx x (N+1): proximal target of x_k (layout order)
-  double sigma = 0.0;            // weight of 0.5 sigma |x_k - proximal_x_k|^2 at nodes 0 .. N - 1
-  double sigma_terminal_scale = 1.0;  // >= 0: the weight at node N is sigma * sigma_terminal_scale
-  /// Shared correction of the base wrench (ADMM option share_base_correction): the base rows count
-  /// the own contact forces as force_share * lambda - (force_share - 1) * own_forces, i.e. they
-  /// assume that each of the force_share subsystems with base rows changes its part of the base
-  /// wrench as this one does, so each closes 1 / force_share of the gap left by the last iterate
-  /// (plain Jacobi: every subsystem closes all of it, and a correction of the measured state is
-  /// applied force_share times). 1: off. Exact at a fixed point (lambda = own_forces).
-  /// force_share_fade in [0, 1] lets the factor fall over the horizon: interval k counts
-  /// forceShareAt(*this, k, N) = 1 + (force_share - 1) (1 - force_share_fade k / N) (0: force_share
-  /// at every interval; 1: from force_share at interval 0 to nearly 1 at the last). A correction
-  /// of the measured state is common to the subsystems at the first intervals; at the newest
-  /// intervals their force changes are the contact events of the new tail, which differ between
-  /// the subsystems and are not repeated by the others.
-  Eigen::MatrixXd own_forces;    // 3 nc x N, N, world: this subsystem's forces of the last iterate
-  double force_share = 1.0;      // >= 1
-  double force_share_fade = 0.0; // in [0, 1]
-  /// n (layout.numVariables()): linear cost term linear_cost . x, the coupling prices of the ADMM
-  /// (the other subsystems' base-row multipliers times the derivatives of their base rows with
-  /// respect to this subsystem's joints and forces; see CouplingPrices).
+  // Base twist tracking: cost 0.5 twist_weight_k |v_base_k - twist_target_k|^2 at nodes 0..N.
+  Eigen::Matrix<double, 6, Eigen::Dynamic> twist_target;  // 6 x (N+1), [m/s; rad/s], base frame
+  Eigen::VectorXd twist_weight;  // N+1, >= 0, s^2/m^2 (s^2/rad^2)
+  // State tracking: cost 0.5 state_weight_k |x_k - state_target_k|^2 at nodes 0..N (layout order;
+  // the quaternion's raw coordinates compared directly).
+  Eigen::MatrixXd state_target;  // nx x (N+1)
+  Eigen::VectorXd state_weight;  // N+1, >= 0, per state unit^-2
+  /// Scaled own contact forces in the base dynamics rows: the 6 base rows of interval k count each
+  /// own contact force as c_k lambda_k - (c_k - 1) base_force_reference_k, c_k = base_force_scale_k
+  /// (1: the force itself; the joint rows always count lambda_k). Exact when lambda_k equals the
+  /// reference.
+  Eigen::VectorXd base_force_scale;       // N, finite, -
+  Eigen::MatrixXd base_force_reference;   // 3 nc x N, N, world
+  /// n (layout.numVariables()): linear cost term linear_cost . x (units: cost per variable unit).
   Eigen::VectorXd linear_cost;
-  /// Wrench sharing (ADMM option wrench_sharing; layout.ns = 6, else 0 x N): the base rows of
-  /// interval k equal s_k + others_share_k, s_k (this subsystem's share of the base wrench
-  /// balance) priced by 0.5 share_weight |s_k - share_target_k|^2. Row units (dt N, dt N m).
-  Eigen::MatrixXd others_share;  // 6 x N: the sum of the other subsystems' last shares
-  Eigen::MatrixXd share_target;  // 6 x N: s_k^prev - mean_j s_j,k^prev - u_k (sharing ADMM)
-  double share_weight = 0.0;     // 1 / row unit^2
+  /// The share block (layout.ns = 6, else 0 x N): the base rows of interval k equal
+  /// s_k + share_offset_k, with the share variables s_k priced by
+  /// 0.5 share_tracking_weight |s_k - share_target_k|^2. Row units: dt N and dt N m.
+  Eigen::MatrixXd share_offset;  // ns x N
+  Eigen::MatrixXd share_target;  // ns x N
+  double share_tracking_weight = 0.0;  // >= 0, 1 / row unit^2
 };
 
-/// The shared correction's factor of interval k (OcpParameters::force_share, force_share_fade).
-inline double forceShareAt(const OcpParameters& p, int k, int N) {
-  return 1.0 + (p.force_share - 1.0) * (1.0 - p.force_share_fade * k / N);
-}
-
 /// What a solved subsystem reports about its base dynamics rows: mu_k^T d(base rows_k)/d(quantity)
-/// for every joint and contact force of the robot (own and others'), with mu_k the Ipopt
-/// multipliers of its 6 base rows of interval k (Lagrangian f + mu^T g). The ADMM averages them
-/// over the subsystems and adds the result to each owner's cost as a linear term
-/// (OcpParameters::linear_cost): every subsystem then sees the effect of its joints and forces on
-/// the base dynamics of the whole robot, and the fixed point satisfies the centralized optimality
-/// conditions (the replicated base rows' multipliers add up to the centralized one) instead of
-/// being a Nash equilibrium of the local problems.
-struct CouplingPrices {
+/// for every joint and contact force of the robot (own and others') and every base coordinate,
+/// with mu_k the Ipopt multipliers of its 6 base rows of interval k (Lagrangian f + mu^T g). A
+/// caller that splits the robot can charge them to the owners of those quantities as a linear
+/// cost (OcpParameters::linear_cost).
+struct BaseRowPrices {
   Eigen::MatrixXd q;       // nj x (N+1), YAML joint order: per joint angle at node k (k < N used)
   Eigen::MatrixXd v;       // nj x (N+1): per joint velocity at node k
   Eigen::MatrixXd a;       // nj x N: per joint acceleration of interval k
@@ -115,12 +95,14 @@ struct CouplingPrices {
 };
 
 /// Zero prices of the right sizes.
-CouplingPrices makeCouplingPrices(const OcpProblem& problem);
+BaseRowPrices makeBaseRowPrices(const OcpProblem& problem);
 
-/// Zero parameters of the right sizes (rho = sigma = 0: the centralized problem).
+/// Parameters of the right sizes for the plain OCP: the others' trajectories zero, every weight
+/// zero, every base force scale 1, offsets and the linear cost zero.
 OcpParameters makeParameters(const OcpProblem& problem);
 
-/// Throws std::invalid_argument naming the member whose size does not match the problem.
+/// Throws std::invalid_argument naming the member whose size does not match the problem, or a
+/// weight that is negative or not finite, or a base force scale that is not finite.
 void checkParameters(const OcpProblem& problem, const OcpParameters& parameters);
 
 }  // namespace splitmpc::ocp

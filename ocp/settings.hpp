@@ -62,20 +62,18 @@ struct OcpSettings {
   double accept_infeasibility = 1e-2;  // a capped solve is handed on only below this violation
   int print_level = 0;               // Ipopt print_level (0: silent)
   // MUMPS column permutation/scaling in the analysis phase (Ipopt mumps_permuting_scaling, 0..7).
-  // The analysis runs at every solve (the TNLP adapter rebuilds its spaces); 0 (off) cut the
-  // time per warm MPC iteration of the centralized quadruped by a quarter to a third against
-  // Ipopt's defaults (same-run A/B on one core).
+  // The analysis runs at every solve (the TNLP adapter rebuilds its spaces); 0 (off) was chosen
+  // over Ipopt's default after a same-run comparison on one core (docs/log.md).
   int mumps_permuting_scaling = 0;
-  // Local problems of the ADMM only (set by admm::subsystemSettings from config/admm.yaml, not read
-  // from ocp.yaml): a subsystem without contacts leaves its 6 base dynamics rows free (its coupling
-  // wrench F_i of eq. 7a is whatever makes its copy of the base follow the consensus, and
-  // OcpProblem zeroes its base weights: that copy has no tracking cost of its own) ...
+  // Structure of a subsystem's problem inside a split of the robot (set in code by the caller that
+  // splits it, not read from ocp.yaml): a subsystem without contacts leaves its 6 base dynamics
+  // rows free (its coupling wrench F_i of eq. 7a is whatever its other terms make it, and
+  // OcpProblem zeroes its base weights: that copy of the base has no tracking cost of its own) ...
   bool free_base_dynamics = false;
-  // ... and every accepted solve computes the coupling prices of its plan (CouplingPrices) ...
-  bool coupling_prices = false;
-  // ... and (ADMM option wrench_sharing) the base rows carry a share variable s_k per row:
-  // base rows = s_k + the others' shares (OcpParameters::others_share), s_k priced by
-  // 0.5 w |s_k - share_target_k|^2 (OcpParameters::share_target, share_weight).
+  // ... every accepted solve computes the prices of its base rows (BaseRowPrices) ...
+  bool base_row_prices = false;
+  // ... and the base rows carry a share variable s_k per row (the share block of OcpParameters:
+  // base rows = s_k + share_offset_k, s_k priced by 0.5 w |s_k - share_target_k|^2).
   bool base_share = false;
 
   /// Where these settings came from (file path or "<defaults>"), for error messages.

@@ -45,7 +45,7 @@ SubsystemSolver::SubsystemSolver(const OcpProblem& problem) : problem_(problem) 
   guess_zl_ = Eigen::VectorXd::Zero(n);
   guess_zu_ = Eigen::VectorXd::Zero(n);
   guess_lambda_ = Eigen::VectorXd::Zero(m);
-  prices_ = makeCouplingPrices(problem_);
+  prices_ = makeBaseRowPrices(problem_);
 }
 
 Eigen::VectorXd SubsystemSolver::subsystemState(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
@@ -142,7 +142,7 @@ SolveResult SubsystemSolver::solve(const Eigen::VectorXd& q0, const Eigen::Vecto
     guess_zu_ = res.z_u;
     guess_lambda_ = res.lambda;
     has_solution_ = true;
-    if (s.coupling_prices) nlp_->couplingPrices(res.x, res.lambda, prices_);
+    if (s.base_row_prices) nlp_->baseRowPrices(res.x, res.lambda, prices_);
   }
   return r;
 }

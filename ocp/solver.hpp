@@ -63,8 +63,8 @@ class SubsystemSolver {
   void planState(int k, Eigen::VectorXd& q, Eigen::VectorXd& v) const;
 
   /// Coupling prices of the current plan (computed at each accepted solve when
-  /// settings.coupling_prices; zero otherwise). See CouplingPrices.
-  const CouplingPrices& prices() const { return prices_; }
+  /// settings.base_row_prices; zero otherwise). See BaseRowPrices.
+  const BaseRowPrices& prices() const { return prices_; }
 
   const OcpProblem& problem() const { return problem_; }
   OcpNlp& nlp() { return *nlp_; }
@@ -96,7 +96,7 @@ class SubsystemSolver {
   bool reuse_final_jacobian_ = true;
   Eigen::VectorXd solution_;
   Eigen::VectorXd guess_x_, guess_zl_, guess_zu_, guess_lambda_;
-  CouplingPrices prices_;
+  BaseRowPrices prices_;
 };
 
 }  // namespace splitmpc::ocp

@@ -45,7 +45,7 @@ ShmTransport::ShmTransport(const std::vector<const ocp::OcpProblem*>& problems, 
       throw std::invalid_argument("ShmTransport: slot " + std::to_string(i) + " (" + link_.slot(i).name() +
                                   ") was not made for subsystem " + p.subsystem.name);
     plans_.push_back(Eigen::VectorXd::Zero(p.layout.numVariables()));
-    prices_.push_back(ocp::makeCouplingPrices(p));
+    prices_.push_back(ocp::makeBaseRowPrices(p));
   }
   results_.resize(problems_.size());
   jobs_.assign(problems_.size(), admm::Job::Warm);

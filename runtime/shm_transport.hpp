@@ -31,7 +31,7 @@ class ShmTransport : public admm::SubsystemTransport {
   void start(int i, admm::Job job, const ocp::OcpParameters& parameters, int max_iter, std::uint64_t iteration) override;
   const ocp::SolveResult& finish(int i) override;
   const Eigen::VectorXd& plan(int i) const override { return plans_[static_cast<std::size_t>(i)]; }
-  const ocp::CouplingPrices& prices(int i) const override { return prices_[static_cast<std::size_t>(i)]; }
+  const ocp::BaseRowPrices& prices(int i) const override { return prices_[static_cast<std::size_t>(i)]; }
 
   void abandonPending() override;
   /// Longest wait for the answer to a warm or shift job from now on (shorter once the cold
@@ -46,7 +46,7 @@ class ShmTransport : public admm::SubsystemTransport {
   std::uint64_t tick_ = 0;
   std::vector<Eigen::VectorXd> plans_;
   // Coupling prices of each subsystem's last accepted plan, as its solver published them.
-  std::vector<ocp::CouplingPrices> prices_;
+  std::vector<ocp::BaseRowPrices> prices_;
   std::vector<ocp::SolveResult> results_;
   std::vector<admm::Job> jobs_;
   std::vector<bool> pending_;

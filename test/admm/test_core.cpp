@@ -1,5 +1,5 @@
 // ADMM core without solvers: settings errors, the reduced decision variables per node (paper:
-// 61 / 37 / 31), consensus and dual arithmetic, residuals, over-relaxation, adaptive rho, shift;
+// 61 / 37 / 31), consensus and dual arithmetic, residuals, shift;
 // and determinism of the in-process driver (two runs give bitwise equal iterates).
 #include <catch2/catch.hpp>
 
@@ -71,12 +71,11 @@ TEST_CASE("core: the settings' defaults are config/admm.yaml's values, and the p
     return a.rho == b.rho && a.rho_tail_scale == b.rho_tail_scale && a.sigma == b.sigma &&
            a.sigma_terminal_scale == b.sigma_terminal_scale && a.epsilon == b.epsilon &&
            a.max_iterations == b.max_iterations && a.ipopt_iterations == b.ipopt_iterations &&
-           a.over_relaxation == b.over_relaxation && a.dual_step == b.dual_step && a.adaptive_rho == b.adaptive_rho &&
-           a.adaptive_mu == b.adaptive_mu && a.adaptive_tau == b.adaptive_tau &&
+           a.dual_step == b.dual_step &&
            a.accept_infeasibility == b.accept_infeasibility && a.coupling_relaxation == b.coupling_relaxation &&
            a.split_base_cost == b.split_base_cost && a.free_contactless_base == b.free_contactless_base &&
            a.coupling_prices == b.coupling_prices && a.share_base_correction == b.share_base_correction &&
-           a.share_correction_fade == b.share_correction_fade && a.wrench_sharing == b.wrench_sharing &&
+           a.wrench_sharing == b.wrench_sharing &&
            a.share_weight == b.share_weight;
   };
   CHECK(same(d, shipped));
@@ -102,26 +101,23 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(admm::forRobot(s, quadruped).ipopt_iterations == 3);
   CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the paper: 1)
   CHECK(s.dual_step == 1.6);             // config/admm.yaml: Glowinski's longer dual step (the paper: 1)
-  CHECK(s.share_correction_fade == 1.0); // config/admm.yaml: the shared correction falls over the horizon
   CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");
-  CHECK(settingsError("over_relaxation: 2.0\n") == "over_relaxation: 2 is outside [1, 2) (expected alpha in [1, 2))");
   CHECK(settingsError("max_iterations: 2.5\n") == "max_iterations (line 1): 2.5 is not an integer (expected an integer)");
   CHECK(settingsError("rhoo: 1\n") ==
-        "rhoo (line 1): unknown key (expected one of: rho, rho_tail_scale, sigma, sigma_terminal_scale, epsilon, max_iterations, ipopt_iterations, over_relaxation, "
-        "dual_step, adaptive_rho, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, share_correction_fade, wrench_sharing, share_weight)");
-  CHECK(settingsError("adaptive_rho: {enabled: yes}\n") ==
-        "adaptive_rho.enabled (line 1): 'yes' is not a boolean (expected true or false)");
+        "rhoo (line 1): unknown key (expected one of: rho, rho_tail_scale, sigma, sigma_terminal_scale, epsilon, max_iterations, ipopt_iterations, "
+        "dual_step, accept_infeasibility, coupling_relaxation, split_base_cost, free_contactless_base, coupling_prices, share_base_correction, wrench_sharing, share_weight)");
+  // The retired options are unknown keys now.
+  CHECK(settingsError("over_relaxation: 1.0\n").find("over_relaxation (line 1): unknown key") == 0);
+  CHECK(settingsError("adaptive_rho: {enabled: false}\n").find("adaptive_rho (line 1): unknown key") == 0);
+  CHECK(settingsError("share_correction_fade: 1.0\n").find("share_correction_fade (line 1): unknown key") == 0);
+  CHECK(settingsError("wrench_sharing: yes\n") == "wrench_sharing (line 1): 'yes' is not a boolean (expected true or false)");
   CHECK(settingsError("coupling_relaxation: 0\n") == "coupling_relaxation: 0 is outside (0, 1] (expected beta in (0, 1])");
   CHECK(settingsError("rho_tail_scale: 0.5\n") ==
         "rho_tail_scale: 0.5 is below 1 (expected the factor of rho at the last node, >= 1)");
   CHECK(settingsError("sigma: .inf\n") == "sigma (line 1): '.inf' is not finite (expected a finite number)");
   CHECK(settingsError("dual_step: 1.62\n") ==
         "dual_step: 1.62 is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
-  CHECK(settingsError("dual_step: 1.3\nover_relaxation: 1.5\n") ==
-        "dual_step: 1.3 together with over_relaxation 1.5 (expected one of the two at 1: the pair diverges in bench admm)");
   CHECK(settingsError("dual_step: 0\n") == "dual_step: 0 is outside (0, 1.6180...) (expected theta in (0, (1 + sqrt 5) / 2))");
-  CHECK(settingsError("share_correction_fade: 1.5\n") ==
-        "share_correction_fade: 1.5 is outside [0, 1] (expected the fall of the shared correction over the horizon, in [0, 1])");
   CHECK(settingsError("sigma_terminal_scale: -0.5\n") ==
         "sigma_terminal_scale: -0.5 is not a finite number >= 0 (expected the factor of sigma at the terminal node, >= 0)");
 }
@@ -141,17 +137,18 @@ TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift
   const Eigen::MatrixXd z0 = core.consensus();
   const admm::Residuals r = core.update(it1);
   // rho_k = 10 (1 + 3 k / 6): 10 at node 0, 25 at node 3, 40 at node 6.
-  CHECK(ocp::consensusScale(4.0, 0, N) == 1.0);
-  CHECK(ocp::consensusScale(4.0, 3, N) == 2.5);
-  CHECK(ocp::consensusScale(4.0, N, N) == 4.0);
+  CHECK(admm::consensusScale(4.0, 0, N) == 1.0);
+  CHECK(admm::consensusScale(4.0, 3, N) == 2.5);
+  CHECK(admm::consensusScale(4.0, N, N) == 4.0);
   double dual2 = 0.0;
   for (int k = 0; k <= N; ++k) dual2 += std::pow(10.0 * (1.0 + 0.5 * k), 2) * (core.consensus().col(k) - z0.col(k)).squaredNorm();
   CHECK(r.dual == Approx(std::sqrt(2.0 * dual2)).epsilon(1e-12));
   ocp::OcpParameters par;
   core.parameters(0, par);
-  CHECK(par.rho == 10.0);
-  CHECK(par.rho_tail_scale == 4.0);
-  CHECK(par.sigma_terminal_scale == 0.25);  // handed on to the local solve
+  // Handed on to the local solve as per-node weights: rho_k, and sigma except sigma * 0.25 at node N.
+  for (int k = 0; k <= N; ++k) CHECK(par.twist_weight[k] == 10.0 * (1.0 + 0.5 * k));
+  for (int k = 0; k < N; ++k) CHECK(par.state_weight[k] == s.sigma);
+  CHECK(par.state_weight[N] == s.sigma * 0.25);
   // Shift: node k < N - 1 takes node k + 1's scaled dual times rho_{k+1} / rho_k (the unscaled dual
   // kept); the last interior node and the terminal node keep theirs.
   const Eigen::MatrixXd y_before = core.dual(1);
@@ -159,7 +156,7 @@ TEST_CASE("core: rho_tail_scale: consensus weight per node, dual residual, shift
   REQUIRE((y_before.col(N - 1) - y_before.col(N)).norm() > 0.01);  // so that keeping node N - 1 shows
   core.shift();
   for (int k = 0; k + 1 < N; ++k)
-    CHECK((ocp::consensusScale(4.0, k, N) * core.dual(1).col(k) - ocp::consensusScale(4.0, k + 1, N) * y_before.col(k + 1)).norm() <=
+    CHECK((admm::consensusScale(4.0, k, N) * core.dual(1).col(k) - admm::consensusScale(4.0, k + 1, N) * y_before.col(k + 1)).norm() <=
           1e-12 * y_before.norm());
   CHECK((core.dual(1).col(N - 1) - y_before.col(N - 1)).norm() == 0.0);
   CHECK((core.dual(1).col(N) - y_before.col(N)).norm() == 0.0);
@@ -183,13 +180,12 @@ TEST_CASE("core: reduced decision variables per node beside the paper's", "[core
         std::string::npos);
 }
 
-TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation, adaptive rho and shift", "[core]") {
+TEST_CASE("core: consensus, scaled duals, dual step, residuals and shift", "[core]") {
   const Problems p("quadruped_arm", "quadruped_arm_front_hind_arm", 6);
   std::mt19937 rng(3);
   const std::vector<admm::SubsystemIterate> it0 = randomIterates(p, rng), it1 = randomIterates(p, rng);
   admm::AdmmSettings s = test::paperSettings();
   s.rho = 10.0;
-  s.over_relaxation = 1.5;
   s.coupling_relaxation = 1.0;
   admm::AdmmCore core(p.ptrs, s);
   core.initialize(it0);
@@ -197,10 +193,9 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   // Exact arithmetic on the same operations in the same order: 1e-12 covers reassociation only.
   CHECK((core.consensus() - z0).norm() <= 1e-12);
   const admm::Residuals r = core.update(it1);
-  const double a = 1.5;
   Eigen::MatrixXd w[3], z = Eigen::MatrixXd::Zero(6, 7);
   for (int i = 0; i < 3; ++i) {
-    w[i] = a * it1[static_cast<std::size_t>(i)].twist + (1 - a) * z0;
+    w[i] = it1[static_cast<std::size_t>(i)].twist;
     z += w[i] / 3.0;
   }
   CHECK((core.consensus() - z).norm() <= 1e-12);
@@ -214,11 +209,10 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   const double pair = std::sqrt((it1[0].twist - it1[1].twist).squaredNorm() + (it1[0].twist - it1[2].twist).squaredNorm() +
                                 (it1[1].twist - it1[2].twist).squaredNorm());
   CHECK(r.pairwise == Approx(pair).epsilon(1e-12));
-  // Dual step theta 1.3 (alpha 1): y1_i = theta (v1_i - z1); a second update from these non-zero
+  // Dual step theta 1.3: y1_i = theta (v1_i - z1); a second update from these non-zero
   // duals: z2 = mean(v2_i + y1_i), y2_i = y1_i + theta (v2_i - z2).
   {
     admm::AdmmSettings st = s;
-    st.over_relaxation = 1.0;
     st.dual_step = 1.3;
     admm::AdmmCore c4(p.ptrs, st);
     c4.initialize(it0);
@@ -235,15 +229,17 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
     for (int i = 0; i < 3; ++i)
       CHECK((c4.dual(i) - y1[i] - 1.3 * (it0[static_cast<std::size_t>(i)].twist - z2)).norm() <= 1e-12);
   }
-  // Parameters: the others' joints from their owners, twist target z - y_i, rho, own x.
+  // Parameters: the others' joints from their owners, twist target z - y_i with rho at every node
+  // (the paper's rho_tail_scale 1), the own x as the proximal target with sigma at every node.
   ocp::OcpParameters par;
   core.parameters(2, par);  // the arm: every leg joint and all four contacts are "others"
   CHECK(par.other_q.rows() == 12);
   CHECK((par.other_q.topRows(6) - it1[0].q).norm() == 0.0);
   CHECK((par.other_forces.bottomRows(6) - it1[1].forces).norm() == 0.0);
   CHECK((par.twist_target - (core.consensus() - core.dual(2))).norm() == 0.0);
-  CHECK(par.rho == 10.0);
-  CHECK((par.proximal_x - it1[2].x).norm() == 0.0);
+  CHECK((par.twist_weight.array() == 10.0).all());
+  CHECK((par.state_target - it1[2].x).norm() == 0.0);
+  CHECK((par.state_weight.array() == s.sigma).all());
   // Shift: node k <- k + 1, the last node kept; the duals of nodes 5 and 6 (N - 1, N) stay.
   const Eigen::MatrixXd z_before = core.consensus(), y_before = core.dual(1);
   core.shift();
@@ -252,21 +248,6 @@ TEST_CASE("core: consensus, scaled duals, dual step, residuals, over-relaxation,
   CHECK((core.dual(1).leftCols(5) - y_before.middleCols(1, 5)).norm() == 0.0);
   CHECK((core.dual(1).rightCols(2) - y_before.rightCols(2)).norm() == 0.0);
 
-  // Adaptive rho: a primal residual far above the dual one multiplies rho by tau and divides y.
-  admm::AdmmSettings ad = test::paperSettings();
-  ad.rho = 1e-3;  // dual residual rho sqrt(S) |dz| tiny against the primal one
-  ad.adaptive_rho = true;
-  admm::AdmmCore c2(p.ptrs, ad);
-  c2.initialize(it0);
-  const admm::Residuals r2 = c2.update(it1);
-  REQUIRE(r2.primal > ad.adaptive_mu * r2.dual);
-  CHECK(r2.rho == Approx(1e-3 * ad.adaptive_tau));
-  admm::AdmmSettings plain = ad;
-  plain.adaptive_rho = false;
-  admm::AdmmCore c3(p.ptrs, plain);
-  c3.initialize(it0);
-  c3.update(it1);
-  CHECK((c2.dual(0) - c3.dual(0) / ad.adaptive_tau).norm() <= 1e-12);
 }
 
 TEST_CASE("core: the centralized problem (one subsystem) carries neither the consensus nor the proximal term", "[core]") {
@@ -283,15 +264,15 @@ TEST_CASE("core: the centralized problem (one subsystem) carries neither the con
   d.iterate(q, v, ref);
   ocp::OcpParameters p = ocp::makeParameters(d.problem(0));
   d.core().parameters(0, p);
-  CHECK(p.rho == 0.0);
-  CHECK(p.sigma == 0.0);
+  CHECK(p.twist_weight.isZero(0.0));
+  CHECK(p.state_weight.isZero(0.0));
   // The same core with two subsystems hands both terms on.
   admm::AdmmDriver d2(robot, ocp::loadPartition(ocp::partitionPath("quadruped_front_hind"), robot), os, as);
   REQUIRE(d2.initialize(q, v, ref));
   ocp::OcpParameters p2 = ocp::makeParameters(d2.problem(0));
   d2.core().parameters(0, p2);
-  CHECK(p2.rho == as.rho);
-  CHECK(p2.sigma == as.sigma);
+  CHECK(p2.twist_weight[0] == as.rho);
+  CHECK(p2.state_weight[0] == as.sigma);
 }
 
 TEST_CASE("core: the in-process driver is deterministic (bitwise equal iterates)", "[core]") {
@@ -322,7 +303,7 @@ TEST_CASE("core: free_contactless_base frees the base rows of the arm only, and 
     admm::AdmmSettings as = test::admmSettings();
     as.free_contactless_base = free_base;
     const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(4), parts, as);
-    CHECK(local.coupling_prices == (as.coupling_prices || as.wrench_sharing));  // sharing uses the base prices
+    CHECK(local.base_row_prices == (as.coupling_prices || as.wrench_sharing));  // sharing uses the base prices
     for (const auto& s : parts) {
       const ocp::OcpProblem p(robot, s, local);
       ocp::OcpNlp nlp(p);
@@ -391,7 +372,7 @@ TEST_CASE("core: shift(next) gives the new last interval the next stance set, th
   CHECK((core.iterate(1).forces.col(k) - f.tail<6>()).norm() == 0.0);
   ocp::OcpParameters par;
   core.parameters(1, par);
-  CHECK((par.own_forces.col(k) - f.tail<6>()).norm() == 0.0);
+  CHECK((par.base_force_reference.col(k) - f.tail<6>()).norm() == 0.0);
   CHECK((par.other_forces.col(k) - f.head<6>()).norm() == 0.0);
   // No foot in stance: every force of the interval zero (nothing to scale).
   for (int c = 0; c < 4; ++c) next.stance(c, k) = false;
@@ -438,13 +419,14 @@ TEST_CASE("core: the cold start gives a free copy of the base the reference twis
     const ocp::OcpParameters& par = rec->cold.at(i);
     const bool free_copy = !driver.problem(i).base_rows;
     CHECK(free_copy == (parts[static_cast<std::size_t>(i)].nc() == 0));
-    CHECK(par.rho == (free_copy ? as.rho : 0.0));
+    CHECK((par.twist_weight.array() == (free_copy ? as.rho : 0.0)).all());
     if (free_copy) CHECK((par.twist_target - ref.base_twist).norm() == 0.0);
-    CHECK(par.sigma == 0.0);
+    CHECK(par.state_weight.isZero(0.0));
   }
 }
 
-TEST_CASE("core: share_base_correction hands each subsystem with base rows force_share S_b and its last forces", "[core]") {
+TEST_CASE("core: share_base_correction scales each subsystem's own forces by 1 + (S_b - 1)(1 - k / N) against its last forces",
+          "[core]") {
   const model::RobotDescription robot = test::loadRobot("quadruped_arm");
   const auto parts = ocp::loadPartition(ocp::partitionPath("quadruped_arm_front_hind_arm"), robot);
   for (const bool share : {true, false}) {
@@ -466,46 +448,45 @@ TEST_CASE("core: share_base_correction hands each subsystem with base rows force
       ocp::OcpParameters par;
       core.parameters(i, par);
       INFO(parts[static_cast<std::size_t>(i)].name << " share " << share);
-      const double expected = share && parts[static_cast<std::size_t>(i)].nc() > 0 ? 2.0 : 1.0;
-      CHECK(par.force_share == expected);
-      CHECK(par.force_share_fade == as.share_correction_fade);
-      CHECK(par.own_forces.rows() == 3 * parts[static_cast<std::size_t>(i)].nc());
-      CHECK((par.own_forces - its[static_cast<std::size_t>(i)].forces).norm() == 0.0);
+      const bool corrected = share && parts[static_cast<std::size_t>(i)].nc() > 0;
+      const int N = 4;
+      for (int k = 0; k < N; ++k) CHECK(par.base_force_scale[k] == (corrected ? 1.0 + (1.0 - 1.0 * k / N) : 1.0));
+      CHECK(par.base_force_reference.rows() == 3 * parts[static_cast<std::size_t>(i)].nc());
+      CHECK((par.base_force_reference - its[static_cast<std::size_t>(i)].forces).norm() == 0.0);
     }
   }
 }
 
-TEST_CASE("core: with coupling prices, share_correction_fade scales the own force prices taken back per interval", "[core]") {
-  // Without wrench sharing the forces of a subsystem with base rows pay M - share_k pi_i (M the
-  // averaged prices, pi_i its own, share_k = forceShareAt): fade 0.5 against fade 0 moves the force
-  // entry of interval k by exactly 0.5 (k / N) pi_i, whatever M is.
+TEST_CASE("core: with coupling prices, the shared correction takes back base_force_scale_k times the own force prices", "[core]") {
+  // Without wrench sharing the forces of a subsystem with base rows pay M - c_k pi_i (M the
+  // averaged prices, pi_i its own, c_k = 1 + (S_b - 1)(1 - k / N)): with the correction against
+  // without it, the force entry of interval k moves by exactly -(c_k - 1) pi_i = -(1 - k / N) pi_i
+  // (S_b = 2), whatever M is.
   const int N = 4;
   const Problems p("quadruped", "quadruped_front_hind", N);
   admm::AdmmSettings as = test::admmSettings();
   as.wrench_sharing = false;
   as.coupling_prices = true;
-  as.share_base_correction = true;
   std::mt19937 rng(13);
   std::normal_distribution<double> n(0.0, 1.0);
   std::vector<admm::SubsystemIterate> its = randomIterates(p, rng);
   for (std::size_t i = 0; i < its.size(); ++i) {
-    ocp::CouplingPrices& pr = its[i].prices;
-    pr = ocp::makeCouplingPrices(*p.ptrs[i]);
+    ocp::BaseRowPrices& pr = its[i].prices;
+    pr = ocp::makeBaseRowPrices(*p.ptrs[i]);
     for (Eigen::MatrixXd* m : {&pr.q, &pr.v, &pr.a, &pr.forces, &pr.base_q, &pr.base_v, &pr.base_a})
       for (Eigen::Index e = 0; e < m->size(); ++e) m->data()[e] = n(rng);
   }
-  as.share_correction_fade = 0.0;
-  admm::AdmmCore flat(p.ptrs, as);
-  as.share_correction_fade = 0.5;
-  admm::AdmmCore faded(p.ptrs, as);
-  flat.initialize(its);
-  faded.initialize(its);
+  as.share_base_correction = false;
+  admm::AdmmCore plain(p.ptrs, as);
+  as.share_base_correction = true;
+  admm::AdmmCore corrected(p.ptrs, as);
+  plain.initialize(its);
+  corrected.initialize(its);
   for (int i = 0; i < 2; ++i) {
     ocp::OcpParameters a, b;
-    flat.parameters(i, a);
-    faded.parameters(i, b);
-    CHECK(a.force_share == 2.0);
-    CHECK(b.force_share_fade == 0.5);
+    plain.parameters(i, a);
+    corrected.parameters(i, b);
+    CHECK((a.base_force_scale.array() == 1.0).all());
     const ocp::Layout& L = p.ptrs[static_cast<std::size_t>(i)]->layout;
     const auto& contacts = p.ptrs[static_cast<std::size_t>(i)]->subsystem.contacts;
     double err = 0.0, moved = 0.0;
@@ -514,11 +495,11 @@ TEST_CASE("core: with coupling prices, share_correction_fade scales the own forc
         for (int d = 0; d < 3; ++d) {
           const int e = L.lambda(k, c) + d;
           const double pi = its[static_cast<std::size_t>(i)].prices.forces(3 * contacts[static_cast<std::size_t>(c)] + d, k);
-          err = std::max(err, std::abs((b.linear_cost[e] - a.linear_cost[e]) - 0.5 * k / N * pi));
+          err = std::max(err, std::abs((b.linear_cost[e] - a.linear_cost[e]) + (1.0 - 1.0 * k / N) * pi));
           moved = std::max(moved, std::abs(b.linear_cost[e] - a.linear_cost[e]));
         }
     INFO("subsystem " << i << ": force prices moved by up to " << moved << ", error " << err);
-    CHECK(moved > 0.1);     // random prices of order 1: the fade is seen
+    CHECK(moved > 0.1);     // random prices of order 1: the correction is seen
     CHECK(err <= 1e-12);    // the same arithmetic in another order
   }
 }
@@ -527,7 +508,7 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
           "[core]") {
   // Quadruped with arm, front/hind/arm, the arm without base rows (S_b = 2): random iterates with
   // random shares and prices. Checked exactly (the same arithmetic in another order: 1e-12):
-  // others_share_i = sum_{j != i} s_j, share_target_i = s_i - mean_j s_j - u, u = 0 after
+  // share_offset_i = sum_{j != i} s_j, share_target_i = s_i - mean_j s_j - u, u = 0 after
   // initialize and u = mean_j s_j after one update (with coupling_relaxation 1: the new shares);
   // the linear cost of a subsystem with base rows is -(S_b - 1) / S_b of its own base prices on
   // its base copy and zero on its joints and forces; the arm's joints pay the mean of the two
@@ -543,7 +524,7 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
   const int N = 4;
   const ocp::OcpSettings local = admm::subsystemSettings(test::ocpSettings(N), parts, as);
   REQUIRE(local.base_share);
-  REQUIRE(local.coupling_prices);
+  REQUIRE(local.base_row_prices);
   std::vector<std::unique_ptr<ocp::OcpProblem>> owned;
   std::vector<const ocp::OcpProblem*> ptrs;
   for (const auto& s : parts) {
@@ -558,8 +539,8 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
   auto randomIts = [&] {
     std::vector<admm::SubsystemIterate> its = randomIterates(ptrs, rng);
     for (std::size_t i = 0; i < its.size(); ++i) {
-      ocp::CouplingPrices& pr = its[i].prices;
-      pr = ocp::makeCouplingPrices(*ptrs[i]);
+      ocp::BaseRowPrices& pr = its[i].prices;
+      pr = ocp::makeBaseRowPrices(*ptrs[i]);
       for (Eigen::MatrixXd* m : {&pr.q, &pr.v, &pr.a, &pr.forces, &pr.base_q, &pr.base_v, &pr.base_a})
         for (Eigen::Index e = 0; e < m->size(); ++e) m->data()[e] = n(rng);
     }
@@ -578,11 +559,11 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
       core.parameters(i, par);
       const ocp::Layout& L = ptrs[static_cast<std::size_t>(i)]->layout;
       INFO(parts[static_cast<std::size_t>(i)].name);
-      CHECK(par.share_weight == as.share_weight);
+      CHECK(par.share_tracking_weight == as.share_weight);
       if (i < 2) {
-        CHECK((par.others_share - (sum - cur[static_cast<std::size_t>(i)].share)).cwiseAbs().maxCoeff() <= 1e-12);
+        CHECK((par.share_offset - (sum - cur[static_cast<std::size_t>(i)].share)).cwiseAbs().maxCoeff() <= 1e-12);
         CHECK((par.share_target - (cur[static_cast<std::size_t>(i)].share - 0.5 * sum - u)).cwiseAbs().maxCoeff() <= 1e-12);
-        const ocp::CouplingPrices& mine = cur[static_cast<std::size_t>(i)].prices;
+        const ocp::BaseRowPrices& mine = cur[static_cast<std::size_t>(i)].prices;
         // Base position of node 1 and base twist of node 0 (the latter with -pa of interval 0).
         for (int d = 0; d < 7; ++d) CHECK(std::abs(par.linear_cost[L.q(1) + d] + 0.5 * mine.base_q(d, 1)) <= 1e-12);
         for (int d = 0; d < 6; ++d)
@@ -590,7 +571,7 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
         for (int a = 0; a < L.nj; ++a) CHECK(par.linear_cost[L.jointPosition(1, a)] == 0.0);
         for (int c = 0; c < L.nc; ++c) CHECK(par.linear_cost[L.lambda(1, c)] == 0.0);  // (no shared correction)
       } else {
-        CHECK(par.others_share.size() == 0);
+        CHECK(par.share_offset.size() == 0);
         for (int a = 0; a < L.nj; ++a) {
           const int j = parts[2].joints[static_cast<std::size_t>(a)];
           const double mean = 0.5 * (cur[0].prices.q(j, 1) + cur[1].prices.q(j, 1));
@@ -606,23 +587,20 @@ TEST_CASE("core: wrench_sharing hands the others shares, the sharing target and 
   CHECK((core.shareDual() - u).cwiseAbs().maxCoeff() <= 1e-12);
   CHECK(std::abs(r.base_rows - (next[0].share + next[1].share).norm()) <= 1e-12);
   check(next, u);
-  // With share_base_correction too, the own forces count force_share = S_b = 2 times in the own
-  // rows, and their conditions take back (2 - 1) of their own prices; with share_correction_fade
-  // 0.5 interval k counts 1 + (1 - 0.5 k / N) times and takes back (1 - 0.5 k / N).
+  // With share_base_correction too, interval k's own forces count 1 + (S_b - 1)(1 - k / N) times
+  // in the own rows (S_b = 2), and their conditions take back (1 - k / N) of their own prices.
   admm::AdmmSettings both = as;
   both.share_base_correction = true;
-  both.share_correction_fade = 0.5;
   admm::AdmmCore core2(ptrs, both);
   core2.initialize(its);
   for (int i = 0; i < 2; ++i) {
     ocp::OcpParameters par;
     core2.parameters(i, par);
-    CHECK(par.force_share == 2.0);
-    CHECK(par.force_share_fade == 0.5);
     const ocp::Layout& L = ptrs[static_cast<std::size_t>(i)]->layout;
     const auto& contacts = parts[static_cast<std::size_t>(i)].contacts;
     for (int k = 0; k < N; ++k) {
-      const double back = 1.0 - 0.5 * k / N;
+      const double back = 1.0 - 1.0 * k / N;
+      CHECK(par.base_force_scale[k] == 1.0 + back);
       for (int c = 0; c < L.nc; ++c)
         for (int d = 0; d < 3; ++d)
           CHECK(std::abs(par.linear_cost[L.lambda(k, c) + d] +

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -30,7 +31,7 @@ constexpr double kT0 = 0.98 / 1.35;
 struct Case {
   std::string robot;
   bool half = false;  // front-legs subsystem with non-zero parameters
-  bool share = false;  // with it, the shared correction (force_share 2, random own_forces)
+  bool share = false;  // with it, scaled own forces in the base rows (base_force_scale near 2, a random reference)
   bool sharing = false;  // wrench sharing: base-row share variables, random others' shares and targets
 };
 
@@ -69,20 +70,20 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   for (Eigen::Index i = 0; i < par.other_v.size(); ++i) par.other_v.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.other_a.size(); ++i) par.other_a.data()[i] = n(rng);
   for (Eigen::Index i = 0; i < par.other_forces.size(); ++i) par.other_forces.data()[i] = 20.0 * n(rng);
-  par.rho = 3.0;
-  par.rho_tail_scale = 4.0;  // consensus weight growing over the horizon (AdmmSettings::rho_tail_scale)
-  par.sigma = 0.5;
-  par.sigma_terminal_scale = 0.25;  // the terminal node's proximal weight (AdmmSettings::sigma_terminal_scale)
+  const int N = f.problem->layout.N;
+  for (int k = 0; k <= N; ++k) {
+    par.twist_weight[k] = 3.0 * (1.0 + 3.0 * k / N);  // a weight growing over the horizon
+    par.state_weight[k] = k == N ? 0.125 : 0.5;       // another at the terminal node
+  }
   for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
-  for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
-  for (Eigen::Index i = 0; i < par.linear_cost.size(); ++i) par.linear_cost[i] = n(rng);  // coupling prices
-  for (Eigen::Index i = 0; i < par.others_share.size(); ++i) par.others_share.data()[i] = 0.1 * n(rng);
+  for (Eigen::Index i = 0; i < par.state_target.size(); ++i) par.state_target.data()[i] = n(rng);
+  for (Eigen::Index i = 0; i < par.linear_cost.size(); ++i) par.linear_cost[i] = n(rng);
+  for (Eigen::Index i = 0; i < par.share_offset.size(); ++i) par.share_offset.data()[i] = 0.1 * n(rng);
   for (Eigen::Index i = 0; i < par.share_target.size(); ++i) par.share_target.data()[i] = 0.1 * n(rng);
-  par.share_weight = c.sharing ? 30.0 : 0.0;
+  par.share_tracking_weight = c.sharing ? 30.0 : 0.0;
   if (c.share) {
-    par.force_share = 2.0;
-    par.force_share_fade = 0.5;  // the factor falls from 2 at interval 0 towards 1.5 (forceShareAt)
-    for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
+    for (int k = 0; k < N; ++k) par.base_force_scale[k] = 2.0 - 0.5 * k / N;  // falling from 2 over the horizon
+    for (Eigen::Index i = 0; i < par.base_force_reference.size(); ++i) par.base_force_reference.data()[i] = 20.0 * n(rng);
   }
   f.nlp->setParameters(par);
   f.nlp->setInitialState(f.x.head(f.problem->layout.nx()));
@@ -137,31 +138,31 @@ TEST_CASE("constraint Jacobian matches central differences", "[derivatives]") {
   }
 }
 
-TEST_CASE("shared correction: exact at a fixed point, the base rows count force_share times the own force change",
+TEST_CASE("scaled own forces: exact at the reference, the base rows count base_force_scale times the own force change",
           "[derivatives]") {
   Fixture f = makeFixture(Case{"quadruped", true}, 11);
   const ocp::Layout& L = f.problem->layout;
   ocp::OcpParameters par = f.nlp->parameters();
   Eigen::VectorXd g1, g2, g3;
-  f.nlp->evaluateConstraints(f.x, g1);  // force_share 1
-  // own_forces = the point's own forces: the shared rows are the plain ones (a fixed point).
+  f.nlp->evaluateConstraints(f.x, g1);  // scale 1
+  // The reference = the point's own forces: the scaled rows are the plain ones.
   for (int k = 0; k < L.N; ++k)
-    for (int c = 0; c < L.nc; ++c) par.own_forces.block<3, 1>(3 * c, k) = f.x.segment<3>(L.lambda(k, c));
-  par.force_share = 2.0;
+    for (int c = 0; c < L.nc; ++c) par.base_force_reference.block<3, 1>(3 * c, k) = f.x.segment<3>(L.lambda(k, c));
+  par.base_force_scale.setConstant(2.0);
   f.nlp->setParameters(par);
   f.nlp->evaluateConstraints(f.x, g2);
   CHECK((g2 - g1).cwiseAbs().maxCoeff() <= 1e-12 * std::max(1.0, g1.cwiseAbs().maxCoeff()));
-  // own_forces 1 N below in z at every node: each base row moves by -(share - 1) dt J_base^T
+  // The reference 1 N below in z at every node: each base row moves by -(c - 1) dt J_base^T
   // (0, 0, 1) per own contact, i.e. as much as the plain row moves when the own forces rise by
   // 1 N; the joint rows do not move.
   for (int k = 0; k < L.N; ++k)
-    for (int c = 0; c < L.nc; ++c) par.own_forces(3 * c + 2, k) -= 1.0;
+    for (int c = 0; c < L.nc; ++c) par.base_force_reference(3 * c + 2, k) -= 1.0;
   f.nlp->setParameters(par);
   f.nlp->evaluateConstraints(f.x, g3);
   Eigen::VectorXd xr = f.x;
   for (int k = 0; k < L.N; ++k)
     for (int c = 0; c < L.nc; ++c) xr[L.lambda(k, c) + 2] += 1.0;
-  par.force_share = 1.0;
+  par.base_force_scale.setConstant(1.0);
   f.nlp->setParameters(par);
   Eigen::VectorXd g4;
   f.nlp->evaluateConstraints(xr, g4);  // plain rows with the own forces raised by 1 N
@@ -180,27 +181,26 @@ TEST_CASE("shared correction: exact at a fixed point, the base rows count force_
   CHECK(joint_moved <= 1e-12);
 }
 
-TEST_CASE("shared correction fades over the horizon: interval k counts 1 + (share - 1) (1 - fade k / N) times",
+TEST_CASE("scaled own forces per interval: interval k's base-row term is linear in base_force_scale_k - 1",
           "[derivatives]") {
   Fixture f = makeFixture(Case{"quadruped", true}, 12);
   const ocp::Layout& L = f.problem->layout;
   ocp::OcpParameters par = f.nlp->parameters();
-  // own_forces 1 N below the point's in z: the correction's term is (share_k - 1) dt J_base^T e_z
-  // per own contact and interval, linear in (share_k - 1).
+  // The reference 1 N below the point's in z: the term is (c_k - 1) dt J_base^T e_z per own contact
+  // and interval.
   for (int k = 0; k < L.N; ++k)
     for (int c = 0; c < L.nc; ++c) {
-      par.own_forces.block<3, 1>(3 * c, k) = f.x.segment<3>(L.lambda(k, c));
-      par.own_forces(3 * c + 2, k) -= 1.0;
+      par.base_force_reference.block<3, 1>(3 * c, k) = f.x.segment<3>(L.lambda(k, c));
+      par.base_force_reference(3 * c + 2, k) -= 1.0;
     }
   Eigen::VectorXd g1, g_full, g_fade;
-  par.force_share = 1.0;
+  par.base_force_scale.setConstant(1.0);
   f.nlp->setParameters(par);
   f.nlp->evaluateConstraints(f.x, g1);
-  par.force_share = 2.0;
-  par.force_share_fade = 0.0;
+  par.base_force_scale.setConstant(2.0);
   f.nlp->setParameters(par);
   f.nlp->evaluateConstraints(f.x, g_full);
-  par.force_share_fade = 1.0;
+  for (int k = 0; k < L.N; ++k) par.base_force_scale[k] = 1.0 + (1.0 - static_cast<double>(k) / L.N);
   f.nlp->setParameters(par);
   f.nlp->evaluateConstraints(f.x, g_fade);
   double err = 0.0, last_ratio = 0.0, moved = 0.0;
@@ -212,13 +212,20 @@ TEST_CASE("shared correction fades over the horizon: interval k counts 1 + (shar
       moved = std::max(moved, std::abs(full));
       if (k == L.N - 1 && std::abs(full) > 1e-6) last_ratio = std::max(last_ratio, std::abs(faded / full));
     }
-  INFO("base rows moved by up to " << moved << "; error of the faded term " << err << "; last interval's ratio " << last_ratio);
+  INFO("base rows moved by up to " << moved << "; error of the per-interval term " << err << "; last interval's ratio " << last_ratio);
   CHECK(moved > 1e-3);               // the term is seen (dt |J^T e_z| ~ 0.01)
   CHECK(err <= 1e-10);               // linear in the factor: equal up to round-off
-  CHECK(last_ratio <= 1.0 / L.N + 1e-9);  // the last interval keeps 1 / N of it (a factor ignored: 1)
-  // A fade outside [0, 1] never reaches the solver.
-  par.force_share_fade = 1.5;
-  CHECK_THROWS_WITH(f.nlp->setParameters(par), Catch::Contains("force_share_fade must be in [0, 1]"));
+  CHECK(last_ratio <= 1.0 / L.N + 1e-9);  // the last interval keeps 1 / N of it (a scale ignored: 1)
+  // A scale that is not finite, or a negative weight, never reaches the solver.
+  ocp::OcpParameters bad = par;
+  bad.base_force_scale[3] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(f.nlp->setParameters(bad), Catch::Contains("base_force_scale"));
+  bad = par;
+  bad.twist_weight[L.N] = -1.0;
+  CHECK_THROWS_WITH(f.nlp->setParameters(bad), Catch::Contains("twist_weight[" + std::to_string(L.N) + "]"));
+  bad = par;
+  bad.state_weight[0] = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_WITH(f.nlp->setParameters(bad), Catch::Contains("state_weight[0]"));
 }
 
 TEST_CASE("cost gradient matches central differences and the GN Hessian is exact for linear residuals", "[derivatives]") {
@@ -283,11 +290,11 @@ TEST_CASE("cost gradient matches central differences and the GN Hessian is exact
   CHECK(H.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff() >= -1e-9 * H.norm());  // PSD
 }
 
-TEST_CASE("per-node weights: rho_k grows over the horizon, the terminal proximal weight is sigma * sigma_terminal_scale",
+TEST_CASE("per-node weights: the twist and state terms weigh node k by twist_weight_k and state_weight_k",
           "[derivatives]") {
-  // The cost is a sum of squares; the consensus and proximal terms are its only terms that depend
-  // on rho, rho_tail_scale, sigma and sigma_terminal_scale, so the objective's change when one of
-  // them changes is exactly the change of those terms (up to round-off of the ~1e4 objective).
+  // The cost is a sum of squares; the twist and state tracking terms are its only terms that
+  // depend on their weights, so the objective's change when the weights change is exactly the
+  // change of those terms (up to round-off of the ~1e4 objective).
   Fixture f = makeFixture({"quadruped", true}, 13);
   const ocp::Layout& L = f.problem->layout;
   const int N = L.N;
@@ -295,29 +302,32 @@ TEST_CASE("per-node weights: rho_k grows over the horizon, the terminal proximal
   std::mt19937 rng(17);
   std::normal_distribution<double> n(0.0, 1.0);
   for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
-  for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
-  auto objective = [&](double rho, double tail, double sigma, double terminal) {
-    par.rho = rho;
-    par.rho_tail_scale = tail;
-    par.sigma = sigma;
-    par.sigma_terminal_scale = terminal;
+  for (Eigen::Index i = 0; i < par.state_target.size(); ++i) par.state_target.data()[i] = n(rng);
+  auto objective = [&](const Eigen::VectorXd& twist_w, const Eigen::VectorXd& state_w) {
+    par.twist_weight = twist_w;
+    par.state_weight = state_w;
     f.nlp->setParameters(par);
     return f.nlp->evaluateObjective(f.x);
   };
-  double consensus = 0.0, proximal = 0.0, terminal = 0.0;  // 0.5 sum |.|^2 with weight 1 per node
+  Eigen::VectorXd growing(N + 1), terminal_low(N + 1);
+  double twist = 0.0, state = 0.0, state_terminal = 0.0;  // 0.5 sum |.|^2 with the weights below
   for (int k = 0; k <= N; ++k) {
-    const double wk = 1.0 + 3.0 * k / N;  // rho_tail_scale 4
-    consensus += 0.5 * wk * (f.x.segment<6>(L.v(k)) - par.twist_target.col(k)).squaredNorm();
-    const double pk = 0.5 * (f.x.segment(L.x(k), L.nx()) - par.proximal_x.col(k)).squaredNorm();
-    (k == N ? terminal : proximal) += pk;
+    growing[k] = 1.0 + 3.0 * k / N;
+    terminal_low[k] = k == N ? 0.25 : 1.0;
+    twist += 0.5 * growing[k] * (f.x.segment<6>(L.v(k)) - par.twist_target.col(k)).squaredNorm();
+    const double sk = 0.5 * (f.x.segment(L.x(k), L.nx()) - par.state_target.col(k)).squaredNorm();
+    state += terminal_low[k] * sk;
+    if (k == N) state_terminal = sk;
   }
-  REQUIRE(terminal > 0.1);
-  const double base = objective(0.0, 1.0, 0.0, 1.0);
+  REQUIRE(state_terminal > 0.1);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(N + 1);
+  const double base = objective(zero, zero);
   const double tol = 1e-9 * std::max(1.0, std::abs(base));
-  CHECK(std::abs(objective(3.0, 4.0, 0.0, 1.0) - base - 3.0 * consensus) <= tol);
-  CHECK(std::abs(objective(0.0, 1.0, 0.5, 1.0) - base - 0.5 * (proximal + terminal)) <= tol);
-  CHECK(std::abs(objective(0.0, 1.0, 0.5, 0.25) - base - 0.5 * (proximal + 0.25 * terminal)) <= tol);
-  CHECK(std::abs(objective(0.0, 1.0, 0.5, 0.0) - base - 0.5 * proximal) <= tol);
+  CHECK(std::abs(objective(3.0 * growing, zero) - base - 3.0 * twist) <= tol);
+  CHECK(std::abs(objective(zero, 0.5 * terminal_low) - base - 0.5 * state) <= tol);
+  Eigen::VectorXd only_terminal = zero;
+  only_terminal[N] = 2.0;
+  CHECK(std::abs(objective(zero, only_terminal) - base - 2.0 * state_terminal) <= tol);
 }
 
 TEST_CASE("raw quaternion: the model rows do not depend on |quat| and the chain rule sees it", "[derivatives]") {
@@ -396,8 +406,8 @@ TEST_CASE("coupling prices match central differences of the base rows times thei
   Eigen::VectorXd mu = Eigen::VectorXd::Zero(L.numConstraints());
   for (int k = 0; k < L.N; ++k)
     for (int r = 0; r < 6; ++r) mu[L.dynamics(k) + r] = n(rng);
-  ocp::CouplingPrices pr = ocp::makeCouplingPrices(p);
-  f.nlp->couplingPrices(f.x, mu, pr);
+  ocp::BaseRowPrices pr = ocp::makeBaseRowPrices(p);
+  f.nlp->baseRowPrices(f.x, mu, pr);
   const double h = 1e-6;
   auto lagrangian = [&](const Eigen::VectorXd& x) {
     Eigen::VectorXd gv;

@@ -79,19 +79,19 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
     for (Eigen::Index i = 0; i < par.other_v.size(); ++i) par.other_v.data()[i] = n(rng);
     for (Eigen::Index i = 0; i < par.other_a.size(); ++i) par.other_a.data()[i] = n(rng);
     for (Eigen::Index i = 0; i < par.other_forces.size(); ++i) par.other_forces.data()[i] = 20.0 * n(rng);
-    par.rho = 3.0;
-    par.rho_tail_scale = 4.0;  // consensus weight growing over the horizon (AdmmSettings::rho_tail_scale)
-    par.sigma = 0.5;
-    par.sigma_terminal_scale = 0.25;  // the terminal node's proximal weight (AdmmSettings::sigma_terminal_scale)
+    const int N = f.problem->layout.N;
+    for (int k = 0; k <= N; ++k) {
+      par.twist_weight[k] = 3.0 * (1.0 + 3.0 * k / N);    // a weight growing over the horizon
+      par.state_weight[k] = k == N ? 0.125 : 0.5;         // another at the terminal node
+    }
     for (Eigen::Index i = 0; i < par.twist_target.size(); ++i) par.twist_target.data()[i] = n(rng);
-    for (Eigen::Index i = 0; i < par.proximal_x.size(); ++i) par.proximal_x.data()[i] = n(rng);
-    // Shared correction on (ADMM share_base_correction with two subsystems with base rows).
-    par.force_share = 2.0;
-    par.force_share_fade = 0.5;  // the factor falls over the horizon (forceShareAt)
-    for (Eigen::Index i = 0; i < par.own_forces.size(); ++i) par.own_forces.data()[i] = 20.0 * n(rng);
-    for (Eigen::Index i = 0; i < par.others_share.size(); ++i) par.others_share.data()[i] = 0.1 * n(rng);
+    for (Eigen::Index i = 0; i < par.state_target.size(); ++i) par.state_target.data()[i] = n(rng);
+    // Scaled own forces in the base rows, falling from 2 over the horizon.
+    for (int k = 0; k < N; ++k) par.base_force_scale[k] = 2.0 - 0.5 * k / N;
+    for (Eigen::Index i = 0; i < par.base_force_reference.size(); ++i) par.base_force_reference.data()[i] = 20.0 * n(rng);
+    for (Eigen::Index i = 0; i < par.share_offset.size(); ++i) par.share_offset.data()[i] = 0.1 * n(rng);
     for (Eigen::Index i = 0; i < par.share_target.size(); ++i) par.share_target.data()[i] = 0.1 * n(rng);
-    par.share_weight = c.sharing ? 30.0 : 0.0;
+    par.share_tracking_weight = c.sharing ? 30.0 : 0.0;
     for (int k = 0; k < f.problem->layout.N; ++k)
       for (int r = 0; r < f.problem->layout.ns; ++r) f.x[f.problem->layout.share(k, r)] = 0.1 * n(rng);
     f.nlp->setParameters(par);

@@ -32,14 +32,17 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       randomize(a.other_a, rng);
       randomize(a.other_forces, rng);
       randomize(a.twist_target, rng);
-      randomize(a.proximal_x, rng);
-      a.rho = 123.25;
-      a.rho_tail_scale = 7.5;
-      a.sigma = 0.5;
-      a.sigma_terminal_scale = 0.25;
-      randomize(a.own_forces, rng);
-      a.force_share = 2.0;
-      a.force_share_fade = 0.75;
+      randomize(a.twist_weight, rng);
+      a.twist_weight = a.twist_weight.cwiseAbs();  // weights >= 0
+      randomize(a.state_target, rng);
+      randomize(a.state_weight, rng);
+      a.state_weight = a.state_weight.cwiseAbs();
+      randomize(a.base_force_scale, rng);
+      randomize(a.base_force_reference, rng);
+      randomize(a.linear_cost, rng);
+      randomize(a.share_offset, rng);
+      randomize(a.share_target, rng);
+      a.share_tracking_weight = 123.25;
       std::vector<double> buf(static_cast<std::size_t>(ocp::packedParameterSize(p)), -1.0);
       ocp::packParameters(p, a, buf.data());
       ocp::unpackParameters(p, buf.data(), b);
@@ -49,14 +52,15 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       CHECK(b.other_a == a.other_a);
       CHECK(b.other_forces == a.other_forces);
       CHECK(b.twist_target == a.twist_target);
-      CHECK(b.proximal_x == a.proximal_x);
-      CHECK(b.rho == a.rho);
-      CHECK(b.rho_tail_scale == a.rho_tail_scale);
-      CHECK(b.sigma == a.sigma);
-      CHECK(b.sigma_terminal_scale == a.sigma_terminal_scale);
-      CHECK(b.own_forces == a.own_forces);
-      CHECK(b.force_share == a.force_share);
-      CHECK(b.force_share_fade == a.force_share_fade);
+      CHECK(b.twist_weight == a.twist_weight);
+      CHECK(b.state_target == a.state_target);
+      CHECK(b.state_weight == a.state_weight);
+      CHECK(b.base_force_scale == a.base_force_scale);
+      CHECK(b.base_force_reference == a.base_force_reference);
+      CHECK(b.linear_cost == a.linear_cost);
+      CHECK(b.share_offset == a.share_offset);
+      CHECK(b.share_target == a.share_target);
+      CHECK(b.share_tracking_weight == a.share_tracking_weight);
       // Wrong sizes are refused.
       ocp::OcpParameters bad = ocp::makeParameters(p);
       bad.twist_target.resize(6, 3);
@@ -84,16 +88,16 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
   }
 }
 
-TEST_CASE("packed coupling prices round-trip bitwise, and a run without prices ships none", "[packing]") {
+TEST_CASE("packed base-row prices round-trip bitwise, and a run without prices ships none", "[packing]") {
   std::mt19937_64 rng(11);
   const runtime::Run run = runtime::loadRun(test::runConfig("quadruped_arm", "quadruped_arm_front_hind_arm", 7));
   const std::vector<ocp::OcpProblem> problems = runtime::buildProblems(run);
   for (const ocp::OcpProblem& shipped : problems) {
     INFO(shipped.subsystem.name);
     ocp::OcpProblem p = shipped;
-    p.settings.coupling_prices = true;
-    const ocp::CouplingPrices zero = ocp::makeCouplingPrices(p);
-    ocp::CouplingPrices a = zero, b = zero;
+    p.settings.base_row_prices = true;
+    const ocp::BaseRowPrices zero = ocp::makeBaseRowPrices(p);
+    ocp::BaseRowPrices a = zero, b = zero;
     for (auto* m : {&a.q, &a.v, &a.a, &a.forces, &a.base_q, &a.base_v, &a.base_a}) randomize(*m, rng);
     const std::int64_t n = a.q.size() + a.v.size() + a.a.size() + a.forces.size() + a.base_q.size() +
                            a.base_v.size() + a.base_a.size();
@@ -105,11 +109,11 @@ TEST_CASE("packed coupling prices round-trip bitwise, and a run without prices s
     for (const auto& [x, y] : {std::pair{&a.q, &b.q}, {&a.v, &b.v}, {&a.a, &b.a}, {&a.forces, &b.forces},
                                {&a.base_q, &b.base_q}, {&a.base_v, &b.base_v}, {&a.base_a, &b.base_a}})
       CHECK(*x == *y);
-    ocp::CouplingPrices bad = zero;
+    ocp::BaseRowPrices bad = zero;
     bad.forces.resize(3, 7);
     CHECK_THROWS_AS(ocp::packPrices(p, bad, buf.data()), std::invalid_argument);
     CHECK_THROWS_AS(ocp::unpackPrices(p, buf.data(), bad), std::invalid_argument);
-    p.settings.coupling_prices = false;
+    p.settings.base_row_prices = false;
     CHECK(ocp::packedPriceSize(p) == 0);
   }
 }
