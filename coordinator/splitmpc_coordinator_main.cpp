@@ -76,7 +76,8 @@ const char* kUsage =
     "  --period S            control period, s (default 0.02: 50 Hz): one state answered per period\n"
     "                        (the first of each; a real-time simulator publishes faster), and the\n"
     "                        deadline of a cycle\n"
-    "  --solver-timeout MS   a solver silent this long after start-up is hung: it is replaced (500)\n"
+    "  --solver-timeout MS   a solver silent this long after start-up is hung: it is replaced (500,\n"
+    "                        RuntimeOptions::hung_timeout)\n"
     "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n"
     "Prints 'splitmpc_coordinator: ready' once it listens. Exit codes: 0 ended by signal or\n"
     "duration, 1 failure (a solver failed or did not answer), 2 bad command line or config.\n";
@@ -219,7 +220,8 @@ int main(int argc, char** argv) {
   std::optional<Eigen::Vector2d> velocity;
   std::optional<double> yaw_rate;
   std::string ee_task;
-  double kp = 0, kd = 0, duration = 0.0, period = 0.02, solver_timeout_ms = 500.0;
+  double kp = 0, kd = 0, duration = 0.0, period = 0.02;
+  double solver_timeout_ms = static_cast<double>(splitmpc::runtime::RuntimeOptions{}.hung_timeout.count());
   std::string summary_path, cycle_csv, joint_csv;
   std::size_t record_cycles = 30000;
   try {

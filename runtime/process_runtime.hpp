@@ -31,6 +31,9 @@ struct RuntimeOptions {
   std::chrono::milliseconds attach_timeout{30000};
   /// Longest wait for one answer (a cold solve of the centralized arm robot takes a few seconds).
   std::chrono::milliseconds answer_timeout{60000};
+  /// After start-up: a solver silent this long is taken for hung and replaced (the coordinator
+  /// sets it on the transport once the start-up solves are done; its --solver-timeout).
+  std::chrono::milliseconds hung_timeout{500};
 };
 
 class ProcessRuntime {

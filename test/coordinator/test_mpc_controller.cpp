@@ -44,12 +44,11 @@ ocp::OcpSettings cappedAtOne(int nodes) {
   return os;
 }
 
-/// The centralized MPC standing, to the safe stand after `max_failed_cycles` failed cycles.
-coordinator::MpcSettings centralizedStand(int max_failed_cycles) {
+/// The centralized MPC standing, with the shipped fallback limits.
+coordinator::MpcSettings centralizedStand() {
   coordinator::MpcSettings ms;
   ms.mode = "centralized";
   ms.gait.gait = "stand";
-  ms.max_failed_cycles = max_failed_cycles;
   return ms;
 }
 
@@ -169,35 +168,49 @@ TEST_CASE("user commands change the references, bad ones are refused and the pre
 }
 
 TEST_CASE("rejected solves fall back to the shifted previous plan, then to the safe stand", "[mpc][faults]") {
-  const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
-  const ocp::OcpSettings os = cappedAtOne(10);
-  admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, rejectingCappedSolves());
-  coordinator::MpcController mpc(driver, robot, centralizedStand(3));
-  mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
-  const Eigen::VectorXd plan = driver.plan(0);  // the accepted start-up plan
-  const ocp::Layout& L = driver.problem(0).layout;
-  for (int cycle = 1; cycle <= 3; ++cycle) {
-    REQUIRE(mpc.answer(stateAt(robot, cycle, 0.02 * cycle), 0) == coordinator::StateCheck::kOk);
-    INFO("cycle " << cycle);
-    CHECK(mpc.telemetry().mode == "fallback");
-    CHECK(driver.plan(0) == plan);  // nothing accepted
-    // Commanded from the start-up plan 2 nodes per cycle later (0.02 s per cycle at dt 0.01).
-    const int age = 2 * cycle;
-    for (int a = 0; a < L.nj; ++a) {
-      CHECK(mpc.command().tau_ff[static_cast<std::size_t>(a)] == plan[L.tau(age, a)]);
-      CHECK(mpc.command().q_des[static_cast<std::size_t>(a)] == plan[L.jointPosition(age + 1, a)]);
+  // The shipped limits (MpcSettings' defaults: more than 5 failed cycles in a row, or a plan older
+  // than 10 nodes): cycles 0.01 s apart reach the count first (6 failed cycles, plan 6 nodes old),
+  // cycles 0.04 s apart the age (3 failed cycles, plan 12 nodes old).
+  const coordinator::MpcSettings shipped;
+  REQUIRE(shipped.max_failed_cycles == 5);
+  REQUIRE(shipped.max_plan_age == 10);
+  for (const double spacing : {0.01, 0.04}) {
+    INFO("cycles " << spacing << " s apart");
+    const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped"));
+    const ocp::OcpSettings os = cappedAtOne(20);
+    admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, rejectingCappedSolves());
+    coordinator::MpcController mpc(driver, robot, centralizedStand());
+    mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
+    const Eigen::VectorXd plan = driver.plan(0);  // the accepted start-up plan
+    const ocp::Layout& L = driver.problem(0).layout;
+    const int nodes_per_cycle = static_cast<int>(std::lround(spacing / os.dt));
+    int cycle = 0;
+    auto too_old = [&] { return nodes_per_cycle * cycle > shipped.max_plan_age; };
+    while (true) {
+      ++cycle;
+      REQUIRE(mpc.answer(stateAt(robot, cycle, spacing * cycle), 0) == coordinator::StateCheck::kOk);
+      if (cycle > shipped.max_failed_cycles || too_old()) break;
+      INFO("cycle " << cycle);
+      CHECK(mpc.telemetry().mode == "fallback");
+      CHECK(driver.plan(0) == plan);  // nothing accepted
+      // Commanded from the start-up plan as many nodes later as the cycles' time.
+      const int age = nodes_per_cycle * cycle;
+      for (int a = 0; a < L.nj; ++a) {
+        CHECK(mpc.command().tau_ff[static_cast<std::size_t>(a)] == plan[L.tau(age, a)]);
+        CHECK(mpc.command().q_des[static_cast<std::size_t>(a)] == plan[L.jointPosition(age + 1, a)]);
+      }
     }
+    // The cycle past a limit: the safe stand.
+    CHECK(cycle == (spacing < 0.02 ? shipped.max_failed_cycles + 1 : 3));
+    CHECK(mpc.telemetry().mode == "safe_stand");
+    for (int j = 0; j < robot.nj(); ++j) {
+      CHECK(mpc.command().tau_ff[static_cast<std::size_t>(j)] == 0.0);
+      CHECK(mpc.command().q_des[static_cast<std::size_t>(j)] == robot.nominal_posture[j]);
+    }
+    CHECK(mpc.fallbackCycles() == cycle);
+    CHECK(mpc.safeStandCycles() == 1);
+    CHECK(mpc.rejectedSolves() >= cycle);
   }
-  // A fourth failed cycle (more than max_failed_cycles = 3): the safe stand.
-  REQUIRE(mpc.answer(stateAt(robot, 4, 0.08), 0) == coordinator::StateCheck::kOk);
-  CHECK(mpc.telemetry().mode == "safe_stand");
-  for (int j = 0; j < robot.nj(); ++j) {
-    CHECK(mpc.command().tau_ff[static_cast<std::size_t>(j)] == 0.0);
-    CHECK(mpc.command().q_des[static_cast<std::size_t>(j)] == robot.nominal_posture[j]);
-  }
-  CHECK(mpc.fallbackCycles() == 4);
-  CHECK(mpc.safeStandCycles() == 1);
-  CHECK(mpc.rejectedSolves() >= 4);
 }
 
 namespace {
@@ -220,7 +233,9 @@ TEST_CASE("the per-cycle CSV records hold the reserved cycles: timing, mode, sol
   const ocp::OcpSettings os = cappedAtOne(5);
   // Every capped solve rejected: a fallback cycle, then the safe stand.
   admm::AdmmDriver driver(robot, {ocp::centralized(model::buildModel(robot))}, os, rejectingCappedSolves());
-  coordinator::MpcController mpc(driver, robot, centralizedStand(1));
+  coordinator::MpcSettings ms = centralizedStand();
+  ms.max_failed_cycles = 1;  // a fallback cycle and a safe-stand cycle within the 3 recorded here
+  coordinator::MpcController mpc(driver, robot, ms);
   mpc.recordCycles(2);
   mpc.start(robot.nominalConfiguration(), Eigen::VectorXd::Zero(robot.nv()), 0.0);
   for (int cycle = 1; cycle <= 3; ++cycle)

@@ -88,8 +88,9 @@ struct TrotRun {
 };
 
 void faultAndRecover(int signal_number) {
-  // A hung solver is noticed after 300 ms (a warm cycle here takes a few ms to ~50 ms).
-  TrotRun t("test_faults_" + std::to_string(::getpid()) + "_" + std::to_string(signal_number), std::chrono::milliseconds(300));
+  // A hung solver is noticed after the shipped timeout (the coordinator's default, 500 ms).
+  TrotRun t("test_faults_" + std::to_string(::getpid()) + "_" + std::to_string(signal_number),
+            runtime::RuntimeOptions{}.hung_timeout);
   runtime::ProcessRuntime& rt = t.rt;
   coordinator::MpcController& mpc = t.mpc;
   auto cycle = [&t] { return t.cycle(); };

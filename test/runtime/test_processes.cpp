@@ -7,10 +7,12 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "admm/admm.hpp"
 #include "runtime/process_runtime.hpp"
@@ -76,6 +78,17 @@ double maxDifference(const Trace& a, const Trace& b) {
   return worst;
 }
 
+/// The Cpus_allowed_list of process `pid` ("0", "0-1", ...), from /proc.
+std::string allowedCpus(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("Cpus_allowed_list:", 0) == 0) {
+      const std::size_t v = line.find_first_not_of(" \t", line.find(':') + 1);
+      return v == std::string::npos ? std::string() : line.substr(v);
+    }
+  return "<no Cpus_allowed_list in /proc/" + std::to_string(pid) + "/status>";
+}
+
 void compareWithInProcess(const std::string& robot, const std::string& partition) {
   const runtime::Run run = runtime::loadRun(test::runConfig(robot, partition, kNodes));
   admm::AdmmDriver local(run.robot, run.partition, run.ocp, run.admm);
@@ -90,6 +103,13 @@ void compareWithInProcess(const std::string& robot, const std::string& partition
     admm::AdmmDriver remote(run.robot, run.partition, run.ocp, run.admm, rt.transportFactory());
     REQUIRE(test::segmentExists(opt.run_id));
     for (pid_t pid : rt.processes().pids()) CHECK(test::alive(pid));
+    // Each solver runs pinned to its core (solver i on core i mod cores online: the default).
+    const long online = ::sysconf(_SC_NPROCESSORS_ONLN);
+    for (std::size_t i = 0; i < rt.processes().pids().size(); ++i) {
+      const int core = rt.processes().cores()[i];
+      CHECK(core == static_cast<int>(static_cast<long>(i) % online));
+      CHECK(allowedCpus(rt.processes().pids()[i]) == std::to_string(core));
+    }
     got = drive(remote, run);
   }
   const std::vector<pid_t> pids = rt.processes().pids();
