@@ -33,8 +33,9 @@ struct MpcSettings {
   GaitSettings gait;           ///< gait, its timing and the initial command (coordinator/gait.hpp)
   int admm_iterations = 1;     ///< ADMM iterations per MPC cycle (the paper: 1), >= 1
   double kp = 30.0;            ///< Nm/rad, joint PD around the plan's node 1
-  double kd = 3.0;             ///< Nm s/rad (both capped per joint: jointGains); 1 leaves the distributed
-                               ///< MPC's trunk roll chattering at 25 Hz (docs/distributed.md)
+  double kd = 3.0;             ///< Nm s/rad (both capped per joint: jointGains); damps, between MPC
+                               ///< cycles, the distributed MPC's trunk roll mode of period two cycles
+                               ///< (why 3: docs/log.md, "The 25 Hz roll chatter, and what ships now")
   double physics_dt = kDefaultPhysicsDt;  ///< s, the step at which the PD is applied
   std::string mode = "distributed";  ///< telemetry's mode ("distributed" or "centralized")
   double period = 0.02;        ///< s, the MPC period: a cycle (answer()) longer is a deadline miss

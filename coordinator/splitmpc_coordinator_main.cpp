@@ -76,8 +76,7 @@ const char* kUsage =
     "  --period S            control period, s (default 0.02: 50 Hz): one state answered per period\n"
     "                        (the first of each; a real-time simulator publishes faster), and the\n"
     "                        deadline of a cycle\n"
-    "  --solver-timeout MS   a solver silent this long after start-up is hung: it is replaced (500,\n"
-    "                        RuntimeOptions::hung_timeout)\n"
+    "  --solver-timeout MS   a solver silent this long after start-up is hung: it is replaced (500)\n"
     "  --lcm-url URL         default udpm://239.255.76.67:7667?ttl=0 (only inside scripts/netns-run)\n"
     "Prints 'splitmpc_coordinator: ready' once it listens. Exit codes: 0 ended by signal or\n"
     "duration, 1 failure (a solver failed or did not answer), 2 bad command line or config.\n";

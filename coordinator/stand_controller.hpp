@@ -20,8 +20,8 @@ struct StandSettings {
 /// The simulator (or a robot's joint controller) applies tau = kp (q_des - q) + kd (v_des - v)
 /// explicitly at every physics step of `physics_dt` seconds; for a joint of inertia I (the diagonal
 /// of M at the nominal posture) that is stable only for kd dt / I < 2 and kp dt^2 / I < 1. A light
-/// wrist (I ~ 7e-5 kg m^2) with kd = 1 at 1 kHz is 7x past that and spins up within a few
-/// milliseconds. Per joint j: kd_j = min(kd, 0.2 I_j / dt), kp_j = min(kp, 0.2 I_j / dt^2), i.e. a
+/// wrist (I ~ 7e-5 kg m^2) with kd = 1 at 1 kHz has kd dt / I ~ 14, 7 times the limit, and the
+/// explicit PD diverges. Per joint j: kd_j = min(kd, 0.2 I_j / dt), kp_j = min(kp, 0.2 I_j / dt^2), i.e. a
 /// tenth of the stability limits. Leg joints of the robots here keep the requested gains.
 void jointGains(const model::RobotDescription& robot, double kp, double kd, double physics_dt,
                 std::vector<double>& kp_out, std::vector<double>& kd_out);

@@ -53,7 +53,7 @@ Match compare(const std::string& robot_name, const std::string& partition, Coupl
   // duals and prices settle (with coupling prices, 80 iterations leave the joints 0.024 rad away).
   as.rho_tail_scale = 1.0;
   // The fixed point does not depend on the share weight w; w = 30 reaches it within the 80
-  // iterations (w = 100, the closed loop's, takes about 150: docs/distributed.md).
+  // iterations (w = 100, the closed loop's, takes about 150: docs/log.md, "Share weight 100").
   as.share_weight = 30.0;
   as.max_iterations = 80;
   as.epsilon = 1e-7;
@@ -127,7 +127,7 @@ TEST_CASE("centralized: with coupling prices the converged front/hind/arm soluti
 // ten times tighter than issue 5's (measured while this was written, 80 iterations: quadruped
 // 0.0 mm, 0.1 mrad, torques 0.04 % of the limit; with arm 0.0 mm, 0.1 mrad, 0.10 %). With the
 // replicated rows (prices or not) the distance stays at millimetres and 1 to 2 centiradians
-// whatever the iteration count (the fixed point is not unique; docs/distributed.md).
+// whatever the iteration count (the fixed point is not unique; docs/distributed.md, "The replicated base rows").
 TEST_CASE("centralized: with wrench sharing the converged solutions are the centralized ones", "[centralized]") {
   for (const auto& [robot, partition] : {std::pair<std::string, std::string>{"quadruped", "quadruped_front_hind"},
                                          {"quadruped_arm", "quadruped_arm_front_hind_arm"}}) {

@@ -26,9 +26,8 @@ constexpr int kNodes = 20;
 /// iterate (eq. 10), base weights split over the subsystems with base rows, rho 50 at every node,
 /// the dual step 1, one Ipopt iteration per ADMM iteration. The shipped config/admm.yaml holds the
 /// closed-loop settings instead (wrench sharing with the shared correction and the full base
-/// weights in every local cost with base rows, rho 10 growing over the horizon); with those of
-/// before 69c6ddb (one rho for every node) the mean residual of these trials levelled off at about
-/// 7e-3 (quadruped) and 2e-2 (with arm) after 20 iterations (docs/distributed.md). One departure
+/// weights in every local cost with base rows, rho 10 growing over the horizon), which are not
+/// Algorithm 1 and do not reach 1e-3 here (docs/log.md, "Wrench sharing"). One departure
 /// from the paper: the others' trajectories are relaxed (coupling_relaxation 0.5, as shipped); with
 /// the paper's 1 (the owners' last iterates as they are) no trial of either robot reaches 1e-3
 /// within the 20 iterations.

@@ -10,7 +10,7 @@
 // Every 10 cycles the merged plan is compared with the centralized optimum from the same state
 // (largest base twist and joint difference over the horizon, reported).
 //
-// Two settings (docs/distributed.md, "The shared correction over the horizon"):
+// Two settings (docs/log.md, "The shared correction over the horizon"):
 // - config/admm.yaml with a stiffer tail, rho_tail_scale 100 (rho 10 at node 0 growing to 1000 at
 //   node N): the bound holds, measured worst 8.2e-3 (quadruped) and 7.9e-3 (arm), mean 2.8e-3 and
 //   4.4e-3, no local solve rejected; the merged plans 0.089 / 0.10 (base twist) and 0.074 / 0.088
@@ -25,10 +25,10 @@
 //   and 0.057 / 0.065 rad (joints) of the centralized ones.
 // With the closed-loop settings the worst cycles are contact events at the newest intervals (at a
 // landing the halves' lateral forces change in opposite directions, and each half's copy of the
-// base sees only its own change until the next iteration; share_correction_fade keeps the shared
-// correction from doubling it there).
+// base sees only its own change until the next iteration; the shared correction falls over the
+// horizon so as not to double it there, docs/distributed.md, "The shared correction").
 // The stiff-tail cases also bound the distance to the centralized plan: a consensus frozen to z
-// (one rho of 1e4 at every node, docs/distributed.md) strays 0.177 (twist) and 0.157 rad (joints)
+// (one rho of 1e4 at every node, docs/log.md, "Open-loop receding horizon against the settings") strays 0.177 (twist) and 0.157 rad (joints)
 // from it; 0.12 and 0.10 lie between that and the measured 0.089 to 0.10 and 0.074 to 0.088.
 #include <catch2/catch.hpp>
 

@@ -17,7 +17,7 @@
 #   orbits overlap). Fails for any of the quadruped's joints (Fig. 5's robot; on this seed they
 #   differ by 0.007-0.015 rad) and for the arm robot's legs (0.006-0.018 rad); the arm robot's arm
 #   joints are reported, not failed: they agree on this seed (0.0005-0.089 rad), but arm_j2's
-#   0.089 rad is too close to the bound to fail on (it was 0.148 before 9196709, docs/distributed.md,
+#   0.089 rad is too close to the bound to fail on (it was 0.148 before 9196709, docs/log.md,
 #   "The arm's copy of the base"); the line says NOT MET
 #   if one differs. Velocities are not bounded: sampled once per 20 ms cycle through touch-downs, their
 #   difference is of the order of the signal in either mode.
