@@ -1,4 +1,4 @@
-# Gait and references of the MPC (coordinator/gait.hpp). Every key optional; unknown keys refused.
+# Gait and references of the MPC (gait/gait.hpp). Every key optional; unknown keys refused.
 # The coordinator's command line (--gait, --velocity, --yaw-rate, --ee-task) overrides these, and
 # lcmt_user_command messages on USER_COMMAND change the command while it runs.
 gait: trot                # trot | pace | crawl | stand (phase patterns by contact name LF RF LH RH)

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "admm/admm.hpp"
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 #include "coordinator/stand_controller.hpp"
 #include "model/robot_description.hpp"
 #include "splitmpc/lcmt_joint_command.hpp"
@@ -30,7 +30,7 @@
 namespace splitmpc::coordinator {
 
 struct MpcSettings {
-  GaitSettings gait;           ///< gait, its timing and the initial command (coordinator/gait.hpp)
+  gait::GaitSettings gait;     ///< gait, its timing and the initial command (gait/gait.hpp)
   int admm_iterations = 1;     ///< ADMM iterations per MPC cycle (the paper: 1), >= 1
   double kp = 30.0;            ///< Nm/rad, joint PD around the plan's node 1
   double kd = 3.0;             ///< Nm s/rad (both capped per joint: jointGains); 1 leaves the distributed
@@ -80,7 +80,7 @@ class MpcController {
 
   /// References of the gait at time t (s) from the measured configuration q (nq).
   const ocp::Reference& referenceAt(double t, const Eigen::VectorXd& q);
-  ReferenceGenerator& references() { return generator_; }
+  gait::ReferenceGenerator& references() { return generator_; }
 
   /// Per-cycle records since start (start-up excluded).
   const std::vector<double>& cycleSeconds() const { return cycle_s_; }
@@ -120,7 +120,7 @@ class MpcController {
   admm::AdmmDriver& driver_;
   const model::RobotDescription& robot_;
   MpcSettings settings_;
-  ReferenceGenerator generator_;
+  gait::ReferenceGenerator generator_;
   ocp::Reference ref_;
   bool started_ = false;
   double t_last_ = 0.0;

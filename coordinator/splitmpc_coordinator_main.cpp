@@ -209,7 +209,7 @@ struct Loop {
 
 int main(int argc, char** argv) {
   std::string robot_name = "quadruped", mode = "distributed", url = splitmpc::lcm_net::kDefaultUdpmUrl;
-  std::string partition, gait, gait_config = splitmpc::coordinator::defaultGaitSettingsPath(), cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
+  std::string partition, gait, gait_config = splitmpc::gait::defaultGaitSettingsPath(), cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
   splitmpc::runtime::RunConfig config;
   config.ocp_yaml = splitmpc::ocp::defaultOcpSettingsPath();
   config.admm_yaml = splitmpc::admm::defaultAdmmSettingsPath();
@@ -264,13 +264,13 @@ int main(int argc, char** argv) {
     if (mode != "stand" && mode != "distributed" && mode != "centralized")
       throw splitmpc::ConfigError("--mode: '" + mode + "' (expected distributed, centralized or stand)");
     if (mode != "stand") {
-      mpc_settings.gait = splitmpc::coordinator::loadGaitSettings(gait_config);
+      mpc_settings.gait = splitmpc::gait::loadGaitSettings(gait_config);
       if (!gait.empty()) mpc_settings.gait.gait = gait;
       if (velocity) mpc_settings.gait.velocity = *velocity;
       if (yaw_rate) mpc_settings.gait.yaw_rate = *yaw_rate;
       if (!ee_task.empty()) mpc_settings.gait.ee_task = ee_task;
       mpc_settings.gait.source = gait_config + " with the command line";
-      splitmpc::coordinator::validateGaitSettings(mpc_settings.gait);
+      splitmpc::gait::validateGaitSettings(mpc_settings.gait);
     }
     mpc_settings.mode = mode;
     mpc_settings.period = period;

@@ -3,7 +3,7 @@
 # thin main does the terminal and LCM.
 add_library(splitmpc_operator keys.cpp command.cpp screen.cpp)
 target_include_directories(splitmpc_operator PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(splitmpc_operator PUBLIC splitmpc_coordinator splitmpc_lcmtypes PRIVATE yaml-cpp)
+target_link_libraries(splitmpc_operator PUBLIC splitmpc_gait splitmpc_lcmtypes PRIVATE yaml-cpp)
 # config/teleop.yaml is read from the source tree at run time (defaultTeleopSettingsPath).
 target_compile_definitions(splitmpc_operator PRIVATE SPLITMPC_OPERATOR_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
 

@@ -59,7 +59,7 @@ RobotNominal robotNominal(const model::RobotDescription& robot) {
   return n;
 }
 
-OperatorCommand::OperatorCommand(const coordinator::GaitSettings& gait, const TeleopSettings& settings,
+OperatorCommand::OperatorCommand(const gait::GaitSettings& gait, const TeleopSettings& settings,
                                  double nominal_height, const Eigen::Vector3d& ee_offset)
     : limits_(gait),
       settings_(settings),
@@ -70,7 +70,7 @@ OperatorCommand::OperatorCommand(const coordinator::GaitSettings& gait, const Te
       yaw_rate_(gait.yaw_rate),
       height_(gait.base_height > 0.0 ? gait.base_height : nominal_height),
       gait_(gait.gait) {
-  coordinator::validateGaitSettings(limits_);
+  gait::validateGaitSettings(limits_);
   validateTeleopSettings(settings_);
 }
 

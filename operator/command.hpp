@@ -1,6 +1,6 @@
 #pragma once
 // What the keyboard controller asks of the robot: the operator's command, stepped by keys within
-// the limits of the coordinator's gait settings (coordinator/gait.hpp: max_velocity, max_yaw_rate,
+// the limits of the coordinator's gait settings (gait/gait.hpp: max_velocity, max_yaw_rate,
 // base_height_limits, read from the same config/gait.yaml), so that every lcmt_user_command it
 // sends is one the coordinator takes.
 
@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 #include "model/robot_description.hpp"
 #include "operator/keys.hpp"
 #include "splitmpc/lcmt_user_command.hpp"
@@ -57,7 +57,7 @@ class OperatorCommand {
   /// nominal_height: the robot's nominal base height, m (what base_height 0 stands for);
   /// ee_offset: the nominal end-effector position relative to the base in the heading frame, m,
   /// or NaN for a robot without an end-effector.
-  OperatorCommand(const coordinator::GaitSettings& gait, const TeleopSettings& settings, double nominal_height,
+  OperatorCommand(const gait::GaitSettings& gait, const TeleopSettings& settings, double nominal_height,
                   const Eigen::Vector3d& ee_offset);
 
   /// Applies one key; returns true if the command changed (kQuit and kNone change nothing). A
@@ -81,12 +81,12 @@ class OperatorCommand {
   const Eigen::Vector3d& endEffectorOffset() const { return ee_offset_; }
   /// What the last key did when it did not do what it says (a limit, no end-effector); empty else.
   const std::string& note() const { return note_; }
-  const coordinator::GaitSettings& limits() const { return limits_; }
+  const gait::GaitSettings& limits() const { return limits_; }
 
  private:
   double step(double value, double direction, double step, double limit_lo, double limit_hi, const char* what);
 
-  coordinator::GaitSettings limits_;
+  gait::GaitSettings limits_;
   TeleopSettings settings_;
   double nominal_height_;
   Eigen::Vector3d ee_nominal_, ee_offset_;

@@ -41,7 +41,7 @@ std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0, do
 
 std::string renderScreen(const std::string& robot, const OperatorCommand& c, const RobotView& r,
                          const TelemetrySummary& t, long commands_sent) {
-  const coordinator::GaitSettings& lim = c.limits();
+  const gait::GaitSettings& lim = c.limits();
   std::string s = "splitmpc teleop: " + robot + ", " + std::to_string(commands_sent) + " commands sent on USER_COMMAND\n\n";
   s += "command   gait " + c.gait() + "\n";
   s += format("          forward %+.2f m/s  lateral %+.2f m/s  yaw rate %+.2f rad/s", c.velocity()[0], c.velocity()[1],

@@ -18,7 +18,7 @@
 #include <iostream>
 #include <string>
 
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 #include "lcmtypes/decode_checked.hpp"
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
@@ -100,9 +100,9 @@ struct Receiver {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string robot_name = "quadruped", gait_config = splitmpc::coordinator::defaultGaitSettingsPath();
+  std::string robot_name = "quadruped", gait_config = splitmpc::gait::defaultGaitSettingsPath();
   std::string teleop_config = splitmpc::teleop::defaultTeleopSettingsPath(), gait, url = splitmpc::lcm_net::kDefaultUdpmUrl;
-  splitmpc::coordinator::GaitSettings gait_settings;
+  splitmpc::gait::GaitSettings gait_settings;
   splitmpc::teleop::TeleopSettings settings;
   splitmpc::model::RobotDescription robot;
   try {
@@ -121,11 +121,11 @@ int main(int argc, char** argv) {
       else if (a == "--lcm-url") url = v;
       else throw splitmpc::ConfigError(a + ": unknown option");
     }
-    gait_settings = splitmpc::coordinator::loadGaitSettings(gait_config);
+    gait_settings = splitmpc::gait::loadGaitSettings(gait_config);
     if (!gait.empty()) {
       gait_settings.gait = gait;
       gait_settings.source = gait_config + " with --gait";
-      splitmpc::coordinator::validateGaitSettings(gait_settings);
+      splitmpc::gait::validateGaitSettings(gait_settings);
     }
     settings = splitmpc::teleop::loadTeleopSettings(teleop_config);
     robot = splitmpc::model::loadRobotDescription(

@@ -5,7 +5,7 @@ urdf: package://example-robot-data/robots/solo_description/robots/solo12.urdf
 base_link: base_link             # floating base link of the URDF
 joints: [FL_HAA, FL_HFE, FL_KFE, FR_HAA, FR_HFE, FR_KFE, HL_HAA, HL_HFE, HL_KFE, HR_HAA, HR_HFE, HR_KFE]
 contacts:                        # point feet, in the order of the contact forces
-  # Names as the gaits know them (coordinator/gait.hpp: LF, RF, LH, RH); FOOT frame = centre of the
+  # Names as the gaits know them (gait/gait.hpp: LF, RF, LH, RH); FOOT frame = centre of the
   # URDF's foot mesh, a ball of radius 0.016 m.
   - {name: LF, frame: FL_FOOT, radius: 0.016}
   - {name: RF, frame: FR_FOOT, radius: 0.016}

@@ -284,7 +284,7 @@ StartUp startAt(double velocity, int ipopt_iterations = 0) {
   if (ipopt_iterations > 0) as.ipopt_iterations = ipopt_iterations;
   admm::AdmmDriver driver(robot, ocp::loadPartition(partition, robot), os, as);
   coordinator::MpcSettings ms;
-  ms.gait = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
+  ms.gait = gait::loadGaitSettings(gait::defaultGaitSettingsPath());
   ms.gait.gait = "trot";
   ms.gait.velocity = Eigen::Vector2d(velocity, 0.0);
   coordinator::MpcController mpc(driver, robot, ms);

@@ -42,7 +42,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "admm/admm.hpp"
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 #include "lcmtypes/decode_checked.hpp"
 #include "coordinator/mpc_controller.hpp"
 #include "coordinator/stand_controller.hpp"
@@ -789,10 +789,10 @@ TEST_CASE("fuzz.yaml_gait_settings: mutants of config/gait.yaml load valid or th
   TempDir dir;
   const std::string bad = dir.file("bad_gait.yaml");
   writeFile(bad, "velocity: [.inf, 0]\n");
-  CHECK_THROWS_WITH(coordinator::loadGaitSettings(bad), Catch::Contains(bad) && Catch::Contains("velocity[0]"));
+  CHECK_THROWS_WITH(gait::loadGaitSettings(bad), Catch::Contains(bad) && Catch::Contains("velocity[0]"));
   fuzzFile("gait settings", kConfigDir + "/gait.yaml", dir, kSettingsMutants, 103, [](const std::string& path) {
-    const coordinator::GaitSettings s = coordinator::loadGaitSettings(path);
-    return validatorProblem([&] { coordinator::validateGaitSettings(s); });
+    const gait::GaitSettings s = gait::loadGaitSettings(path);
+    return validatorProblem([&] { gait::validateGaitSettings(s); });
   });
 }
 
@@ -1106,14 +1106,14 @@ TEST_CASE("fuzz.lcm_user_command: random and corrupted USER_COMMAND packets neve
     // base height outside the gait settings' limits (max_velocity, max_yaw_rate,
     // base_height_limits; 0 is the nominal height), non-finite values, an unknown gait (empty keeps
     // the current one), a non-finite end-effector target when set.
-    const coordinator::GaitSettings& lim = mpc.references().settings();
+    const gait::GaitSettings& lim = mpc.references().settings();
     const bool velocity = std::abs(c.base_velocity[0]) <= lim.max_velocity[0] && std::abs(c.base_velocity[1]) <= lim.max_velocity[1];
     const bool yaw = std::abs(c.yaw_rate) <= lim.max_yaw_rate;
     const bool height = c.base_height == 0.0 || (c.base_height >= lim.min_base_height && c.base_height <= lim.max_base_height);
     const bool gait = c.gait.empty() || c.gait == "trot" || c.gait == "pace" || c.gait == "crawl" || c.gait == "stand";
     const bool target = !c.has_ee_target || (std::isfinite(c.ee_target[0]) && std::isfinite(c.ee_target[1]) && std::isfinite(c.ee_target[2]));
     const bool good = velocity && yaw && height && gait && target;
-    const coordinator::GaitSettings before = mpc.references().settings();
+    const gait::GaitSettings before = mpc.references().settings();
     std::string why;
     bool accepted = false;
     try {
@@ -1123,7 +1123,7 @@ TEST_CASE("fuzz.lcm_user_command: random and corrupted USER_COMMAND packets neve
       return;
     }
     ++verdicts[accepted ? "accepted" : "refused"];
-    const coordinator::GaitSettings& after = mpc.references().settings();
+    const gait::GaitSettings& after = mpc.references().settings();
     if (accepted != good)
       FAIL_CHECK("applyUserCommand " << (accepted ? "accepted" : "refused (" + why + ")") << " velocity (" << c.base_velocity[0]
                                      << ", " << c.base_velocity[1] << "), yaw rate " << c.yaw_rate << ", height "

@@ -1,7 +1,8 @@
 # Tests of operator/ (label operator): one file per module, and the scripted session (the keyboard
 # controller through a pseudo-terminal against the coordinator and simulator in lockstep).
 add_executable(splitmpc_test_operator test_keys.cpp test_command.cpp test_screen.cpp)
-target_link_libraries(splitmpc_test_operator PRIVATE splitmpc_operator Catch2::Catch2WithMain)
+# The coordinator: the commands the keys make are ones its MPC controller takes.
+target_link_libraries(splitmpc_test_operator PRIVATE splitmpc_operator splitmpc_coordinator Catch2::Catch2WithMain)
 splitmpc_catch_tests(splitmpc_test_operator operator)
 
 add_executable(splitmpc_test_operator_session_driver session_driver.cpp)

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "admm/admm.hpp"
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 #include "coordinator/mpc_controller.hpp"
 #include "model/config_error.hpp"
 #include "model/model.hpp"
@@ -24,7 +24,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-coordinator::GaitSettings shippedGait() { return coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath()); }
+gait::GaitSettings shippedGait() { return gait::loadGaitSettings(gait::defaultGaitSettingsPath()); }
 teleop::TeleopSettings shippedTeleop() { return teleop::loadTeleopSettings(teleop::defaultTeleopSettingsPath()); }
 
 void press(teleop::OperatorCommand& c, Key k, int times) {
@@ -34,7 +34,7 @@ void press(teleop::OperatorCommand& c, Key k, int times) {
 }  // namespace
 
 TEST_CASE("keys step the command from the gait config's initial command", "[operator]") {
-  const coordinator::GaitSettings g = shippedGait();
+  const gait::GaitSettings g = shippedGait();
   const teleop::TeleopSettings s = shippedTeleop();
   teleop::OperatorCommand c(g, s, 0.3, Eigen::Vector3d::Constant(std::nan("")));
   CHECK(c.velocity() == g.velocity);
@@ -75,7 +75,7 @@ TEST_CASE("keys step the command from the gait config's initial command", "[oper
 }
 
 TEST_CASE("steps stop at the limits of the gait settings and say so", "[operator]") {
-  coordinator::GaitSettings g = shippedGait();
+  gait::GaitSettings g = shippedGait();
   g.max_velocity = {0.25, 0.1};
   g.max_yaw_rate = 0.3;
   g.min_base_height = 0.25;
@@ -147,12 +147,12 @@ TEST_CASE("no key sequence makes a command the coordinator refuses", "[operator]
   ocp::OcpSettings os = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
   os.nodes = 10;
   const model::Model md = model::buildModel(robot);
-  coordinator::GaitSettings tight = shippedGait();
+  gait::GaitSettings tight = shippedGait();
   tight.max_velocity = {0.25, 0.05};
   tight.max_yaw_rate = 0.15;
   tight.min_base_height = 0.28;
   tight.max_base_height = 0.31;
-  for (const coordinator::GaitSettings& g : {shippedGait(), tight}) {
+  for (const gait::GaitSettings& g : {shippedGait(), tight}) {
     admm::AdmmDriver driver(robot, {ocp::centralized(md)}, os, admm::loadAdmmSettings(admm::defaultAdmmSettingsPath()));
     coordinator::MpcSettings ms;
     ms.gait = g;

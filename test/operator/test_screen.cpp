@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 #include "operator/command.hpp"
 #include "operator/screen.hpp"
 
@@ -68,7 +68,7 @@ TEST_CASE("the robot's velocity is shown in the heading frame", "[operator]") {
 }
 
 TEST_CASE("the screen shows the command, the robot, the telemetry, the note and the keys", "[operator]") {
-  const coordinator::GaitSettings g = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
+  const gait::GaitSettings g = gait::loadGaitSettings(gait::defaultGaitSettingsPath());
   teleop::OperatorCommand c(g, teleop::TeleopSettings{}, 0.3, Eigen::Vector3d::Constant(std::nan("")));
   teleop::RobotView r;
   teleop::TelemetrySummary t;

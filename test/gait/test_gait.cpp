@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <fstream>
 
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 #include "model/config_error.hpp"
 
 using namespace splitmpc;
@@ -33,10 +33,10 @@ TEST_CASE("gait schedules: trot pairs diagonals, pace pairs sides, crawl keeps t
   Setup s;
   const int N = 100;  // 1 s at dt 0.01: more than one period of every gait
   for (const std::string gait : {"trot", "pace", "crawl", "stand"}) {
-    coordinator::GaitSettings g;
+    gait::GaitSettings g;
     g.gait = gait;
     if (gait == "crawl") g.duty_factor = 0.8;
-    coordinator::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
+    gait::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
     ocp::Reference r;
     gen.fill(0.0, s.robot.nominalConfiguration(), r);
     const int lf = contactIndex(s.robot, "LF"), rf = contactIndex(s.robot, "RF"), lh = contactIndex(s.robot, "LH"),
@@ -69,11 +69,11 @@ TEST_CASE("gait schedules: trot pairs diagonals, pace pairs sides, crawl keeps t
 
 TEST_CASE("the base reference moves with the commanded velocity and yaw rate from the measured base", "[gait]") {
   Setup s;
-  coordinator::GaitSettings g;
+  gait::GaitSettings g;
   g.velocity = {0.3, 0.1};
   g.yaw_rate = 0.5;
   const int N = 50;
-  coordinator::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
+  gait::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
   Eigen::VectorXd q = s.robot.nominalConfiguration();
   q[0] = 1.0;
   q[1] = -2.0;
@@ -91,7 +91,7 @@ TEST_CASE("the base reference moves with the commanded velocity and yaw rate fro
     const Eigen::Vector2d vel = (r.base_position.col(k + 1).head<2>() - r.base_position.col(k - 1).head<2>()) / 0.02;
     const Eigen::Vector2d expected(std::cos(yaw) * 0.3 - std::sin(yaw) * 0.1, std::sin(yaw) * 0.3 + std::cos(yaw) * 0.1);
     CHECK((vel - expected).norm() < 1e-4);
-    CHECK(coordinator::yawOf(r.base_orientation.col(k)) == Approx(yaw).margin(1e-12));
+    CHECK(gait::yawOf(r.base_orientation.col(k)) == Approx(yaw).margin(1e-12));
     CHECK(r.base_twist(0, k) == 0.3);
     CHECK(r.base_twist(5, k) == 0.5);
   }
@@ -99,10 +99,10 @@ TEST_CASE("the base reference moves with the commanded velocity and yaw rate fro
 
 TEST_CASE("swing feet rise by the step height and land ahead of the hip", "[gait]") {
   Setup s;
-  coordinator::GaitSettings g;
+  gait::GaitSettings g;
   g.velocity = {0.3, 0.0};
   const int N = 100;
-  coordinator::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
+  gait::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
   ocp::Reference r;
   const Eigen::VectorXd q = s.robot.nominalConfiguration();
   gen.fill(0.0, q, r);
@@ -132,16 +132,16 @@ TEST_CASE("swing feet rise by the step height and land ahead of the hip", "[gait
 
 TEST_CASE("bad gait settings and commands are refused naming the key and value", "[gait]") {
   Setup s;
-  coordinator::GaitSettings g;
+  gait::GaitSettings g;
   g.source = "config/gait.yaml";
   g.duty_factor = 1.2;
-  CHECK_THROWS_WITH(coordinator::validateGaitSettings(g),
+  CHECK_THROWS_WITH(gait::validateGaitSettings(g),
                     Contains("config/gait.yaml: duty_factor: 1.2") && Contains("(expected a number in (0, 1))"));
   g.duty_factor = 0.65;
   g.gait = "gallop";
-  CHECK_THROWS_WITH(coordinator::validateGaitSettings(g), Contains("gait: 'gallop' (expected trot, pace, crawl or stand)"));
+  CHECK_THROWS_WITH(gait::validateGaitSettings(g), Contains("gait: 'gallop' (expected trot, pace, crawl or stand)"));
   g.gait = "trot";
-  coordinator::ReferenceGenerator gen(s.robot, s.md, 10, 0.01, g);
+  gait::ReferenceGenerator gen(s.robot, s.md, 10, 0.01, g);
   CHECK_THROWS_WITH(gen.setCommand({std::nan(""), 0.0}, 0.0, 0.0, ""), Contains("velocity[0]"));
   CHECK_THROWS_WITH(gen.setCommand({0.1, 0.0}, 0.0, 0.0, "gallop"), Contains("gallop"));
   CHECK(gen.settings().velocity[0] == 0.0);  // the previous command stays
@@ -157,12 +157,12 @@ TEST_CASE("bad gait settings and commands are refused naming the key and value",
 TEST_CASE("the end-effector spiral is a world trajectory: triangle corners around the commanded path", "[gait]") {
   const auto robot = model::loadRobotDescription(model::robotYamlPath("quadruped_arm"));
   const model::Model md = model::buildModel(robot);
-  coordinator::GaitSettings g;
+  gait::GaitSettings g;
   g.velocity = {0.3, 0.0};
   g.ee_task = "spiral";
   g.spiral_radius = 0.08;
   g.spiral_period = 2.0;
-  coordinator::ReferenceGenerator gen(robot, md, 20, 0.01, g);
+  gait::ReferenceGenerator gen(robot, md, 20, 0.01, g);
   CHECK(std::isnan(gen.endEffectorTarget(0, 0.0)[0]));  // no anchor yet
   Eigen::VectorXd q = robot.nominalConfiguration();
   q[0] = 0.5;  // the anchor: the base where the first fill finds it
@@ -194,7 +194,7 @@ TEST_CASE("the end-effector spiral is a world trajectory: triangle corners aroun
 }
 
 TEST_CASE("gait settings load from YAML, bad files are refused naming file, key and value", "[gait]") {
-  const coordinator::GaitSettings d = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
+  const gait::GaitSettings d = gait::loadGaitSettings(gait::defaultGaitSettingsPath());
   CHECK(d.gait == "trot");
   CHECK(d.duty_factor == 0.65);
   CHECK(d.step_frequency_froude == 0.2664);
@@ -203,7 +203,7 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
   auto refused = [&](const std::string& text) {
     { std::ofstream(f) << text; }
     try {
-      coordinator::loadGaitSettings(f);
+      gait::loadGaitSettings(f);
     } catch (const ConfigError& e) {
       return std::string(e.what());
     }
@@ -224,7 +224,7 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
              Contains("base_height: 0.5") && Contains("0 (nominal) or m in [0.2, 0.4]"));
   CHECK(refused("base_height_limits: [0.2, 0.4]\nbase_height: 0\n") == "accepted");  // 0: nominal
   CHECK(refused("gait: crawl\nduty_factor: 0.8\nvelocity: [0.2, 0.0]\n") == "accepted");
-  const coordinator::GaitSettings c = coordinator::loadGaitSettings(f);
+  const gait::GaitSettings c = gait::loadGaitSettings(f);
   CHECK(c.gait == "crawl");
   CHECK(c.velocity[0] == 0.2);
   std::remove(f.c_str());
@@ -235,7 +235,7 @@ TEST_CASE("step frequency and height scale with the robot's legs (equal Froude n
   // on solo12 (h = 0.239 m) steps faster and lower, on anymal_c (0.562 m) slower and higher.
   // Tolerance 1e-3 relative: the shipped ratios are rounded to 4 digits. The paper's robots carry
   // the paper's values in their YAML's tuning: exactly 1.35 Hz and 0.1 m.
-  const coordinator::GaitSettings g = coordinator::loadGaitSettings(coordinator::defaultGaitSettingsPath());
+  const gait::GaitSettings g = gait::loadGaitSettings(gait::defaultGaitSettingsPath());
   struct Case {
     std::string robot;
     double frequency, height;  // Hz, m: f = 0.2664 sqrt(9.81 / h), 0.2618 h
@@ -244,7 +244,7 @@ TEST_CASE("step frequency and height scale with the robot's legs (equal Froude n
     INFO(c.robot);
     const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath(c.robot));
     const model::Model md = model::buildModel(robot);
-    const coordinator::ReferenceGenerator gen(robot, md, 10, 0.01, g);
+    const gait::ReferenceGenerator gen(robot, md, 10, 0.01, g);
     CHECK(gen.stepFrequency() == Approx(c.frequency).epsilon(1e-3));
     CHECK(gen.stepHeight() == Approx(c.height).epsilon(1e-3));
     CHECK(robot.step_frequency.has_value() == (c.robot == "quadruped"));
@@ -253,8 +253,9 @@ TEST_CASE("step frequency and height scale with the robot's legs (equal Froude n
     INFO(name);
     const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath(name));
     const model::Model md = model::buildModel(robot);
-    const coordinator::ReferenceGenerator gen(robot, md, 10, 0.01, g);
+    const gait::ReferenceGenerator gen(robot, md, 10, 0.01, g);
     CHECK(gen.stepFrequency() == 1.35);
     CHECK(gen.stepHeight() == 0.1);
   }
 }
+

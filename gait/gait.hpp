@@ -23,7 +23,7 @@
 #include "model/robot_description.hpp"
 #include "ocp/reference.hpp"
 
-namespace splitmpc::coordinator {
+namespace splitmpc::gait {
 
 struct GaitSettings {
   std::string gait = "trot";     // trot | pace | crawl | stand
@@ -120,4 +120,4 @@ class ReferenceGenerator {
 /// Yaw (rad) of the base quaternion (w, x, y, z).
 double yawOf(const Eigen::Vector4d& quaternion);
 
-}  // namespace splitmpc::coordinator
+}  // namespace splitmpc::gait

@@ -1,4 +1,4 @@
-#include "coordinator/gait.hpp"
+#include "gait/gait.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 #include "model/config_error.hpp"
 #include "model/yaml_util.hpp"
 
-namespace splitmpc::coordinator {
+namespace splitmpc::gait {
 
 namespace {
 
@@ -257,4 +257,4 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
   }
 }
 
-}  // namespace splitmpc::coordinator
+}  // namespace splitmpc::gait
