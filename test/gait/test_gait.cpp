@@ -1,5 +1,6 @@
 // Gaits and references: the schedule of each gait, the base moving with the command, swing feet
-// from lift-off to a touch-down point ahead of the hip, raised by the step height at mid-swing.
+// from lift-off to a touch-down point ahead of the hip, raised by the step height at mid-swing; a
+// fill allocates nothing after the first (it runs in the control loop).
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -8,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "common/alloc_counter.hpp"
 #include "gait/gait.hpp"
 #include "model/config_error.hpp"
 
@@ -259,3 +261,28 @@ TEST_CASE("step frequency and height scale with the robot's legs (equal Froude n
   }
 }
 
+TEST_CASE("a fill allocates nothing after the first", "[gait][no_alloc]") {
+#if !SPLITMPC_COUNT_ALLOCATIONS
+  WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
+#else
+  REQUIRE(testing::counterSeesAllocations());
+  // The arm robot walking and turning with the spiral task: every branch of fill (stance and
+  // swing feet, end-effector targets) within the 200 nodes of the loop below.
+  const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath("quadruped_arm"));
+  const model::Model md = model::buildModel(robot);
+  gait::GaitSettings g = gait::loadGaitSettings(gait::defaultGaitSettingsPath());
+  g.velocity = {0.3, 0.1};
+  g.yaw_rate = 0.2;
+  g.ee_task = "spiral";
+  gait::ReferenceGenerator gen(robot, md, 20, 0.01, g);
+  const Eigen::VectorXd q = robot.nominalConfiguration();
+  ocp::Reference r;
+  gen.fill(0.0, q, r);
+  const long count = testing::allocationsDuring([&] {
+    for (int i = 1; i <= 200; ++i) gen.fill(0.01 * i, q, r);
+  });
+  CHECK(count == 0);
+  REQUIRE(r.end_effector_active.size() == 1);
+  CHECK(r.end_effector_active[0]);
+#endif
+}
