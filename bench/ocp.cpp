@@ -24,7 +24,8 @@
 //                                            cores scale; 2: together they do the work of one), the
 //                                            bound it puts on a speed-up from running subsystems in
 //                                            parallel on this machine
-// The MPC loop: 40 cycles of a trot (duty 0.65, 1.35 Hz) from standing; the next state is the
+// The MPC loop: 40 cycles of the closed loop's trot (config/gait.yaml at zero commanded velocity,
+// gait::ReferenceGenerator; duty 0.65, 1.35 Hz on both robots) from standing; the next state is the
 // plan's node 1 with a seeded push on the base twist (0.02 m/s, rad/s rms), one node shift per
 // cycle. Infeasibility in row units (dynamics N s, integration m / rad, contacts m/s / m).
 #include <signal.h>
@@ -43,6 +44,7 @@
 #include <vector>
 
 #include "bench/report.hpp"
+#include "gait/gait.hpp"
 #include "ocp/ocp_nlp.hpp"
 #include "ocp/reference.hpp"
 #include "ocp/settings.hpp"
@@ -53,6 +55,20 @@ namespace {
 using namespace splitmpc;
 
 constexpr int kCycles = 40;
+
+/// The closed loop's references for `nodes` at dt (s): config/gait.yaml's gait and command.
+gait::ReferenceGenerator shippedGait(const model::RobotDescription& robot, const model::Model& model, int nodes, double dt) {
+  return gait::ReferenceGenerator(robot, model, nodes, dt, gait::loadGaitSettings(gait::defaultGaitSettingsPath()));
+}
+
+/// Its references at t + k dt (s) for the robot standing at its nominal configuration.
+ocp::Reference standingGaitReference(const model::RobotDescription& robot, const model::Model& model, int nodes,
+                                     double dt, double t) {
+  gait::ReferenceGenerator references = shippedGait(robot, model, nodes, dt);
+  ocp::Reference ref;
+  references.fill(t, robot.nominalConfiguration(), ref);
+  return ref;
+}
 
 struct LoopStats {
   std::vector<double> solve_ms, violation;
@@ -72,7 +88,10 @@ LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& p
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
   const double t0 = 0.2;
-  ocp::Reference ref = ocp::trotReference(robot, problem.model, s.nodes, s.dt, t0);
+  const Eigen::VectorXd standing = q;
+  gait::ReferenceGenerator references = shippedGait(robot, problem.model, s.nodes, s.dt);
+  ocp::Reference ref;
+  references.fill(t0, standing, ref);
   mpc.solve(q, v, ref, par, ocp::StartMode::Cold);
   LoopStats st;
   const ocp::KktStatistics cold = mpc.kktStatistics() ? *mpc.kktStatistics() : ocp::KktStatistics{};
@@ -80,7 +99,7 @@ LoopStats mpcLoop(const model::RobotDescription& robot, const ocp::OcpProblem& p
     mpc.planState(1, q, v);
     for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);
     mpc.shift();
-    ref = ocp::trotReference(robot, problem.model, s.nodes, s.dt, t0 + i * s.dt);
+    references.fill(t0 + i * s.dt, standing, ref);
     const ocp::SolveResult r = mpc.solve(q, v, ref, par, ocp::StartMode::Warm, cap);
     st.solve_ms.push_back(1e3 * r.solve_seconds);
     st.violation.push_back(r.primal_infeasibility);
@@ -159,7 +178,7 @@ void benchRobot(const std::string& name, bench::Report& report) {
   int cold_it = 0;
   for (int rep = 0; rep < 3; ++rep) {
     ocp::SubsystemSolver cold(problem);
-    const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, 0.2);
+    const ocp::Reference ref = standingGaitReference(robot, problem.model, settings.nodes, settings.dt, 0.2);
     const ocp::SolveResult r = cold.solve(robot.nominalConfiguration(), Eigen::VectorXd::Zero(problem.model.nv), ref,
                                           ocp::makeParameters(problem), ocp::StartMode::Cold);
     cold_ms.push_back(1e3 * r.solve_seconds);
@@ -241,7 +260,7 @@ void benchRobot(const std::string& name, bench::Report& report) {
   auto evalHms = [&](const ocp::OcpProblem& pr) {
     ocp::OcpNlp nlp(pr);
     const ocp::Layout& L = pr.layout;
-    nlp.setReference(ocp::trotReference(robot, pr.model, L.N, settings.dt, 0.2));
+    nlp.setReference(standingGaitReference(robot, pr.model, L.N, settings.dt, 0.2));
     Eigen::VectorXd x = Eigen::VectorXd::Zero(L.numVariables()), lambda = Eigen::VectorXd::Ones(L.numConstraints());
     for (int k = 0; k <= L.N; ++k) x.segment(L.q(k), L.nq()) = robot.nominalConfiguration();
     std::vector<double> values(static_cast<std::size_t>(nlp.hessianNonZeros()));

@@ -5,7 +5,8 @@
 //    and 1 core (both on core 0).
 // 2. MPC cycles end to end through the real solver processes (splitmpc_subsystem_solver), N = 50,
 //    config/ocp.yaml and config/admm.yaml as the coordinator uses them: per cycle one shift and one
-//    ADMM iteration (the paper's real-time iteration) on a trot reference, the next initial state
+//    ADMM iteration (the paper's real-time iteration) on the closed loop's references (config/gait.yaml:
+//    a trot at zero commanded velocity, from the standing configuration), the next initial state
 //    taken from the plan (open loop: no simulator). Distributed (front/hind) on 2 cores and on 1
 //    core, centralized (one process) in the same run. Coordination = cycle wall time minus the
 //    slowest subsystem's solve time (packing, handoffs, waits, the ADMM update, the shift).
@@ -21,6 +22,7 @@
 
 #include "admm/admm.hpp"
 #include "bench/report.hpp"
+#include "gait/gait.hpp"
 #include "ipc/link.hpp"
 #include "model/robot_description.hpp"
 #include "runtime/process_runtime.hpp"
@@ -116,14 +118,17 @@ Cycles cycles(const splitmpc::runtime::Run& run, const std::vector<int>& cores, 
   const double dt = run.ocp.dt;
   Eigen::VectorXd q = run.robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   double t = 0.2;
-  sm::ocp::Reference ref = sm::ocp::trotReference(run.robot, md, N, dt, t);
+  const Eigen::VectorXd standing = q;
+  sm::gait::ReferenceGenerator references(run.robot, md, N, dt, sm::gait::loadGaitSettings(sm::gait::defaultGaitSettingsPath()));
+  sm::ocp::Reference ref;
+  references.fill(t, standing, ref);
   d.initialize(q, v, ref);
   d.run(q, v, ref);
   Cycles c;
   for (int k = 0; k < kWarm + count; ++k) {
     d.mergedState(1, q, v);
     t += dt;
-    ref = sm::ocp::trotReference(run.robot, md, N, dt, t);
+    references.fill(t, standing, ref);
     const auto t0 = Clock::now();
     d.shift(ref);
     const sm::admm::IterationRecord r = d.iterate(q, v, ref);

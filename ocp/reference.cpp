@@ -1,8 +1,5 @@
 #include "ocp/reference.hpp"
 
-#include <cmath>
-#include <stdexcept>
-
 #include "model/kinematics.hpp"
 
 namespace splitmpc::ocp {
@@ -35,33 +32,6 @@ Reference standingReference(const model::RobotDescription& robot, const model::M
   for (int f : model.end_effector_frames) {
     r.end_effector_position.push_back(model::updateFramePlacement(model, data, f).p.replicate(1, cols));
     r.end_effector_active.push_back(false);
-  }
-  return r;
-}
-
-Reference trotReference(const model::RobotDescription& robot, const model::Model& model, int nodes, double dt,
-                        double t0, const TrotParams& params) {
-  Reference r = standingReference(robot, model, nodes);
-  const double pi = std::acos(-1.0);
-  for (std::size_t c = 0; c < robot.contacts.size(); ++c) {
-    const std::string& name = robot.contacts[c].name;
-    double offset = 0.0;
-    if (name == "LF" || name == "RH") offset = 0.0;
-    else if (name == "RF" || name == "LH") offset = 0.5;
-    else throw std::invalid_argument("trotReference: contact '" + name + "' is not one of LF, RF, LH, RH");
-    const auto ci = static_cast<Eigen::Index>(c);
-    for (int k = 0; k <= nodes; ++k) {
-      const double t = t0 + k * dt;
-      double phase = t * params.step_frequency + offset;
-      phase -= std::floor(phase);
-      const bool stance = phase < params.duty_factor;
-      r.stance(ci, k) = stance;
-      if (!stance) {
-        const double s = (phase - params.duty_factor) / (1.0 - params.duty_factor);
-        const double bump = std::sin(pi * s);
-        r.foot_position[c](2, k) += params.step_height * bump * bump;
-      }
-    }
   }
   return r;
 }

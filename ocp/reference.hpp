@@ -1,6 +1,6 @@
 #pragma once
-// Per-node references of the OCP and the contact schedule, plus a small generator (standing, trot
-// in place) for tests and benchmarks. The gait scheduler proper belongs to coordinator/.
+// Per-node references of the OCP and the contact schedule, and the standing reference. The gaits
+// that fill them (the closed loop's, the tests' and the benchmarks') are gait/'s.
 
 #include <vector>
 
@@ -31,21 +31,6 @@ struct Reference {
 /// zero twist, nominal posture, feet at their nominal positions, end-effector targets inactive
 /// (set at their nominal positions).
 Reference standingReference(const model::RobotDescription& robot, const model::Model& model, int nodes);
-
-/// Gait of the trot generator.
-struct TrotParams {
-  double duty_factor = 0.65;     // stance share of a period (-)
-  double step_frequency = 1.35;  // Hz
-  double step_height = 0.1;      // m, swing-foot height above its nominal position at mid-swing
-};
-
-/// Trot in place: contacts named LF and RH in phase, RF and LH half a period later (any other
-/// contact name is an error: std::invalid_argument). Node k is at time t0 + k dt (s); a contact
-/// is in stance while its phase is below the duty factor; a swing foot's reference height is its
-/// nominal height plus step_height * sin^2(pi s), s in [0, 1] the swing progress (smooth, zero
-/// vertical velocity at lift-off and touch-down).
-Reference trotReference(const model::RobotDescription& robot, const model::Model& model, int nodes, double dt,
-                        double t0, const TrotParams& params = {});
 
 /// World positions (m) of the contact frames at the nominal configuration (3 x ncontacts).
 Eigen::Matrix3Xd nominalFootPositions(const model::RobotDescription& robot, const model::Model& model);

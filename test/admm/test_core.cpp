@@ -15,6 +15,7 @@
 
 #include "admm/in_process_transport.hpp"
 #include "admm_test_util.hpp"
+#include "common/gait_reference.hpp"
 #include "model/config_error.hpp"
 #include "ocp/ocp_nlp.hpp"
 
@@ -277,7 +278,7 @@ TEST_CASE("core: the centralized problem (one subsystem) carries neither the con
   REQUIRE(as.sigma > 0.0);
   admm::AdmmDriver d(robot, {ocp::centralized(model::buildModel(robot))}, os, as);
   const model::Model& md = d.problem(0).model;
-  const ocp::Reference ref = ocp::trotReference(robot, md, 10, os.dt, 0.2);
+  const ocp::Reference ref = testing::ShippedGait(robot, md, 10, os.dt).at(0.2);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   REQUIRE(d.initialize(q, v, ref));
   d.iterate(q, v, ref);

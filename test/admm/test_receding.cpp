@@ -36,6 +36,7 @@
 #include <fstream>
 
 #include "admm_test_util.hpp"
+#include "common/gait_reference.hpp"
 #include "ocp/solver.hpp"
 
 using namespace splitmpc;
@@ -63,7 +64,8 @@ void receding(const std::string& robot_name, const std::string& partition, doubl
   ocp::SubsystemSolver cs(central);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   const double t0 = 0.2;
-  ocp::Reference ref = ocp::trotReference(robot, md, kNodes, os.dt, t0);
+  testing::ShippedGait gait(robot, md, kNodes, os.dt);
+  ocp::Reference ref = gait.at(t0);
   // Start: the centralized plan as the whole-body guess, then ADMM to convergence (<= 20 its).
   REQUIRE(cs.solve(q, v, ref, ocp::makeParameters(central), ocp::StartMode::Cold).accepted);
   REQUIRE(driver.initialize(q, v, ref, admm::planGuess(central, cs.solution())));
@@ -74,7 +76,7 @@ void receding(const std::string& robot_name, const std::string& partition, doubl
   Eigen::VectorXd qk, vk;
   for (int i = 1; i <= kCycles; ++i) {
     driver.mergedState(1, q, v);
-    ref = ocp::trotReference(robot, md, kNodes, os.dt, t0 + i * os.dt);
+    ref = gait.at(t0 + i * os.dt);
     driver.shift(ref);
     const admm::IterationRecord r = driver.iterate(q, v, ref);
     for (const auto& s : r.solves) rejected += s.accepted ? 0 : 1;
@@ -134,7 +136,8 @@ void linearSolversAgree(const std::string& robot_name, const std::string& partit
   const model::Model& md = dm.problem(0).model;
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   const double t0 = 0.2;
-  ocp::Reference ref = ocp::trotReference(robot, md, os.nodes, os.dt, t0);
+  testing::ShippedGait gait(robot, md, os.nodes, os.dt);
+  ocp::Reference ref = gait.at(t0);
   REQUIRE(dm.initialize(q, v, ref));
   REQUIRE(dr.initialize(q, v, ref));
   dm.run(q, v, ref);
@@ -143,7 +146,7 @@ void linearSolversAgree(const std::string& robot_name, const std::string& partit
   int solves = 0;
   for (int i = 1; i <= 40; ++i) {
     dm.mergedState(1, q, v);
-    ref = ocp::trotReference(robot, md, os.nodes, os.dt, t0 + i * os.dt);
+    ref = gait.at(t0 + i * os.dt);
     dm.shift(ref);
     dr.shift(ref);
     const admm::IterationRecord a = dm.iterate(q, v, ref), b = dr.iterate(q, v, ref);

@@ -11,7 +11,8 @@ add_executable(splitmpc_test_ocp
   test_hessian.cpp
   test_kkt_solver.cpp
 )
-target_link_libraries(splitmpc_test_ocp PRIVATE splitmpc_test_alloc_counter splitmpc_ocp Catch2::Catch2)
+# gait/ for the closed loop's references (test/common/gait_reference.hpp).
+target_link_libraries(splitmpc_test_ocp PRIVATE splitmpc_test_alloc_counter splitmpc_ocp splitmpc_gait Catch2::Catch2)
 target_include_directories(splitmpc_test_ocp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(splitmpc_test_ocp PRIVATE SPLITMPC_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
 splitmpc_catch_tests(splitmpc_test_ocp ocp)

@@ -14,6 +14,7 @@
 #include <Eigen/Eigenvalues>
 #include <coin-or/IpIpoptApplication.hpp>
 
+#include "common/gait_reference.hpp"
 #include "ocp_test_util.hpp"
 #include "ocp/ocp_nlp.hpp"
 #include "ocp/subsystem.hpp"
@@ -23,8 +24,9 @@ using namespace splitmpc;
 namespace {
 
 constexpr int kNodes = 4;
-// t0 such that LF/RH touch down at node 2 (phase 0.98 + 0.0135 k crosses 1) and RF/LH are in
-// stance: every kind of contact row (swing, touch-down, stance) appears.
+// t0 such that LF/RH touch down at node 2 (phase 0.98 + 0.0135 k crosses 1 at both robots' 1.35 Hz
+// step frequency) and RF/LH are in stance: every kind of contact row (swing, touch-down, stance)
+// appears.
 constexpr double kT0 = 0.98 / 1.35;
 
 struct Case {
@@ -52,7 +54,7 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   settings.base_share = c.sharing;
   f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, settings);
   f.nlp = std::make_unique<ocp::OcpNlp>(*f.problem);
-  ocp::Reference ref = ocp::trotReference(f.robot, f.problem->model, kNodes, 0.01, kT0);
+  ocp::Reference ref = testing::ShippedGait(f.robot, f.problem->model, kNodes, 0.01).at(kT0);
   for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) {
     ref.end_effector_active[e] = true;
     ref.end_effector_position[e].row(0).array() += 0.1;
@@ -345,7 +347,7 @@ TEST_CASE("Ipopt derivative_test (first order) detects no error", "[derivatives]
   for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}}) {
     Fixture f = makeFixture(c, 19);
     Ipopt::SmartPtr<ocp::OcpNlp> nlp = new ocp::OcpNlp(*f.problem);
-    ocp::Reference ref = ocp::trotReference(f.robot, f.problem->model, kNodes, 0.01, kT0);
+    ocp::Reference ref = testing::ShippedGait(f.robot, f.problem->model, kNodes, 0.01).at(kT0);
     for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) ref.end_effector_active[e] = true;
     nlp->setReference(ref);
     nlp->setInitialState(f.x.head(f.problem->layout.nx()));

@@ -5,6 +5,7 @@
 
 #include <numeric>
 
+#include "common/gait_reference.hpp"
 #include "ocp_test_util.hpp"
 #include "plan_checks.hpp"
 #include "ocp/solver.hpp"
@@ -31,7 +32,8 @@ Loop run(int warm_cap, bool with_cold) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
   const double t0 = 0.2;
-  ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0);
+  testing::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
+  ocp::Reference ref = gait.at(t0);
   const ocp::SolveResult first = mpc.solve(q, v, ref, par, ocp::StartMode::Cold);
   REQUIRE(first.accepted);
   Loop loop;
@@ -39,7 +41,7 @@ Loop run(int warm_cap, bool with_cold) {
     mpc.planState(1, q, v);
     for (int d = 0; d < 6; ++d) v[d] += 0.02 * n(rng);  // m/s, rad/s
     mpc.shift();
-    ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
+    ref = gait.at(t0 + i * settings.dt);
     const ocp::SolveResult w = mpc.solve(q, v, ref, par, ocp::StartMode::Warm, warm_cap);
     loop.warm_iterations.push_back(w.iterations);
     loop.warm_violation.push_back(w.primal_infeasibility);
@@ -121,9 +123,10 @@ ScalingComparison compareScaling(const ocp::OcpSettings& settings, int cycles) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
   const double t0 = 0.2;
+  testing::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
   ScalingComparison out;
   {
-    ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0);
+    ocp::Reference ref = gait.at(t0);
     ocp::OcpNlp probe(problem);
     probe.setReference(ref);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.layout.numVariables());
@@ -132,7 +135,7 @@ ScalingComparison compareScaling(const ocp::OcpSettings& settings, int cycles) {
   }
   for (int i = 0; i <= cycles; ++i) {
     if (i > 0) nextCycle(own, ipopt, q, v, rng, n);
-    const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
+    const ocp::Reference ref = gait.at(t0 + i * settings.dt);
     const ocp::StartMode mode = i == 0 ? ocp::StartMode::Cold : ocp::StartMode::Warm;
     const ocp::SolveResult a = own.solve(q, v, ref, par, mode), b = ipopt.solve(q, v, ref, par, mode);
     out.accepted += a.accepted && b.accepted ? 1 : 0;
@@ -184,11 +187,12 @@ TEST_CASE("receding: a capped solve's final convergence test reuses the previous
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
   const double t0 = 0.2;
+  testing::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
   constexpr int kCap = 2;
   int capped = 0;
   for (int i = 0; i <= 20; ++i) {
     if (i > 0) nextCycle(reuse, evaluate, q, v, rng, n);
-    const ocp::Reference ref = ocp::trotReference(robot, problem.model, settings.nodes, settings.dt, t0 + i * settings.dt);
+    const ocp::Reference ref = gait.at(t0 + i * settings.dt);
     const ocp::StartMode mode = i == 0 ? ocp::StartMode::Cold : ocp::StartMode::Warm;
     const int cap = i == 0 ? -1 : kCap;
     const ocp::SolveResult a = reuse.solve(q, v, ref, par, mode, cap), b = evaluate.solve(q, v, ref, par, mode, cap);

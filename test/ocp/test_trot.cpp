@@ -1,7 +1,9 @@
-// Trot over the horizon (duty 0.65, 1.35 Hz, diagonal pairs): swing feet reach the step height,
-// stance feet stay put, and every constraint holds on the plan.
+// Trot over the horizon (the closed loop's gait, config/gait.yaml; duty 0.65, diagonal pairs, the
+// quadruped's 1.35 Hz and 0.1 m): swing feet reach the step height, stance feet stay put, and every
+// constraint holds on the plan.
 #include <catch2/catch.hpp>
 
+#include "common/gait_reference.hpp"
 #include "model/kinematics.hpp"
 #include "ocp_test_util.hpp"
 #include "plan_checks.hpp"
@@ -19,9 +21,9 @@ TEST_CASE("trot: swing feet reach the step height and stance feet stay put", "[t
   // horizon, mid-swing at node 41), RF/LH swing t in [0.11, 0.37) s (nodes 0..16, mid-swing 6) -
   // both pairs lift, one from the measured stance start, and LF/RH touch down at node 50.
   const double t0 = 0.2;
-  const ocp::TrotParams gait;
-  const ocp::Reference ref = ocp::trotReference(robot, md, settings.nodes, settings.dt, t0, gait);
   const Eigen::VectorXd q0 = robot.nominalConfiguration();
+  testing::ShippedGait gait(robot, md, settings.nodes, settings.dt);
+  const ocp::Reference ref = gait.at(t0);
   const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(md.nv);
   const ocp::SolveResult r = solver.solve(q0, v0, ref, ocp::makeParameters(problem), ocp::StartMode::Cold);
   INFO("status " << r.status << ", iterations " << r.iterations << ", violation " << r.primal_infeasibility);
@@ -67,8 +69,8 @@ TEST_CASE("trot: swing feet reach the step height and stance feet stay put", "[t
     INFO(os.str());
     REQUIRE(swung);
     // Step height 0.1 m reference, tracked by a soft cost (weight 5000 / m^2 on z): within 1 cm.
-    CHECK(peak >= gait.step_height - 0.01);
-    CHECK(peak <= gait.step_height + 0.01);
+    CHECK(peak >= gait.generator().stepHeight() - 0.01);
+    CHECK(peak <= gait.generator().stepHeight() + 0.01);
     // The stance rows impose zero foot velocity at every node; semi-implicit Euler moves the foot
     // only to second order in dt: below 1 mm over a stance.
     CHECK(slip <= 1e-3);

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "common/gait_reference.hpp"
 #include "runtime_test_util.hpp"
 #include "ocp/packing.hpp"
 
@@ -63,7 +64,7 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       CHECK_THROWS_AS(ocp::packParameters(p, bad, buf.data()), std::invalid_argument);
     }
     const model::Model& md = problems[0].model;
-    ocp::Reference r = ocp::trotReference(run.robot, md, 7, 0.01, 0.3), back = ocp::referenceLike(md, 7);
+    ocp::Reference r = testing::ShippedGait(run.robot, md, 7, 0.01).at(0.3), back = ocp::referenceLike(md, 7);
     randomize(r.base_position, rng);
     randomize(r.posture, rng);
     for (std::size_t e = 0; e < r.end_effector_active.size(); ++e) r.end_effector_active[e] = e % 2 == 0;

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "admm/admm.hpp"
+#include "common/gait_reference.hpp"
 #include "runtime/process_runtime.hpp"
 #include "runtime_test_util.hpp"
 
@@ -45,13 +46,14 @@ Trace drive(admm::AdmmDriver& d, const runtime::Run& run) {
   Eigen::VectorXd q = run.robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   q[2] -= 0.01;  // not the reference: the first solves have work to do
   const double dt = run.ocp.dt;
-  ocp::Reference ref = ocp::trotReference(run.robot, md, kNodes, dt, 0.2);
+  testing::ShippedGait gait(run.robot, md, kNodes, dt);
+  ocp::Reference ref = gait.at(0.2);
   REQUIRE(d.initialize(q, v, ref));
   record(d, t);
   for (int step = 0; step < 5; ++step) {
     if (step == 3) {
       d.mergedState(1, q, v);
-      ref = ocp::trotReference(run.robot, md, kNodes, dt, 0.2 + dt);
+      ref = gait.at(0.2 + dt);
       d.shift(ref);
     }
     const admm::IterationRecord r = d.iterate(q, v, ref);
