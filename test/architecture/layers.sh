@@ -19,10 +19,11 @@ declare -A allowed=(
   [lcmtypes]="splitmpc"
   [ocp]="model kkt"
   [admm]="model ocp"
+  [gait]="model ocp"
   [runtime]="model ocp admm ipc"
-  [coordinator]="model ocp admm ipc runtime lcmtypes splitmpc"
+  [coordinator]="model ocp admm gait ipc runtime lcmtypes splitmpc"
   [simulator]="model lcmtypes splitmpc"
-  [operator]="model ocp coordinator lcmtypes splitmpc"
+  [operator]="model ocp gait lcmtypes splitmpc"
 )
 checked=0
 for folder in "${!allowed[@]}"; do
