@@ -110,6 +110,7 @@ endif()
 # ---------------------------------------------------------------------------
 add_subdirectory(lcmtypes)
 add_subdirectory(model)
+add_subdirectory(app)
 add_subdirectory(simulator)
 add_subdirectory(ipc)
 add_subdirectory(kkt)

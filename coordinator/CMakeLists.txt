@@ -5,4 +5,4 @@ target_link_libraries(splitmpc_coordinator PUBLIC splitmpc_admm splitmpc_gait sp
 
 add_executable(splitmpc_coordinator_exe splitmpc_coordinator_main.cpp)
 set_target_properties(splitmpc_coordinator_exe PROPERTIES OUTPUT_NAME splitmpc_coordinator)
-target_link_libraries(splitmpc_coordinator_exe PRIVATE splitmpc_coordinator splitmpc_runtime splitmpc_lcm)
+target_link_libraries(splitmpc_coordinator_exe PRIVATE splitmpc_coordinator splitmpc_runtime splitmpc_lcm splitmpc_app)

@@ -22,6 +22,7 @@
 #include <optional>
 #include <string>
 
+#include "app/program.hpp"
 #include "coordinator/mpc_controller.hpp"
 #include "splitmpc/lcmt_user_command.hpp"
 #include "coordinator/stand_controller.hpp"
@@ -37,11 +38,6 @@
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) {
-  g_stop = 1;
-  splitmpc::ipc::removeOwnedSegmentsFromSignal();
-}
 
 const char* kUsage =
     "usage: splitmpc_coordinator [options]\n"
@@ -173,7 +169,7 @@ struct Loop {
     }
   }
   void onState(const splitmpc::lcmt_robot_state& state) {
-    if (!failure.empty() || g_stop) return;
+    if (!failure.empty() || splitmpc::app::stopRequested()) return;
     if (state.seq <= last_seq) {  // the lockstep simulator repeats an unanswered state
       ++repeated;
       return;
@@ -224,14 +220,7 @@ int main(int argc, char** argv) {
   std::string summary_path, cycle_csv, joint_csv;
   std::size_t record_cycles = 30000;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      }
-      if (i + 1 >= argc) throw splitmpc::ConfigError(a + ": missing value");
-      const std::string v = argv[++i];
+    const bool go = splitmpc::app::forEachOption(argc, argv, kUsage, [&](const std::string& a, const std::string& v) {
       if (a == "--robot") robot_name = v;
       else if (a == "--mode") mode = v;
       else if (a == "--partition") partition = v;
@@ -261,7 +250,8 @@ int main(int argc, char** argv) {
       else if (a == "--solver-timeout") solver_timeout_ms = number(a, v, 10, 1e6);
       else if (a == "--lcm-url") url = v;
       else throw splitmpc::ConfigError(a + ": unknown option");
-    }
+    });
+    if (!go) return 0;
     if (mode != "stand" && mode != "distributed" && mode != "centralized")
       throw splitmpc::ConfigError("--mode: '" + mode + "' (expected distributed, centralized or stand)");
     if (mode != "stand") {
@@ -284,11 +274,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
+  // SIGINT, SIGTERM and SIGHUP end the run; the segment is removed in the handler already.
+  splitmpc::app::stopOnSignals(&splitmpc::ipc::removeOwnedSegmentsFromSignal);
 
   std::unique_ptr<splitmpc::runtime::ProcessRuntime> rt;
   std::unique_ptr<splitmpc::runtime::CpuLatencyRequest> latency;
@@ -370,13 +357,13 @@ int main(int argc, char** argv) {
     std::cout << "splitmpc_coordinator: ready, robot " << robot.name << ", mode " << mode << ", listening on "
               << splitmpc::lcm_net::kRobotStateChannel << std::endl;
     const auto start = std::chrono::steady_clock::now();
-    while (!g_stop && loop.failure.empty()) {
+    while (!splitmpc::app::stopRequested() && loop.failure.empty()) {
       // Wait for a message, take every one that is queued, then answer the newest state.
       splitmpc::lcmio::handleQueued(lcm, 100);
       loop.answerPending();
       if (duration > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration)) break;
     }
-    if (!loop.failure.empty() && !g_stop) {
+    if (!loop.failure.empty() && !splitmpc::app::stopRequested()) {
       std::cerr << "splitmpc_coordinator: " << loop.failure << "\n";
       code = 1;
     }
@@ -439,7 +426,7 @@ int main(int argc, char** argv) {
     std::cerr << "splitmpc_coordinator: " << e.what() << "\n";
     code = 2;
   } catch (const std::exception& e) {
-    if (!g_stop) {
+    if (!splitmpc::app::stopRequested()) {
       std::cerr << "splitmpc_coordinator: " << e.what() << "\n";
       code = 1;
     }

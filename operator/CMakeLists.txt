@@ -8,4 +8,4 @@ target_link_libraries(splitmpc_operator PUBLIC splitmpc_gait splitmpc_lcmtypes P
 target_compile_definitions(splitmpc_operator PRIVATE SPLITMPC_OPERATOR_CONFIG_DIR="${SPLITMPC_CONFIG_DIR}")
 
 add_executable(splitmpc_teleop splitmpc_teleop_main.cpp)
-target_link_libraries(splitmpc_teleop PRIVATE splitmpc_operator splitmpc_lcm)
+target_link_libraries(splitmpc_teleop PRIVATE splitmpc_operator splitmpc_lcm splitmpc_app)

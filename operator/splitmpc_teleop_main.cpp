@@ -18,6 +18,7 @@
 #include <iostream>
 #include <string>
 
+#include "app/program.hpp"
 #include "gait/gait.hpp"
 #include "lcmtypes/decode_checked.hpp"
 #include "lcmtypes/lcm_network.hpp"
@@ -29,8 +30,6 @@
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
 
 const char* kUsage =
     "usage: splitmpc_teleop [options]   (in a terminal; scripts/teleop starts it beside scripts/demo)\n"
@@ -106,21 +105,15 @@ int main(int argc, char** argv) {
   splitmpc::teleop::TeleopSettings settings;
   splitmpc::model::RobotDescription robot;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      }
-      if (i + 1 >= argc) throw splitmpc::ConfigError(a + ": missing value");
-      const std::string v = argv[++i];
+    const bool go = splitmpc::app::forEachOption(argc, argv, kUsage, [&](const std::string& a, const std::string& v) {
       if (a == "--robot") robot_name = v;
       else if (a == "--gait-config") gait_config = v;
       else if (a == "--gait") gait = v;
       else if (a == "--config") teleop_config = v;
       else if (a == "--lcm-url") url = v;
       else throw splitmpc::ConfigError(a + ": unknown option");
-    }
+    });
+    if (!go) return 0;
     gait_settings = splitmpc::gait::loadGaitSettings(gait_config);
     if (!gait.empty()) {
       gait_settings.gait = gait;
@@ -136,12 +129,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGINT, &sa, nullptr);
-  ::sigaction(SIGTERM, &sa, nullptr);
-  ::sigaction(SIGHUP, &sa, nullptr);
+  splitmpc::app::stopOnSignals();
 
   long sent = 0;
   splitmpc::lcmt_user_command last{};
@@ -165,7 +153,7 @@ int main(int argc, char** argv) {
       splitmpc::teleop::KeyDecoder decoder;
       auto next_publish = std::chrono::steady_clock::now(), next_refresh = next_publish;
       bool quit = false;
-      while (!quit && !g_stop) {
+      while (!quit && !splitmpc::app::stopRequested()) {
         const auto now = std::chrono::steady_clock::now();
         const auto wait = std::min(next_publish, next_refresh) - now;
         const int timeout_ms = std::max(0, static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(wait).count()));

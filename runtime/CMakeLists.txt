@@ -14,7 +14,7 @@ target_link_libraries(splitmpc_solver_service PUBLIC splitmpc_run_config)
 
 add_executable(splitmpc_subsystem_solver_exe splitmpc_subsystem_solver_main.cpp)
 set_target_properties(splitmpc_subsystem_solver_exe PROPERTIES OUTPUT_NAME splitmpc_subsystem_solver)
-target_link_libraries(splitmpc_subsystem_solver_exe PRIVATE splitmpc_solver_service)
+target_link_libraries(splitmpc_subsystem_solver_exe PRIVATE splitmpc_solver_service splitmpc_app)
 
 add_library(splitmpc_runtime
   shm_transport.cpp

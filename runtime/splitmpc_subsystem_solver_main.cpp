@@ -7,6 +7,7 @@
 #include <iostream>
 #include <string>
 
+#include "app/program.hpp"
 #include "ipc/layout_spec.hpp"
 #include "model/config_error.hpp"
 #include "runtime/solver_service.hpp"
@@ -14,9 +15,6 @@
 #include "ocp/settings.hpp"
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
 
 const char* kUsage =
     "usage: splitmpc_subsystem_solver --run-id ID --subsystem NAME [options]\n"
@@ -50,14 +48,7 @@ int main(int argc, char** argv) {
   splitmpc::runtime::ServiceOptions options;
   int core = -1;
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        std::cout << kUsage;
-        return 0;
-      }
-      if (i + 1 >= argc) throw splitmpc::ConfigError(a + ": missing value");
-      const std::string v = argv[++i];
+    const bool go = splitmpc::app::forEachOption(argc, argv, kUsage, [&](const std::string& a, const std::string& v) {
       if (a == "--run-id") options.run_id = v;
       else if (a == "--subsystem") options.subsystem = v;
       else if (a == "--robot") config.robot_yaml = v;
@@ -73,19 +64,15 @@ int main(int argc, char** argv) {
       } else {
         throw splitmpc::ConfigError(a + ": unknown option");
       }
-    }
+    });
+    if (!go) return 0;
     if (options.run_id.empty() || options.subsystem.empty())
       throw splitmpc::ConfigError("--run-id and --subsystem are required");
   } catch (const std::exception& e) {
     std::cerr << "splitmpc_subsystem_solver: " << e.what() << "\n" << kUsage;
     return 2;
   }
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  ::sigaction(SIGTERM, &sa, nullptr);
-  ::sigaction(SIGINT, &sa, nullptr);
-  options.stop = &g_stop;
+  options.stop = splitmpc::app::stopOnSignals();
   options.log = &std::cerr;
   try {
     if (core >= 0) splitmpc::runtime::pinToCore(core);

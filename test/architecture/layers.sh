@@ -14,16 +14,17 @@ fail=0
 # folder -> the folders it may include (splitmpc/ is the generated LCM types' include prefix).
 declare -A allowed=(
   [model]=""
+  [app]="model"
   [kkt]=""
   [ipc]=""
   [lcmtypes]="splitmpc"
   [ocp]="model kkt"
   [admm]="model ocp"
   [gait]="model ocp"
-  [runtime]="model ocp admm ipc"
-  [coordinator]="model ocp admm gait ipc runtime lcmtypes splitmpc"
-  [simulator]="model lcmtypes splitmpc"
-  [operator]="model ocp gait lcmtypes splitmpc"
+  [runtime]="model ocp admm ipc app"
+  [coordinator]="model ocp admm gait ipc runtime lcmtypes splitmpc app"
+  [simulator]="model lcmtypes splitmpc app"
+  [operator]="model ocp gait lcmtypes splitmpc app"
 )
 checked=0
 for folder in "${!allowed[@]}"; do
