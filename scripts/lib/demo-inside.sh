@@ -26,7 +26,9 @@ if [ -n "$lcmlog" ]; then
   children+=($!)
   echo $! >> "$logs/pids"
 fi
-rm -f "$logs/simulator.json" "$logs/coordinator.json" "$logs/summary.json"
+# A log left in LOGDIR by an earlier run goes first: the readiness check below must not read its
+# "ready" line before the coordinator's redirection has emptied the file.
+rm -f "$logs/simulator.json" "$logs/coordinator.json" "$logs/summary.json" "$logs/coordinator.log" "$logs/simulator.log"
 # The run's shared-memory segment is /dev/shm/splitmpc_RUN-ID: an explicit id (unless the caller
 # gives one) so that a segment left by a killed coordinator can be found and removed below.
 run_id=demo_$$
