@@ -119,7 +119,7 @@ add_subdirectory(admm)
 add_subdirectory(gait)
 add_subdirectory(coordinator)
 add_subdirectory(runtime)
-add_subdirectory(operator)
+add_subdirectory(teleop)
 add_subdirectory(bench)
 
 if(SPLITMPC_BUILD_TESTS)

@@ -1,4 +1,4 @@
-# The keyboard controller (scripts/teleop, operator/command.hpp). Every key optional; unknown keys
+# The keyboard controller (scripts/teleop, teleop/command.hpp). Every key optional; unknown keys
 # refused. Its limits are the coordinator's: config/gait.yaml's max_velocity, max_yaw_rate and
 # base_height_limits (or the file given to both with --gait-config).
 velocity_step: 0.1     # m/s per press of w/s (forward) and a/d (lateral), > 0

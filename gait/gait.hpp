@@ -36,7 +36,7 @@ struct GaitSettings {
   double base_height = 0.0;            // m; 0 = the robot's nominal height
   // Limits of the command, wherever it comes from (the gait file, the coordinator's command line,
   // lcmt_user_command on USER_COMMAND): a command outside them is refused. The keyboard
-  // controller (operator/) steps within the same limits, read from the same file.
+  // controller (teleop/) steps within the same limits, read from the same file.
   Eigen::Vector2d max_velocity{2.0, 2.0};  // m/s, largest |forward|, |lateral|, >= 0
   double max_yaw_rate = 3.0;               // rad/s, largest |yaw rate|, >= 0
   double min_base_height = 0.0;            // m, range of a base_height other than 0 (nominal),

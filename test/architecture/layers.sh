@@ -24,7 +24,7 @@ declare -A allowed=(
   [runtime]="model ocp admm ipc app"
   [coordinator]="model ocp admm gait ipc runtime lcmtypes splitmpc app"
   [simulator]="model lcmtypes splitmpc app"
-  [operator]="model ocp gait lcmtypes splitmpc app"
+  [teleop]="model ocp gait lcmtypes splitmpc app"
 )
 checked=0
 for folder in "${!allowed[@]}"; do

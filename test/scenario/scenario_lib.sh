@@ -1,5 +1,5 @@
 # Shared by the scenario scripts that run the demo's process set through scripts/lib/demo-inside.sh
-# (test/scenario/mpc_loop.sh, test/operator/session.sh); sourced, needs `fail`.
+# (test/scenario/mpc_loop.sh, test/teleop/session.sh); sourced, needs `fail`.
 #
 # check_run NAME DIR RUN_ID STATES: after a lockstep run whose launcher output is DIR/out.txt (logs
 # in DIR): every one of STATES states answered exactly once, the simulator completed, the

@@ -1,12 +1,12 @@
-// operator/screen: telemetry and robot state summarised, and the screen's text.
+// teleop/screen: telemetry and robot state summarised, and the screen's text.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <string>
 
 #include "gait/gait.hpp"
-#include "operator/command.hpp"
-#include "operator/screen.hpp"
+#include "teleop/command.hpp"
+#include "teleop/screen.hpp"
 
 using namespace splitmpc;
 using Catch::Matchers::Contains;

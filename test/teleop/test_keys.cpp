@@ -1,10 +1,10 @@
-// operator/keys: bytes of a raw terminal to keys.
+// teleop/keys: bytes of a raw terminal to keys.
 #include <catch2/catch.hpp>
 
 #include <string>
 #include <vector>
 
-#include "operator/keys.hpp"
+#include "teleop/keys.hpp"
 
 using splitmpc::teleop::Key;
 using splitmpc::teleop::KeyDecoder;

@@ -1,4 +1,4 @@
-#include "operator/keys.hpp"
+#include "teleop/keys.hpp"
 
 namespace splitmpc::teleop {
 

@@ -2,7 +2,7 @@
 // operator's command (lcmt_user_command on USER_COMMAND) on every change and publish_rate times a
 // second, and shows on one refreshed screen the command, the robot's measured motion
 // (ROBOT_STATE) and the coordinator's telemetry (MPC_TELEMETRY). Thin main: command line,
-// terminal, LCM, signals; keys, command and screen live in the splitmpc_operator library.
+// terminal, LCM, signals; keys, command and screen live in the splitmpc_teleop_core library.
 // q, Ctrl-C (a byte in raw mode), SIGINT, SIGTERM or SIGHUP: sends a stop command (velocity and yaw
 // rate 0, the rest unchanged), restores the terminal and exits 0.
 #include <lcm/lcm-cpp.hpp>
@@ -24,9 +24,9 @@
 #include "lcmtypes/lcm_network.hpp"
 #include "model/config_error.hpp"
 #include "model/robot_description.hpp"
-#include "operator/command.hpp"
-#include "operator/keys.hpp"
-#include "operator/screen.hpp"
+#include "teleop/command.hpp"
+#include "teleop/keys.hpp"
+#include "teleop/screen.hpp"
 
 namespace {
 

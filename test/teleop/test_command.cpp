@@ -1,4 +1,4 @@
-// operator/command: the command the keys make, within the coordinator's limits; config/teleop.yaml.
+// teleop/command: the command the keys make, within the coordinator's limits; config/teleop.yaml.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -15,7 +15,7 @@
 #include "model/config_error.hpp"
 #include "model/model.hpp"
 #include "model/robot_description.hpp"
-#include "operator/command.hpp"
+#include "teleop/command.hpp"
 #include "ocp/settings.hpp"
 
 using namespace splitmpc;

@@ -69,7 +69,7 @@ mkdir -p "$dir"
 SPLITMPC_BUILD=$build scripts/netns-run bash -c '
   dir=$1 build=$2 id=$3 robot=$4 clock=$5 end=$6
   shift 6
-  "$build/test/operator/splitmpc_test_operator_session_driver" "$dir" "$end" "$build/operator/splitmpc_teleop" \
+  "$build/test/teleop/splitmpc_test_teleop_session_driver" "$dir" "$end" "$build/teleop/splitmpc_teleop" \
     --robot "$robot" --gait stand -- "$@" > "$dir/driver.txt" 2>&1 &
   driver=$!
   bash scripts/lib/demo-inside.sh "$dir" "$robot" "" --run-id "$id" --joint-csv "$dir/joints.csv" \

@@ -12,7 +12,7 @@
 
 #include "gait/gait.hpp"
 #include "model/robot_description.hpp"
-#include "operator/keys.hpp"
+#include "teleop/keys.hpp"
 #include "splitmpc/lcmt_user_command.hpp"
 
 namespace splitmpc::teleop {

@@ -1,4 +1,4 @@
-#include "operator/screen.hpp"
+#include "teleop/screen.hpp"
 
 #include <cmath>
 #include <cstdio>

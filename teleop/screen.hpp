@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "operator/command.hpp"
+#include "teleop/command.hpp"
 #include "splitmpc/lcmt_mpc_telemetry.hpp"
 #include "splitmpc/lcmt_robot_state.hpp"
 

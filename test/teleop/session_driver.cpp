@@ -1,8 +1,8 @@
-// The operator's side of the scripted session (test/operator/session.sh): starts splitmpc_teleop on
+// The operator's side of the scripted session (test/teleop/session.sh): starts splitmpc_teleop on
 // a pseudo-terminal (forkpty), types a fixed key sequence at fixed simulated times (the sim time of
 // the last ROBOT_STATE, so that the keys land at the same point of the lockstep run whatever the
 // machine's speed), records every USER_COMMAND message with that sim time, then quits with q.
-//   splitmpc_test_operator_session_driver OUT_DIR END_S TELEOP [TELEOP-ARGS...] -- T=KEYS...
+//   splitmpc_test_teleop_session_driver OUT_DIR END_S TELEOP [TELEOP-ARGS...] -- T=KEYS...
 // T: simulated seconds; KEYS: the bytes typed at once. Writes OUT_DIR/user_commands.csv (sim_time,
 // vx, vy, yaw_rate, base_height, gait, has_ee_target, wall_time: steady-clock seconds since the
 // driver started), OUT_DIR/keys.csv (sim_time, keys as typed),
@@ -68,7 +68,7 @@ int fail(const std::string& why) {
 
 int main(int argc, char** argv) {
   if (argc < 5) {
-    std::cerr << "usage: splitmpc_test_operator_session_driver OUT_DIR END_S TELEOP [ARGS...] -- T=KEYS...\n";
+    std::cerr << "usage: splitmpc_test_teleop_session_driver OUT_DIR END_S TELEOP [ARGS...] -- T=KEYS...\n";
     return 2;
   }
   const std::string out = argv[1];

@@ -1,4 +1,4 @@
-#include "operator/command.hpp"
+#include "teleop/command.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -49,7 +49,7 @@ TeleopSettings loadTeleopSettings(const std::string& path) {
   return s;
 }
 
-std::string defaultTeleopSettingsPath() { return std::string(SPLITMPC_OPERATOR_CONFIG_DIR) + "/teleop.yaml"; }
+std::string defaultTeleopSettingsPath() { return std::string(SPLITMPC_TELEOP_CONFIG_DIR) + "/teleop.yaml"; }
 
 RobotNominal robotNominal(const model::RobotDescription& robot) {
   const ocp::Reference r = ocp::standingReference(robot, model::buildModel(robot), 1);
