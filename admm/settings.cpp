@@ -12,11 +12,11 @@ namespace splitmpc::admm {
 
 namespace {
 
-using yaml::at;
-using yaml::boolean;
-using yaml::integer;
-using yaml::number;
-using yaml::onlyKeys;
+using model::yaml::at;
+using model::yaml::boolean;
+using model::yaml::integer;
+using model::yaml::number;
+using model::yaml::onlyKeys;
 
 constexpr double kGoldenRatio = 1.6180339887498949;  // (1 + sqrt 5) / 2: the bound of the dual step
 
@@ -56,7 +56,7 @@ AdmmSettings forRobot(AdmmSettings settings, const model::RobotDescription& robo
 }
 
 AdmmSettings loadAdmmSettings(const std::string& path) {
-  const YAML::Node root = yaml::loadFile(path, "an ADMM settings YAML");
+  const YAML::Node root = model::yaml::loadFile(path, "an ADMM settings YAML");
   AdmmSettings s;
   s.source = path;
   if (root.IsNull()) return s;

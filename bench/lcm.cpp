@@ -26,7 +26,7 @@ std::vector<double> roundTrips(const std::string& url, int n, int warmup) {
   lcm::LCM lcm(url);
   if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + url);
   std::mt19937_64 rng(7);
-  splitmpc::lcmt_robot_state msg = splitmpc::lcm_net::sampleRobotState(rng);
+  splitmpc::lcmt_robot_state msg = splitmpc::lcmtypes::sampleRobotState(rng);
   msg.num_joints = 12;
   msg.nq = 19;
   msg.nv = 18;
@@ -37,13 +37,13 @@ std::vector<double> roundTrips(const std::string& url, int n, int warmup) {
   msg.contact.assign(4, 1);
   msg.contact_force_z.assign(4, 50.0);
   Sink sink;
-  lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Sink::handle, &sink);
+  lcm.subscribe(splitmpc::lcmtypes::kRobotStateChannel, &Sink::handle, &sink);
   std::vector<double> us;
   us.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n + warmup; ++i) {
     const int before = sink.received;
     const auto t0 = Clock::now();
-    lcm.publish(splitmpc::lcm_net::kRobotStateChannel, &msg);
+    lcm.publish(splitmpc::lcmtypes::kRobotStateChannel, &msg);
     while (sink.received == before)
       if (lcm.handleTimeout(1000) <= 0) throw std::runtime_error("message lost on " + url);
     const auto t1 = Clock::now();
@@ -60,9 +60,9 @@ int main(int argc, char** argv) {
   bench::pinToCore(0);
   bench::Report report("lcm", 1);
   try {
-    lcm_net::requireSafeLcmUrl(lcm_net::kDefaultUdpmUrl);
+    lcmtypes::requireSafeLcmUrl(lcmtypes::kDefaultUdpmUrl);
     for (const auto& [name, url] : {std::pair<std::string, std::string>{"memq", "memq://"},
-                                    {"udpm", lcm_net::kDefaultUdpmUrl}}) {
+                                    {"udpm", lcmtypes::kDefaultUdpmUrl}}) {
       const auto s = bench::summarize(roundTrips(url, 5000, 200));
       report.add("lcm." + name + "_roundtrip_p50_us", s.p50, "us", "robot_state, 18 dof, publish to handler");
       report.add("lcm." + name + "_roundtrip_p99_us", s.p99, "us");

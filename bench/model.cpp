@@ -96,9 +96,9 @@ void benchRobot(const std::string& name, bench::Report& report) {
   });
 
   // MuJoCo on the same states (converted once, outside the timing).
-  sim::MjModelPtr m = sim::loadMujocoModel(robot);
-  sim::MjDataPtr d(mj_makeData(m.get()));
-  const sim::MujocoMap map = sim::mapMujocoModel(*m, robot);
+  simulator::MjModelPtr m = simulator::loadMujocoModel(robot);
+  simulator::MjDataPtr d(mj_makeData(m.get()));
+  const simulator::MujocoMap map = simulator::mapMujocoModel(*m, robot);
   std::vector<std::vector<mjtNum>> qpos(kStates, std::vector<mjtNum>(static_cast<std::size_t>(m->nq)));
   std::vector<std::vector<mjtNum>> qvel(kStates, std::vector<mjtNum>(static_cast<std::size_t>(m->nv)));
   std::vector<std::vector<mjtNum>> qacc(kStates, std::vector<mjtNum>(static_cast<std::size_t>(m->nv)));

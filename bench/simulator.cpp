@@ -55,11 +55,11 @@ int main(int argc, char** argv) {
   splitmpc::bench::Report report("simulator", 1);
   for (const std::string name : {"quadruped", "quadruped_arm"}) {
     const auto robot = splitmpc::model::loadRobotDescription(splitmpc::model::robotYamlPath(name));
-    splitmpc::sim::SimulatorConfig cfg;
+    splitmpc::simulator::SimulatorConfig cfg;
     cfg.lcm_url = "memq://";
     cfg.push.enabled = true;  // the paper's disturbances: the robot moves, contacts change
     lcm::LCM lcm(cfg.lcm_url);
-    splitmpc::sim::Simulator sim(robot, cfg, lcm);
+    splitmpc::simulator::Simulator sim(robot, cfg, lcm);
     Controller ctl(lcm, robot);
     sim.run(0.5);  // settle; warm caches
     ctl.periods_us.clear();
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const auto result = sim.run(sim_seconds);
     const double wall = seconds(t0, Clock::now());
-    if (result.reason != splitmpc::sim::StopReason::Completed) {
+    if (result.reason != splitmpc::simulator::StopReason::Completed) {
       std::fprintf(stderr, "bench simulator: %s: %s\n", name.c_str(), result.message.c_str());
       return 1;
     }

@@ -120,7 +120,7 @@ struct Loop {
   long answered = 0, refused = 0, repeated = 0, early = 0, user_commands = 0, user_refused = 0, garbage = 0;
   int64_t last_seq = -1;
   std::string failure;
-  splitmpc::lcmio::LatestMessage<splitmpc::lcmt_robot_state> states;  // the newest state not yet answered
+  splitmpc::lcmtypes::LatestMessage<splitmpc::lcmt_robot_state> states;  // the newest state not yet answered
   splitmpc::lcmt_user_command user_msg, last_taken;
   double last_sim_time = 0.0;  // s, of the last state answered
   static bool sameCommand(const splitmpc::lcmt_user_command& a, const splitmpc::lcmt_user_command& b) {
@@ -141,7 +141,7 @@ struct Loop {
     if (const splitmpc::lcmt_robot_state* s = states.take()) onState(*s);
   }
   void onUserCommandRaw(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), user_msg) < 0) {
+    if (splitmpc::lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), user_msg) < 0) {
       if (++garbage <= 10) std::cerr << "splitmpc_coordinator: undecodable packet on " << channel << " dropped\n";
       return;
     }
@@ -195,8 +195,8 @@ struct Loop {
     }
     last_seq = state.seq;
     last_sim_time = state.sim_time;
-    lcm.publish(splitmpc::lcm_net::kJointCommandChannel, mpc ? &mpc->command() : &stand->command());
-    if (mpc) lcm.publish(splitmpc::lcm_net::kTelemetryChannel, &mpc->telemetry());
+    lcm.publish(splitmpc::lcmtypes::kJointCommandChannel, mpc ? &mpc->command() : &stand->command());
+    if (mpc) lcm.publish(splitmpc::lcmtypes::kTelemetryChannel, &mpc->telemetry());
     ++answered;
   }
 };
@@ -204,7 +204,7 @@ struct Loop {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string robot_name = "quadruped", mode = "distributed", url = splitmpc::lcm_net::kDefaultUdpmUrl;
+  std::string robot_name = "quadruped", mode = "distributed", url = splitmpc::lcmtypes::kDefaultUdpmUrl;
   std::string partition, gait, gait_config = splitmpc::gait::defaultGaitSettingsPath(), cores_text, run_id = "coord_" + std::to_string(::getpid()), log_dir;
   splitmpc::runtime::RunConfig config;
   config.ocp_yaml = splitmpc::ocp::defaultOcpSettingsPath();
@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
     mpc_settings.period = period;
     if (kp_set) stand.kp = mpc_settings.kp = kp;
     if (kd_set) stand.kd = mpc_settings.kd = kd;
-    splitmpc::lcm_net::requireSafeLcmUrl(url);
+    splitmpc::lcmtypes::requireSafeLcmUrl(url);
     splitmpc::ipc::segmentName(run_id);  // validates the run id
   } catch (const std::exception& e) {
     std::cerr << "splitmpc_coordinator: " << e.what() << "\n" << kUsage;
@@ -352,14 +352,14 @@ int main(int argc, char** argv) {
     lcm::LCM lcm(url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + url);
     Loop loop{stand_controller.get(), mpc.get(), lcm, period};
-    lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Loop::onStateRaw, &loop);
-    lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Loop::onUserCommandRaw, &loop);
+    lcm.subscribe(splitmpc::lcmtypes::kRobotStateChannel, &Loop::onStateRaw, &loop);
+    lcm.subscribe(splitmpc::lcmtypes::kUserCommandChannel, &Loop::onUserCommandRaw, &loop);
     std::cout << "splitmpc_coordinator: ready, robot " << robot.name << ", mode " << mode << ", listening on "
-              << splitmpc::lcm_net::kRobotStateChannel << std::endl;
+              << splitmpc::lcmtypes::kRobotStateChannel << std::endl;
     const auto start = std::chrono::steady_clock::now();
     while (!splitmpc::app::stopRequested() && loop.failure.empty()) {
       // Wait for a message, take every one that is queued, then answer the newest state.
-      splitmpc::lcmio::handleQueued(lcm, 100);
+      splitmpc::lcmtypes::handleQueued(lcm, 100);
       loop.answerPending();
       if (duration > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration)) break;
     }

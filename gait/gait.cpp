@@ -83,11 +83,11 @@ void validateGaitSettings(const GaitSettings& s) {
 }
 
 GaitSettings loadGaitSettings(const std::string& path) {
-  const YAML::Node root = yaml::loadFile(path, "a gait settings YAML");
+  const YAML::Node root = model::yaml::loadFile(path, "a gait settings YAML");
   GaitSettings s;
   s.source = path;
   if (root.IsNull()) return s;
-  using namespace yaml;
+  using namespace model::yaml;
   onlyKeys(path, root, "", {"gait", "duty_factor", "step_frequency_froude", "step_height_ratio", "velocity", "yaw_rate",
                            "base_height", "ee_task", "spiral_radius", "spiral_period", "max_velocity", "max_yaw_rate",
                            "base_height_limits"});

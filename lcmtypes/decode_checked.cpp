@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-namespace splitmpc::lcmio {
+namespace splitmpc::lcmtypes {
 
 namespace {
 
@@ -122,4 +122,4 @@ int decodeChecked(const void* data, int size, lcmt_mpc_telemetry& out) {
   return decodeIfFits(l, data, size, out);
 }
 
-}  // namespace splitmpc::lcmio
+}  // namespace splitmpc::lcmtypes

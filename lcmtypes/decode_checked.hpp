@@ -15,7 +15,7 @@
 #include "splitmpc/lcmt_robot_state.hpp"
 #include "splitmpc/lcmt_user_command.hpp"
 
-namespace splitmpc::lcmio {
+namespace splitmpc::lcmtypes {
 
 /// Decodes the `size` bytes at `data` into `out` as out.decode(data, 0, size) does (in place: a
 /// message of the same sizes as the last one allocates nothing) and returns the bytes used; returns
@@ -26,4 +26,4 @@ int decodeChecked(const void* data, int size, lcmt_user_command& out);
 int decodeChecked(const void* data, int size, lcmt_joint_command& out);
 int decodeChecked(const void* data, int size, lcmt_mpc_telemetry& out);
 
-}  // namespace splitmpc::lcmio
+}  // namespace splitmpc::lcmtypes

@@ -16,7 +16,7 @@
 
 #include "lcmtypes/decode_checked.hpp"
 
-namespace splitmpc::lcmio {
+namespace splitmpc::lcmtypes {
 
 template <class Message>
 class LatestMessage {
@@ -65,4 +65,4 @@ inline int handleQueued(lcm::LCM& lcm, int timeout_ms, int max_queued = 1000) {
   return n;
 }
 
-}  // namespace splitmpc::lcmio
+}  // namespace splitmpc::lcmtypes

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 
-namespace splitmpc::lcm_net {
+namespace splitmpc::lcmtypes {
 
 bool networkIsIsolated(std::string* interfaces, const std::string& proc_net_dev) {
   std::ifstream in(proc_net_dev);
@@ -40,4 +40,4 @@ void requireSafeLcmUrl(const std::string& url, const std::string& proc_net_dev) 
                            "]; run it under scripts/netns-run, or use memq:// in-process");
 }
 
-}  // namespace splitmpc::lcm_net
+}  // namespace splitmpc::lcmtypes

@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace splitmpc::lcm_net {
+namespace splitmpc::lcmtypes {
 
 /// Channel names (one message type each).
 inline constexpr const char* kRobotStateChannel = "ROBOT_STATE";     ///< lcmt_robot_state
@@ -27,4 +27,4 @@ bool networkIsIsolated(std::string* interfaces = nullptr, const std::string& pro
 /// `proc_net_dev` as for networkIsIsolated.
 void requireSafeLcmUrl(const std::string& url, const std::string& proc_net_dev = "/proc/self/net/dev");
 
-}  // namespace splitmpc::lcm_net
+}  // namespace splitmpc::lcmtypes

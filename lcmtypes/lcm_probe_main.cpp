@@ -39,7 +39,7 @@ double number(const char* flag, const char* text, double lo, double hi) {
 
 int main(int argc, char** argv) {
   using namespace splitmpc;
-  std::string url = lcm_net::kDefaultUdpmUrl;
+  std::string url = lcmtypes::kDefaultUdpmUrl;
   double rate = 10.0, duration = 10.0;
   unsigned long seed = 1;
   bool garbage = false;
@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     else usage("unknown option " + a);
   }
   try {
-    lcm_net::requireSafeLcmUrl(url);
+    lcmtypes::requireSafeLcmUrl(url);
   } catch (const std::exception& e) {
     std::cerr << "splitmpc_lcm_probe: " << e.what() << "\n";
     return 2;
@@ -72,14 +72,14 @@ int main(int argc, char** argv) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
   long published = 0;
   for (auto next = std::chrono::steady_clock::now(); next < end; next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period)) {
-    const auto state = lcm_net::sampleRobotState(rng);
-    const auto command = lcm_net::sampleJointCommand(rng);
-    const auto user = lcm_net::sampleUserCommand(rng);
-    const auto telemetry = lcm_net::sampleTelemetry(rng);
-    bool ok = lcm.publish(lcm_net::kRobotStateChannel, &state) == 0;
-    ok = lcm.publish(lcm_net::kJointCommandChannel, &command) == 0 && ok;
-    ok = lcm.publish(lcm_net::kUserCommandChannel, &user) == 0 && ok;
-    ok = lcm.publish(lcm_net::kTelemetryChannel, &telemetry) == 0 && ok;
+    const auto state = lcmtypes::sampleRobotState(rng);
+    const auto command = lcmtypes::sampleJointCommand(rng);
+    const auto user = lcmtypes::sampleUserCommand(rng);
+    const auto telemetry = lcmtypes::sampleTelemetry(rng);
+    bool ok = lcm.publish(lcmtypes::kRobotStateChannel, &state) == 0;
+    ok = lcm.publish(lcmtypes::kJointCommandChannel, &command) == 0 && ok;
+    ok = lcm.publish(lcmtypes::kUserCommandChannel, &user) == 0 && ok;
+    ok = lcm.publish(lcmtypes::kTelemetryChannel, &telemetry) == 0 && ok;
     if (!ok) {
       std::cerr << "splitmpc_lcm_probe: publish failed on " << url << "\n";
       return 1;
@@ -91,9 +91,9 @@ int main(int argc, char** argv) {
       for (unsigned char& b : junk) b = static_cast<unsigned char>(rng());
       std::vector<unsigned char> cut(static_cast<std::size_t>(state.getEncodedSize()));
       state.encode(cut.data(), 0, static_cast<int>(cut.size()));
-      ok = lcm.publish(lcm_net::kRobotStateChannel, junk, sizeof junk) == 0;
-      ok = lcm.publish(lcm_net::kUserCommandChannel, junk, sizeof junk / 2) == 0 && ok;
-      ok = lcm.publish(lcm_net::kRobotStateChannel, cut.data(), static_cast<unsigned>(cut.size() / 2)) == 0 && ok;
+      ok = lcm.publish(lcmtypes::kRobotStateChannel, junk, sizeof junk) == 0;
+      ok = lcm.publish(lcmtypes::kUserCommandChannel, junk, sizeof junk / 2) == 0 && ok;
+      ok = lcm.publish(lcmtypes::kRobotStateChannel, cut.data(), static_cast<unsigned>(cut.size() / 2)) == 0 && ok;
       if (!ok) {
         std::cerr << "splitmpc_lcm_probe: publish failed on " << url << "\n";
         return 1;

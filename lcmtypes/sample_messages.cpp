@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-namespace splitmpc::lcm_net {
+namespace splitmpc::lcmtypes {
 
 namespace {
 
@@ -100,4 +100,4 @@ lcmt_mpc_telemetry sampleTelemetry(std::mt19937_64& rng) {
   return m;
 }
 
-}  // namespace splitmpc::lcm_net
+}  // namespace splitmpc::lcmtypes

@@ -10,11 +10,11 @@
 #include "splitmpc/lcmt_robot_state.hpp"
 #include "splitmpc/lcmt_user_command.hpp"
 
-namespace splitmpc::lcm_net {
+namespace splitmpc::lcmtypes {
 
 lcmt_robot_state sampleRobotState(std::mt19937_64& rng);
 lcmt_joint_command sampleJointCommand(std::mt19937_64& rng);
 lcmt_user_command sampleUserCommand(std::mt19937_64& rng);
 lcmt_mpc_telemetry sampleTelemetry(std::mt19937_64& rng);
 
-}  // namespace splitmpc::lcm_net
+}  // namespace splitmpc::lcmtypes

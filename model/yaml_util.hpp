@@ -10,7 +10,7 @@
 
 #include "model/config_error.hpp"
 
-namespace splitmpc::yaml {
+namespace splitmpc::model::yaml {
 
 inline std::string at(const YAML::Node& node, const std::string& key) {
   if (node.IsDefined() && node.Mark().line >= 0) return key + " (line " + std::to_string(node.Mark().line + 1) + ")";
@@ -71,4 +71,4 @@ inline bool boolean(const std::string& file, const YAML::Node& node, const std::
 }
 
 
-}  // namespace splitmpc::yaml
+}  // namespace splitmpc::model::yaml

@@ -13,7 +13,7 @@
 
 #include "model/config_error.hpp"
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 namespace {
 
 using Eigen::Isometry3d;
@@ -458,4 +458,4 @@ void MujocoMap::fromMujoco(const mjtNum* qpos, const mjtNum* qvel, Eigen::Ref<Ei
   }
 }
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

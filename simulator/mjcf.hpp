@@ -21,7 +21,7 @@
 
 #include "model/robot_description.hpp"
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 
 /// Physics options of the generated model. Defaults: no joint damping/armature so that MuJoCo's
 /// M(q) and bias forces match the URDF rigid-body model exactly (the oracle of the model tests).
@@ -95,4 +95,4 @@ struct MujocoMap {
 /// robot YAML and the missing element.
 MujocoMap mapMujocoModel(const mjModel& m, const model::RobotDescription& robot);
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

@@ -9,7 +9,7 @@
 #include <GLFW/glfw3.h>
 #include <png.h>
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 
 bool writePngRgb(const std::string& path, const unsigned char* rgb, int width, int height) {
   FILE* f = std::fopen(path.c_str(), "wb");
@@ -223,4 +223,4 @@ bool Renderer::frame(const mjModel& m, mjData& d) {
   return true;
 }
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

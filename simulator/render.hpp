@@ -11,7 +11,7 @@
 
 #include <mujoco/mujoco.h>
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 
 struct RenderOptions {
   bool window = false;         // open a visible, interactive window
@@ -53,4 +53,4 @@ class Renderer {
 /// (and leaves no partial file behind) on error.
 bool writePngRgb(const std::string& path, const unsigned char* rgb, int width, int height);
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

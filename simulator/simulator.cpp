@@ -14,7 +14,7 @@
 #include "lcmtypes/decode_checked.hpp"
 #include "model/config_error.hpp"
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 namespace {
 
 constexpr std::size_t kPublishRing = 4096;  // states remembered for late-command accounting
@@ -156,7 +156,7 @@ bool Simulator::refuse(const char* reason) {
 
 void Simulator::onCommand(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
   ++stats_.commands_received;
-  if (lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), cmd_msg_) < 0) {
+  if (lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), cmd_msg_) < 0) {
     refuse("undecodable lcmt_joint_command");
     return;
   }
@@ -534,4 +534,4 @@ std::string Simulator::summaryJson() const {
   return buf;
 }
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

@@ -28,7 +28,7 @@
 #include "splitmpc/lcmt_joint_command.hpp"
 #include "splitmpc/lcmt_robot_state.hpp"
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 
 /// One push on the base: start time (s, sim time) and force (N, world frame, at the base's centre
 /// of mass), applied for PushSettings::duration.
@@ -170,4 +170,4 @@ class Simulator {
 /// Roll, pitch, yaw (rad, Z-Y-X Euler angles) of a unit quaternion (w, x, y, z).
 Eigen::Vector3d quaternionToRpy(double w, double x, double y, double z);
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

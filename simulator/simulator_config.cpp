@@ -8,7 +8,7 @@
 
 #include "model/config_error.hpp"
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 namespace {
 
 // Whole number of physics steps in `seconds` (to 1e-9 of a step), or -1 (also above INT_MAX steps,
@@ -181,4 +181,4 @@ SimulatorConfig loadSimulatorConfig(const std::string& path) {
   return c;
 }
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

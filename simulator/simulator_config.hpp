@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-namespace splitmpc::sim {
+namespace splitmpc::simulator {
 
 enum class ClockMode { Lockstep, Realtime };
 
@@ -56,4 +56,4 @@ SimulatorConfig loadSimulatorConfig(const std::string& path);
 /// Validates a config built in code (same checks as loadSimulatorConfig; `source` names it).
 void validateSimulatorConfig(const SimulatorConfig& config, const std::string& source);
 
-}  // namespace splitmpc::sim
+}  // namespace splitmpc::simulator

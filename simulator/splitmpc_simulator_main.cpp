@@ -22,7 +22,7 @@
 
 namespace {
 
-splitmpc::sim::Simulator* g_simulator = nullptr;
+splitmpc::simulator::Simulator* g_simulator = nullptr;
 
 void onSignal(int) {
   if (g_simulator) g_simulator->requestStop();
@@ -36,7 +36,7 @@ void onMujocoError(const char* msg) {
 /// The viewer's caption: the robot, the controller's mode (MPC_TELEMETRY) and the command in force
 /// (USER_COMMAND, else the --caption text), formatted into fixed buffers as messages arrive.
 struct Caption {
-  splitmpc::sim::Renderer* renderer = nullptr;
+  splitmpc::simulator::Renderer* renderer = nullptr;
   char robot[64] = "", mode[48] = "no MPC telemetry (stand mode, or not yet)", command[160] = "", text[384] = "";
   splitmpc::lcmt_mpc_telemetry telemetry;  // decoded in place
   splitmpc::lcmt_user_command user;
@@ -45,7 +45,7 @@ struct Caption {
     renderer->setCaption(text);
   }
   void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), telemetry) < 0) return;
+    if (splitmpc::lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), telemetry) < 0) return;
     char next[48];
     std::snprintf(next, sizeof next, "mode %s", telemetry.mode.c_str());
     if (std::strcmp(next, mode) == 0) return;
@@ -53,7 +53,7 @@ struct Caption {
     show();
   }
   void onUserCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), user) < 0) return;
+    if (splitmpc::lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), user) < 0) return;
     std::snprintf(command, sizeof command, "%s, forward %.2f m/s, lateral %.2f m/s, yaw rate %.2f rad/s%s",
                   user.gait.c_str(), user.base_velocity[0], user.base_velocity[1], user.yaw_rate,
                   user.has_ee_target ? ", end-effector target (green)" : "");
@@ -133,37 +133,37 @@ int main(int argc, char** argv) {
   mju_user_error = onMujocoError;
   try {
     const auto robot = splitmpc::model::loadRobotDescription(robot_yaml);
-    auto config = splitmpc::sim::loadSimulatorConfig(config_path);
+    auto config = splitmpc::simulator::loadSimulatorConfig(config_path);
     if (duration >= 0.0) config.duration = duration;
     if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed);
     if (no_push) config.push.enabled = false;
     if (!lcm_url.empty()) config.lcm_url = lcm_url;
     if (state_rate) config.state_publish_rate = *state_rate;
-    if (clock == "lockstep") config.clock = splitmpc::sim::ClockMode::Lockstep;
-    else if (clock == "realtime") config.clock = splitmpc::sim::ClockMode::Realtime;
+    if (clock == "lockstep") config.clock = splitmpc::simulator::ClockMode::Lockstep;
+    else if (clock == "realtime") config.clock = splitmpc::simulator::ClockMode::Realtime;
     else if (!clock.empty()) throw splitmpc::ConfigError("--clock: '" + clock + "' (expected lockstep or realtime)");
-    splitmpc::sim::validateSimulatorConfig(config, config_path);
-    splitmpc::lcm_net::requireSafeLcmUrl(config.lcm_url);
+    splitmpc::simulator::validateSimulatorConfig(config, config_path);
+    splitmpc::lcmtypes::requireSafeLcmUrl(config.lcm_url);
 
     lcm::LCM lcm(config.lcm_url);
-    splitmpc::sim::Simulator sim(robot, config, lcm, &std::cout);
+    splitmpc::simulator::Simulator sim(robot, config, lcm, &std::cout);
     g_simulator = &sim;
-    std::unique_ptr<splitmpc::sim::Renderer> renderer;
+    std::unique_ptr<splitmpc::simulator::Renderer> renderer;
     Caption caption;  // subscribed below; LCM is handled only inside sim.run()
     if (viewer || !record_dir.empty()) {
       if (!(fps > 0.0)) throw splitmpc::ConfigError("--fps: " + std::to_string(fps) + " (expected > 0)");
-      splitmpc::sim::RenderOptions ro;
+      splitmpc::simulator::RenderOptions ro;
       ro.window = viewer;
       ro.record_dir = record_dir;
       ro.fps = fps;
       ro.trail_sites = sim.map().end_effector_site;
-      renderer = std::make_unique<splitmpc::sim::Renderer>(sim.mujocoModel(), ro);
+      renderer = std::make_unique<splitmpc::simulator::Renderer>(sim.mujocoModel(), ro);
       caption.renderer = renderer.get();
       std::snprintf(caption.robot, sizeof caption.robot, "%s", robot.name.c_str());
       std::snprintf(caption.command, sizeof caption.command, "%s", caption_text.c_str());
       caption.show();
-      lcm.subscribe(splitmpc::lcm_net::kTelemetryChannel, &Caption::onTelemetry, &caption);
-      lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Caption::onUserCommand, &caption);
+      lcm.subscribe(splitmpc::lcmtypes::kTelemetryChannel, &Caption::onTelemetry, &caption);
+      lcm.subscribe(splitmpc::lcmtypes::kUserCommandChannel, &Caption::onUserCommand, &caption);
       const auto wall0 = std::chrono::steady_clock::now();
       const double sim0 = sim.simTime();
       sim.setFrameHook(
@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     std::cout << "splitmpc_simulator: robot " << robot.name << " (" << robot_yaml << "), "
-              << (config.clock == splitmpc::sim::ClockMode::Lockstep ? "lockstep" : "realtime") << " clock, "
+              << (config.clock == splitmpc::simulator::ClockMode::Lockstep ? "lockstep" : "realtime") << " clock, "
               << config.physics_rate << " Hz physics, control period " << config.control_period << " s, LCM "
               << config.lcm_url << " (state " << config.state_channel << ", command " << config.command_channel
               << ")" << std::endl;

@@ -28,11 +28,11 @@ void validateTeleopSettings(const TeleopSettings& s) {
 }
 
 TeleopSettings loadTeleopSettings(const std::string& path) {
-  const YAML::Node root = yaml::loadFile(path, "a teleop settings YAML");
+  const YAML::Node root = model::yaml::loadFile(path, "a teleop settings YAML");
   TeleopSettings s;
   s.source = path;
   if (root.IsNull()) return s;
-  using namespace yaml;
+  using namespace model::yaml;
   onlyKeys(path, root, "", {"velocity_step", "yaw_rate_step", "height_step", "ee_step", "ee_reach", "publish_rate",
                             "refresh_rate"});
   auto read = [&](const char* key, double& v) {

@@ -87,11 +87,11 @@ struct Receiver {
   splitmpc::lcmt_robot_state state_msg;
   long undecodable = 0;
   void onTelemetry(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), telemetry_msg) < 0) ++undecodable;
+    if (splitmpc::lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), telemetry_msg) < 0) ++undecodable;
     else telemetry.add(telemetry_msg);
   }
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), state_msg) < 0) ++undecodable;
+    if (splitmpc::lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), state_msg) < 0) ++undecodable;
     else robot.set(state_msg);
   }
 };
@@ -100,7 +100,7 @@ struct Receiver {
 
 int main(int argc, char** argv) {
   std::string robot_name = "quadruped", gait_config = splitmpc::gait::defaultGaitSettingsPath();
-  std::string teleop_config = splitmpc::teleop::defaultTeleopSettingsPath(), gait, url = splitmpc::lcm_net::kDefaultUdpmUrl;
+  std::string teleop_config = splitmpc::teleop::defaultTeleopSettingsPath(), gait, url = splitmpc::lcmtypes::kDefaultUdpmUrl;
   splitmpc::gait::GaitSettings gait_settings;
   splitmpc::teleop::TeleopSettings settings;
   splitmpc::model::RobotDescription robot;
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
     settings = splitmpc::teleop::loadTeleopSettings(teleop_config);
     robot = splitmpc::model::loadRobotDescription(
         robot_name.find('/') == std::string::npos ? splitmpc::model::robotYamlPath(robot_name) : robot_name);
-    splitmpc::lcm_net::requireSafeLcmUrl(url);
+    splitmpc::lcmtypes::requireSafeLcmUrl(url);
   } catch (const std::exception& e) {
     std::cerr << "splitmpc_teleop: " << e.what() << "\n" << kUsage;
     return 2;
@@ -139,11 +139,11 @@ int main(int argc, char** argv) {
     lcm::LCM lcm(url);
     if (!lcm.good()) throw std::runtime_error("cannot open LCM at " + url);
     Receiver rx;
-    lcm.subscribe(splitmpc::lcm_net::kTelemetryChannel, &Receiver::onTelemetry, &rx);
-    lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Receiver::onState, &rx);
+    lcm.subscribe(splitmpc::lcmtypes::kTelemetryChannel, &Receiver::onTelemetry, &rx);
+    lcm.subscribe(splitmpc::lcmtypes::kRobotStateChannel, &Receiver::onState, &rx);
     auto publish = [&] {
       last = command.message(nowUs(), rx.robot.received ? &rx.robot.base : nullptr);
-      lcm.publish(splitmpc::lcm_net::kUserCommandChannel, &last);
+      lcm.publish(splitmpc::lcmtypes::kUserCommandChannel, &last);
       ++sent;
     };
     const auto publish_period = std::chrono::duration<double>(1.0 / settings.publish_rate);

@@ -2,7 +2,10 @@
 # The folders' layering and the OCP's vocabulary, read from the sources:
 # 1. every #include "folder/..." of a source folder names the folder itself or one the table
 #    below allows (a lower layer never includes a higher one);
-# 2. no option name of the ADMM (the top-level keys of config/admm.yaml) appears as a word under
+# 2. every namespace a source folder declares is splitmpc::FOLDER (or nested in it); the one
+#    exception is splitmpc::ConfigError's own splitmpc (model/config_error.hpp), the error type of
+#    every loader;
+# 3. no option name of the ADMM (the top-level keys of config/admm.yaml) appears as a word under
 #    ocp/ or kkt/: the OCP offers generic terms and knows nothing of the consensus. A key that is
 #    also a key of config/ocp.yaml (accept_infeasibility) is the OCP's own setting.
 # Usage: layers.sh SOURCE_DIR
@@ -48,6 +51,18 @@ for d in */; do
   case $d in build*|docs|config|scripts|test|bench) continue ;; esac
   ls "$d"/*.hpp "$d"/*.cpp >/dev/null 2>&1 || continue
   [ -n "${allowed[$d]+x}" ] || { echo "layers: folder $d/ has sources but no row in the table"; fail=1; }
+done
+# Namespaces match folders.
+for folder in "${!allowed[@]}"; do
+  while IFS=: read -r file line ns; do
+    ns=${ns#namespace }
+    ns=${ns%% *}
+    case $ns in
+      "splitmpc::$folder" | "splitmpc::$folder::"*) ;;
+      splitmpc) [ "$file" = model/config_error.hpp ] || { echo "layers: $file:$line declares namespace splitmpc (expected splitmpc::$folder)"; fail=1; } ;;
+      *) echo "layers: $file:$line declares namespace $ns (expected splitmpc::$folder)"; fail=1 ;;
+    esac
+  done < <(grep -rnE '^namespace splitmpc' "$folder" --include='*.hpp' --include='*.cpp' || true)
 done
 [ "$checked" -ge 100 ] || { echo "layers: only $checked includes seen (expected the tree's hundreds)"; fail=1; }
 

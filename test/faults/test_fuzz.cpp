@@ -5,7 +5,7 @@
 //                 YAML pointing to the mutant);
 //   fuzz.cores    random --cores lists through runtime::parseCores;
 //   fuzz.lcm_*    random, truncated and corrupted packets of every LCM type through
-//                 lcmio::decodeChecked, then robot states through checkState and user
+//                 lcmtypes::decodeChecked, then robot states through checkState and user
 //                 commands through MpcController::applyUserCommand.
 // A loader either returns a result that passes its module's validator (and, for a robot, the
 // sanity checks below) or throws splitmpc::ConfigError whose message names the file; any other
@@ -623,7 +623,7 @@ void decodeCase(PacketTally& t, const Bytes& packet, Message& msg, bool exact_ro
   ++t.cases;
   int used = -1;
   try {
-    used = lcmio::decodeChecked(packet.data(), static_cast<int>(packet.size()), msg);
+    used = lcmtypes::decodeChecked(packet.data(), static_cast<int>(packet.size()), msg);
   } catch (const std::exception& e) {
     t.fail("decodeChecked threw " + typeName(e) + ": " + e.what(), packet);
     return;
@@ -659,7 +659,7 @@ PacketTally fuzzType(const std::string& name, std::uint32_t seed, bool exact_rou
   for (int i = 0; i < 200; ++i) {
     const Bytes b = encode(valid(rng));
     Message out;
-    REQUIRE(lcmio::decodeChecked(b.data(), static_cast<int>(b.size()), out) == static_cast<int>(b.size()));
+    REQUIRE(lcmtypes::decodeChecked(b.data(), static_cast<int>(b.size()), out) == static_cast<int>(b.size()));
     REQUIRE(encode(out) == b);
   }
   // (a) random buffers of 0..4096 bytes (almost all fail the hash).
@@ -800,11 +800,11 @@ TEST_CASE("fuzz.yaml_simulator_config: mutants of config/simulator.yaml load val
   TempDir dir;
   const std::string bad = dir.file("bad_simulator.yaml");
   writeFile(bad, "physics_rate: 1e308\n");
-  CHECK_THROWS_WITH(sim::loadSimulatorConfig(bad), Catch::Contains(bad) && Catch::Contains("control_period"));
+  CHECK_THROWS_WITH(simulator::loadSimulatorConfig(bad), Catch::Contains(bad) && Catch::Contains("control_period"));
   fuzzFile("simulator config", kConfigDir + "/simulator.yaml", dir, kSettingsMutants, 104, [](const std::string& path) {
-    const sim::SimulatorConfig c = sim::loadSimulatorConfig(path);
+    const simulator::SimulatorConfig c = simulator::loadSimulatorConfig(path);
     return validatorProblem([&] {
-      sim::validateSimulatorConfig(c, path);
+      simulator::validateSimulatorConfig(c, path);
       if (c.stepsPerControl() < 1 || c.stepsPerPublish() < 1 || c.stepsPerPush() < 1)
         throw std::runtime_error("step counts " + std::to_string(c.stepsPerControl()) + ", " +
                                  std::to_string(c.stepsPerPublish()) + ", " + std::to_string(c.stepsPerPush()));
@@ -1022,18 +1022,18 @@ TEST_CASE("fuzz.lcm_generated_decoders: counts that the lcm-gen decoders do not 
   putInt32(b, 32, -1);  // nq
   lcmt_robot_state out;
   WARN("generated lcmt_robot_state decoder, nq = -1: " << generated(out, b));
-  CHECK(lcmio::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
+  CHECK(lcmtypes::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
   putInt32(b, 32, std::numeric_limits<std::int32_t>::max());  // 16 GiB of q if resized first
-  CHECK(lcmio::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
+  CHECK(lcmtypes::decodeChecked(b.data(), static_cast<int>(b.size()), out) < 0);
   lcmt_user_command u{};
   u.gait = "trot";
   Bytes c = encode(u);
   putInt32(c, 48, 0);  // gait length (with its terminating 0): at least 1
   lcmt_user_command uout;
   WARN("generated lcmt_user_command decoder, gait length 0: " << generated(uout, c));
-  CHECK(lcmio::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
+  CHECK(lcmtypes::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
   putInt32(c, 48, -7);
-  CHECK(lcmio::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
+  CHECK(lcmtypes::decodeChecked(c.data(), static_cast<int>(c.size()), uout) < 0);
 }
 
 TEST_CASE("fuzz.lcm_robot_state: random and corrupted ROBOT_STATE packets never throw, and checkState refuses every bad state", "[fuzz]") {
@@ -1045,7 +1045,7 @@ TEST_CASE("fuzz.lcm_robot_state: random and corrupted ROBOT_STATE packets never 
     auto valid = [&](std::mt19937_64& rng) {
       // Mostly states of this robot (so that corruptions reach checkState's value checks), some
       // of random sizes.
-      if (std::uniform_int_distribution<int>(0, 9)(rng) == 0) return lcm_net::sampleRobotState(rng);
+      if (std::uniform_int_distribution<int>(0, 9)(rng) == 0) return lcmtypes::sampleRobotState(rng);
       return robotState(robot, rng, ++seq);
     };
     auto check = [&](const lcmt_robot_state& s, const Bytes& packet) {
@@ -1135,7 +1135,7 @@ TEST_CASE("fuzz.lcm_user_command: random and corrupted USER_COMMAND packets neve
     if (accepted && !(after.velocity.allFinite() && std::isfinite(after.yaw_rate) && std::isfinite(after.base_height)))
       FAIL_CHECK("an accepted user command left non-finite values in force");
   };
-  const PacketTally t = fuzzType<lcmt_user_command>("lcmt_user_command", 700, false, lcm_net::sampleUserCommand,
+  const PacketTally t = fuzzType<lcmt_user_command>("lcmt_user_command", 700, false, lcmtypes::sampleUserCommand,
                                                     userCommandFields, check);
   report(t);
   std::ostringstream v;
@@ -1149,6 +1149,6 @@ TEST_CASE("fuzz.lcm_joint_command_and_telemetry: random and corrupted packets ne
   // No C++ check follows these decoders (the simulator checks joint commands inside
   // Simulator::onCommand; telemetry is read by lcm-spy), so the property is the decode itself.
   auto none = [](const auto&, const Bytes&) {};
-  report(fuzzType<lcmt_joint_command>("lcmt_joint_command", 800, true, lcm_net::sampleJointCommand, noFields, none));
-  report(fuzzType<lcmt_mpc_telemetry>("lcmt_mpc_telemetry", 900, false, lcm_net::sampleTelemetry, noFields, none));
+  report(fuzzType<lcmt_joint_command>("lcmt_joint_command", 800, true, lcmtypes::sampleJointCommand, noFields, none));
+  report(fuzzType<lcmt_mpc_telemetry>("lcmt_mpc_telemetry", 900, false, lcmtypes::sampleTelemetry, noFields, none));
 }

@@ -25,7 +25,7 @@ std::vector<uint8_t> encode(const lcmt_robot_state& m) {
 }
 
 struct Receiver {
-  lcmio::LatestMessage<lcmt_robot_state> latest;
+  lcmtypes::LatestMessage<lcmt_robot_state> latest;
   void onRaw(const lcm::ReceiveBuffer* rbuf, const std::string&) {
     latest.offer(rbuf->data, static_cast<int>(rbuf->data_size));
   }
@@ -37,21 +37,21 @@ TEST_CASE("of the queued states only the newest is handed on, undecodable packet
   lcm::LCM lcm("memq://");
   REQUIRE(lcm.good());
   Receiver rx;
-  const std::string channel = lcm_net::kRobotStateChannel;
+  const std::string channel = lcmtypes::kRobotStateChannel;
   lcm.subscribe(channel, &Receiver::onRaw, &rx);
   std::mt19937_64 rng(20261220);  // fixed seed: the same messages every run
   std::vector<lcmt_robot_state> sent;
   for (int i = 0; i < 3; ++i) {
-    sent.push_back(lcm_net::sampleRobotState(rng));
+    sent.push_back(lcmtypes::sampleRobotState(rng));
     sent.back().seq = i + 1;
     REQUIRE(lcm.publish(channel, &sent.back()) == 0);
   }
   // A truncated encoding of a fourth state after the good ones.
-  const std::vector<uint8_t> fourth = encode(lcm_net::sampleRobotState(rng));
+  const std::vector<uint8_t> fourth = encode(lcmtypes::sampleRobotState(rng));
   const std::vector<uint8_t> cut(fourth.begin(), fourth.begin() + 20);
   REQUIRE(lcm.publish(channel, cut.data(), static_cast<unsigned>(cut.size())) == 0);
 
-  CHECK(lcmio::handleQueued(lcm, 100) == 4);
+  CHECK(lcmtypes::handleQueued(lcm, 100) == 4);
   const lcmt_robot_state* got = rx.latest.take();
   REQUIRE(got != nullptr);
   CHECK(got->seq == 3);
@@ -62,7 +62,7 @@ TEST_CASE("of the queued states only the newest is handed on, undecodable packet
   CHECK(rx.latest.undecodable() == 1);
 
   // Nothing queued: the wait times out, nothing to take.
-  CHECK(lcmio::handleQueued(lcm, 0) == 0);
+  CHECK(lcmtypes::handleQueued(lcm, 0) == 0);
   CHECK(rx.latest.take() == nullptr);
 
   // A flood is taken in bounded rounds: at most 1 + max_queued messages per call.
@@ -70,9 +70,9 @@ TEST_CASE("of the queued states only the newest is handed on, undecodable packet
     sent[0].seq = 10 + i;
     REQUIRE(lcm.publish(channel, &sent[0]) == 0);
   }
-  CHECK(lcmio::handleQueued(lcm, 100, 2) == 3);
+  CHECK(lcmtypes::handleQueued(lcm, 100, 2) == 3);
   CHECK(rx.latest.take()->seq == 12);
-  CHECK(lcmio::handleQueued(lcm, 100, 2) == 2);
+  CHECK(lcmtypes::handleQueued(lcm, 100, 2) == 2);
   CHECK(rx.latest.take()->seq == 14);
   CHECK(rx.latest.superseded() == 2 + 2 + 1);
 }

@@ -64,10 +64,10 @@ void checkType(lcm::LCM& lcm, const std::string& channel, Sample sample) {
 void checkAllTypes(const std::string& url) {
   lcm::LCM lcm(url);
   REQUIRE(lcm.good());
-  checkType<lcmt_robot_state>(lcm, lcm_net::kRobotStateChannel, lcm_net::sampleRobotState);
-  checkType<lcmt_joint_command>(lcm, lcm_net::kJointCommandChannel, lcm_net::sampleJointCommand);
-  checkType<lcmt_user_command>(lcm, lcm_net::kUserCommandChannel, lcm_net::sampleUserCommand);
-  checkType<lcmt_mpc_telemetry>(lcm, lcm_net::kTelemetryChannel, lcm_net::sampleTelemetry);
+  checkType<lcmt_robot_state>(lcm, lcmtypes::kRobotStateChannel, lcmtypes::sampleRobotState);
+  checkType<lcmt_joint_command>(lcm, lcmtypes::kJointCommandChannel, lcmtypes::sampleJointCommand);
+  checkType<lcmt_user_command>(lcm, lcmtypes::kUserCommandChannel, lcmtypes::sampleUserCommand);
+  checkType<lcmt_mpc_telemetry>(lcm, lcmtypes::kTelemetryChannel, lcmtypes::sampleTelemetry);
 }
 
 }  // namespace
@@ -77,9 +77,9 @@ TEST_CASE("every message type round-trips through memq://", "[lcm]") { checkAllT
 TEST_CASE("every message type round-trips through udpm:// inside the private namespace", "[lcm]") {
   // Guard first: if this process could reach a real network, fail rather than send.
   std::string interfaces;
-  REQUIRE(lcm_net::networkIsIsolated(&interfaces));
+  REQUIRE(lcmtypes::networkIsIsolated(&interfaces));
   INFO("interfaces: " << interfaces);
-  checkAllTypes(lcm_net::kDefaultUdpmUrl);
+  checkAllTypes(lcmtypes::kDefaultUdpmUrl);
 }
 
 TEST_CASE("variable arrays keep their explicit counts", "[lcm]") {
@@ -111,19 +111,19 @@ TEST_CASE("udpm is refused where another interface is visible", "[lcm]") {
       "Inter-|   Receive                            |  Transmit\n"
       " face |bytes    packets errs drop fifo frame compressed multicast|bytes    packets\n";
   std::ofstream(fake) << header << "    lo:  100  2 0 0 0 0 0 0  100  2 0 0 0 0 0 0\n";
-  CHECK(lcm_net::networkIsIsolated(nullptr, fake.string()));
-  CHECK_NOTHROW(lcm_net::requireSafeLcmUrl(lcm_net::kDefaultUdpmUrl, fake.string()));
+  CHECK(lcmtypes::networkIsIsolated(nullptr, fake.string()));
+  CHECK_NOTHROW(lcmtypes::requireSafeLcmUrl(lcmtypes::kDefaultUdpmUrl, fake.string()));
 
   std::ofstream(fake) << header << "    lo:  100  2 0 0 0 0 0 0  100  2 0 0 0 0 0 0\n"
                       << "  eth0: 9000 50 0 0 0 0 0 0 9000 50 0 0 0 0 0 0\n";
   std::string interfaces;
-  CHECK_FALSE(lcm_net::networkIsIsolated(&interfaces, fake.string()));
+  CHECK_FALSE(lcmtypes::networkIsIsolated(&interfaces, fake.string()));
   CHECK(interfaces == "lo, eth0");
-  CHECK_THROWS_WITH(lcm_net::requireSafeLcmUrl(lcm_net::kDefaultUdpmUrl, fake.string()),
+  CHECK_THROWS_WITH(lcmtypes::requireSafeLcmUrl(lcmtypes::kDefaultUdpmUrl, fake.string()),
                     Catch::Contains("private network namespace") && Catch::Contains("eth0"));
-  CHECK_THROWS(lcm_net::requireSafeLcmUrl("", fake.string()));  // LCM's default is udpm too
-  CHECK_NOTHROW(lcm_net::requireSafeLcmUrl("memq://", fake.string()));
+  CHECK_THROWS(lcmtypes::requireSafeLcmUrl("", fake.string()));  // LCM's default is udpm too
+  CHECK_NOTHROW(lcmtypes::requireSafeLcmUrl("memq://", fake.string()));
   fs::remove(fake);
   // An unreadable file never counts as isolated.
-  CHECK_FALSE(lcm_net::networkIsIsolated(nullptr, fake.string()));
+  CHECK_FALSE(lcmtypes::networkIsIsolated(nullptr, fake.string()));
 }

@@ -31,13 +31,13 @@ using namespace splitmpc::model;
 namespace {
 
 struct MujocoOracle {
-  sim::MjModelPtr m;
-  sim::MjDataPtr d;
-  sim::MujocoMap map;
+  simulator::MjModelPtr m;
+  simulator::MjDataPtr d;
+  simulator::MujocoMap map;
   Eigen::MatrixXd P;  // nv x nv (ours -> MuJoCo velocity)
 
   explicit MujocoOracle(const RobotDescription& robot)
-      : m(sim::loadMujocoModel(robot)), d(mj_makeData(m.get())), map(sim::mapMujocoModel(*m, robot)) {}
+      : m(simulator::loadMujocoModel(robot)), d(mj_makeData(m.get())), map(simulator::mapMujocoModel(*m, robot)) {}
 
   void set(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
     map.toMujoco(q, v, d->qpos, d->qvel);

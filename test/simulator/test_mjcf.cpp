@@ -12,8 +12,8 @@
 #include "simulator/mjcf.hpp"
 
 using splitmpc::model::RobotDescription;
-using splitmpc::sim::loadMujocoModel;
-using splitmpc::sim::mapMujocoModel;
+using splitmpc::simulator::loadMujocoModel;
+using splitmpc::simulator::mapMujocoModel;
 
 namespace {
 
@@ -67,7 +67,7 @@ TEST_CASE("both robots compile in MuJoCo with the URDF's mass and centre of mass
 
       // Centre of mass at q = 0, base at the origin: MuJoCo's subtree_com of the base vs the URDF.
       // 1e-12 m: the same numbers composed in a different order (round-off only).
-      auto d = splitmpc::sim::MjDataPtr(mj_makeData(m.get()));
+      auto d = splitmpc::simulator::MjDataPtr(mj_makeData(m.get()));
       mj_resetData(m.get(), d.get());
       d->qpos[2] = 0.0;  // body pos puts the base at the nominal height; the URDF walk starts at 0
       mj_forward(m.get(), d.get());
@@ -129,7 +129,7 @@ TEST_CASE("nominal standing posture puts the feet on the floor, under the hips",
       const RobotDescription robot = splitmpc::model::loadRobotDescription(robotYaml(name));
       auto m = loadMujocoModel(robot);
       const auto map = mapMujocoModel(*m, robot);
-      auto d = splitmpc::sim::MjDataPtr(mj_makeData(m.get()));
+      auto d = splitmpc::simulator::MjDataPtr(mj_makeData(m.get()));
       const Eigen::VectorXd q = robot.nominalConfiguration();
       const Eigen::VectorXd v = Eigen::VectorXd::Zero(robot.nv());
       map.toMujoco(q, v, d->qpos, d->qvel);
@@ -175,13 +175,13 @@ TEST_CASE("q/v conversion to MuJoCo and back is the identity and maps the base v
 
 TEST_CASE("options out of range are refused with a message naming the option", "[mjcf]") {
   const RobotDescription robot = splitmpc::model::loadRobotDescription(robotYaml("quadruped"));
-  splitmpc::sim::MjcfOptions opt;
+  splitmpc::simulator::MjcfOptions opt;
   opt.timestep = -0.001;
-  CHECK_THROWS_WITH(splitmpc::sim::generateMjcf(robot, opt),
+  CHECK_THROWS_WITH(splitmpc::simulator::generateMjcf(robot, opt),
                     Catch::Contains("MjcfOptions.timestep") && Catch::Contains("-0.001"));
   opt = {};
   opt.integrator = "Verlet";
-  CHECK_THROWS_AS(splitmpc::sim::generateMjcf(robot, opt), splitmpc::ConfigError);
+  CHECK_THROWS_AS(splitmpc::simulator::generateMjcf(robot, opt), splitmpc::ConfigError);
 }
 
 TEST_CASE("only the feet touch the floor unless trunk contact is asked for", "[mjcf]") {
@@ -191,7 +191,7 @@ TEST_CASE("only the feet touch the floor unless trunk contact is asked for", "[m
     return (m.geom_contype[g] & floor_affinity) != 0 || (m.geom_conaffinity[g] & floor_type) != 0;
   };
   for (const bool trunk : {false, true}) {
-    splitmpc::sim::MjcfOptions opt;
+    splitmpc::simulator::MjcfOptions opt;
     opt.trunk_contact = trunk;
     auto m = loadMujocoModel(robot, opt);
     const auto map = mapMujocoModel(*m, robot);

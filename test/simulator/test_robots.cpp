@@ -60,8 +60,8 @@ TEST_CASE("quadruped_arm contains the quadruped unchanged", "[robots]") {
 
 TEST_CASE("robot figures are those of the Aliengo class and a small arm", "[robots]") {
   const RobotDescription quad = load("quadruped"), arm = load("quadruped_arm");
-  auto m_quad = splitmpc::sim::loadMujocoModel(quad);
-  auto m_arm = splitmpc::sim::loadMujocoModel(arm);
+  auto m_quad = splitmpc::simulator::loadMujocoModel(quad);
+  auto m_arm = splitmpc::simulator::loadMujocoModel(arm);
   const double quad_mass = mj_getTotalmass(m_quad.get());
   const double arm_mass = mj_getTotalmass(m_arm.get()) - quad_mass;
   CHECK(quad_mass > 19.0);
@@ -78,7 +78,7 @@ TEST_CASE("robot figures are those of the Aliengo class and a small arm", "[robo
     else CHECK(e < 20.0);
   }
   // Reach: shoulder pitch axis to the end-effector with the arm stretched (q = 0), 0.55-0.65 m.
-  auto d = splitmpc::sim::MjDataPtr(mj_makeData(m_arm.get()));
+  auto d = splitmpc::simulator::MjDataPtr(mj_makeData(m_arm.get()));
   mj_kinematics(m_arm.get(), d.get());
   const int shoulder = mj_name2id(m_arm.get(), mjOBJ_SITE, "arm_link2");
   const int ee = mj_name2id(m_arm.get(), mjOBJ_SITE, "arm_ee");
@@ -91,7 +91,7 @@ TEST_CASE("robot figures are those of the Aliengo class and a small arm", "[robo
   const int hfe = mj_name2id(m_quad.get(), mjOBJ_SITE, "LF_thigh");
   const int kfe = mj_name2id(m_quad.get(), mjOBJ_SITE, "LF_calf");
   const int foot = mj_name2id(m_quad.get(), mjOBJ_SITE, "LF_foot");
-  auto dq = splitmpc::sim::MjDataPtr(mj_makeData(m_quad.get()));
+  auto dq = splitmpc::simulator::MjDataPtr(mj_makeData(m_quad.get()));
   mj_kinematics(m_quad.get(), dq.get());
   auto dist = [&](int a, int b) {
     double s = 0.0;
@@ -116,25 +116,25 @@ TEST_CASE("the published robots load from the installed example-robot-data and s
     // Read from the installed package, not from a copy in the repository.
     CHECK(r.urdf_path.rfind(splitmpc::model::packageShareDir() + "/example-robot-data/robots/", 0) == 0);
     CHECK(r.nj() == c.joints);
-    auto m = splitmpc::sim::loadMujocoModel(r);
+    auto m = splitmpc::simulator::loadMujocoModel(r);
     const double mass = mj_getTotalmass(m.get());
     CHECK(mass > c.mass_lo);
     CHECK(mass < c.mass_hi);
     // At the nominal configuration every foot sphere touches the floor: its centre is one radius
     // above z = 0 (base_height is written to 1e-6 m), and the trunk is above it.
-    auto d = splitmpc::sim::MjDataPtr(mj_makeData(m.get()));
+    auto d = splitmpc::simulator::MjDataPtr(mj_makeData(m.get()));
     mj_resetDataKeyframe(m.get(), d.get(), 0);
     mj_kinematics(m.get(), d.get());
-    const splitmpc::sim::MujocoMap map = splitmpc::sim::mapMujocoModel(*m, r);
+    const splitmpc::simulator::MujocoMap map = splitmpc::simulator::mapMujocoModel(*m, r);
     for (std::size_t k = 0; k < r.contacts.size(); ++k) {
       INFO("contact " << r.contacts[k].name);
       CHECK(d->site_xpos[3 * map.contact_site[k] + 2] - r.contacts[k].radius == Approx(0.0).margin(2e-6));
     }
     // What touches the floor (simulator.yaml trunk_contact): the foot spheres and the trunk's
     // primitive collision shapes, each its own geom.
-    splitmpc::sim::MjcfOptions with_trunk;
+    splitmpc::simulator::MjcfOptions with_trunk;
     with_trunk.trunk_contact = true;
-    auto mt = splitmpc::sim::loadMujocoModel(r, with_trunk);
+    auto mt = splitmpc::simulator::loadMujocoModel(r, with_trunk);
     int touching = 0;
     for (int g = 0; g < mt->ngeom; ++g) touching += mt->geom_contype[g] == 2 ? 1 : 0;
     CHECK(touching == static_cast<int>(r.contacts.size()) + c.trunk_shapes);

@@ -20,9 +20,9 @@
 using splitmpc::lcmt_joint_command;
 using splitmpc::lcmt_robot_state;
 using splitmpc::model::RobotDescription;
-using splitmpc::sim::ClockMode;
-using splitmpc::sim::Simulator;
-using splitmpc::sim::SimulatorConfig;
+using splitmpc::simulator::ClockMode;
+using splitmpc::simulator::Simulator;
+using splitmpc::simulator::SimulatorConfig;
 
 // Counts operator new calls while g_count_allocations is set (the no-allocation test below).
 namespace {
@@ -128,7 +128,7 @@ TEST_CASE("lockstep: a standing PD controller keeps each robot up for 2 s", "[si
       };
       const auto result = sim.run(2.0);
       INFO(result.message << "\n" << sim.summary());
-      REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+      REQUIRE(result.reason == splitmpc::simulator::StopReason::Completed);
       CHECK(sim.simTime() == Approx(2.0).margin(1e-9));
       CHECK(sim.stats().physics_steps == 2000);
       CHECK(sim.stats().states_published == 100);  // one per 0.02 s control period
@@ -211,7 +211,7 @@ TEST_CASE("the state message matches mjData in the controller convention", "[sim
     ++checked;
   };
   const auto result = sim.run(1.0);
-  REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+  REQUIRE(result.reason == splitmpc::simulator::StopReason::Completed);
   CHECK(checked == 50);
   CHECK(sim.pushes().size() == 1);
   // 1e-12: the same doubles through one rotation (round-off only).
@@ -233,7 +233,7 @@ TEST_CASE("a push delivers the configured impulse", "[simulator]") {
   TestController ctl(lcm, robot);  // zero gains and torques: joints are limp
   const mjModel& m = sim.mujocoModel();
   auto momentum = [&]() {
-    splitmpc::sim::MjDataPtr copy(mj_copyData(nullptr, &m, &sim.mujocoData()));
+    splitmpc::simulator::MjDataPtr copy(mj_copyData(nullptr, &m, &sim.mujocoData()));
     mj_subtreeVel(&m, copy.get());
     const int b = sim.map().base_body;
     Eigen::Vector3d p;
@@ -246,7 +246,7 @@ TEST_CASE("a push delivers the configured impulse", "[simulator]") {
     if (std::abs(s.sim_time - 0.3) < 1e-9) p_after = momentum();   // 0.1 s after it ended
   };
   const auto result = sim.run(0.4);
-  REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+  REQUIRE(result.reason == splitmpc::simulator::StopReason::Completed);
   REQUIRE(sim.pushes().size() == 1);
   const auto& push = sim.pushes()[0];
   CHECK(push.time == Approx(0.1).margin(1e-9));
@@ -304,7 +304,7 @@ TEST_CASE("NaN and wrong-size commands are refused, counted and reported, and th
       for (double t : s.joint_torque) worst_torque_error = std::max(worst_torque_error, std::abs(t - 1.5));
   };
   const auto result = sim.run(0.05);
-  REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+  REQUIRE(result.reason == splitmpc::simulator::StopReason::Completed);
   CHECK(kept_after_nan);
   CHECK(kept_after_size);
   CHECK(worst_torque_error == 0.0);  // zero gains: tau = tau_ff exactly, before and after the refusals
@@ -335,7 +335,7 @@ TEST_CASE("lockstep ends with a clear message when no command arrives", "[simula
   CHECK(sim.stats().states_republished >= 1);
   CHECK(sim.stats().states_republished <= 2);
   CHECK(states_seen == 1 + sim.stats().states_republished);
-  CHECK(result.reason == splitmpc::sim::StopReason::CommandTimeout);
+  CHECK(result.reason == splitmpc::simulator::StopReason::CommandTimeout);
   CHECK(result.exitCode() == 2);
   CHECK_THAT(result.message, Catch::Contains("state seq 0") && Catch::Contains("lockstep_timeout"));
 }
@@ -379,7 +379,7 @@ TEST_CASE("an unstable simulation ends the run with MuJoCo's warning", "[simulat
   // Absurd gains make the explicit PD loop diverge within a few steps.
   standingPd(ctl, robot, 1e12, 1e10);
   const auto result = sim.run(1.0);
-  CHECK(result.reason == splitmpc::sim::StopReason::Unstable);
+  CHECK(result.reason == splitmpc::simulator::StopReason::Unstable);
   CHECK(result.exitCode() == 3);
   CHECK_THAT(result.message, Catch::Contains("unstable"));
   CHECK(sim.simTime() < 1.0);
@@ -402,7 +402,7 @@ TEST_CASE("the simulation loop does not allocate after start-up", "[simulator]")
     g_count_allocations = true;
     const auto result = sim.run(0.3);
     g_count_allocations = false;
-    REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+    REQUIRE(result.reason == splitmpc::simulator::StopReason::Completed);
     CHECK(sim.pushes().size() >= 2);
     CHECK(sim.stats().commands_accepted > 10);
     // operator new only: LCM's C core and MuJoCo allocate with malloc, outside this count.
@@ -419,7 +419,7 @@ TEST_CASE("without joint torques the robot collapses and the fall is reported", 
   TestController ctl(lcm, robot);  // answers every state with zero torque and zero gains
   const auto result = sim.run(2.0);
   INFO(sim.summary());
-  REQUIRE(result.reason == splitmpc::sim::StopReason::Completed);
+  REQUIRE(result.reason == splitmpc::simulator::StopReason::Completed);
   // Limp legs fold under 20 kg: the trunk reaches the floor well within 2 s (free fall of the
   // 0.38 m base height takes 0.28 s; the folding legs slow it).
   CHECK(sim.stats().fall_time > 0.0);

@@ -8,7 +8,7 @@
 #include "model/config_error.hpp"
 #include "simulator/simulator_config.hpp"
 
-using splitmpc::sim::loadSimulatorConfig;
+using splitmpc::simulator::loadSimulatorConfig;
 
 namespace {
 
@@ -28,7 +28,7 @@ TEST_CASE("config/simulator.yaml loads with the documented values", "[simulator_
   CHECK(c.stepsPerControl() == 20);
   CHECK(c.stepsPerPublish() == 2);
   CHECK(c.stepsPerPush() == 100);
-  CHECK(c.clock == splitmpc::sim::ClockMode::Lockstep);
+  CHECK(c.clock == splitmpc::simulator::ClockMode::Lockstep);
   CHECK(c.push.enabled);
   CHECK(c.push.max_force_per_mass == 1.47);
   CHECK(c.push.horizontal);

@@ -45,12 +45,12 @@ struct Recorder {
   splitmpc::lcmt_user_command command;
   long received = 0;
   void onState(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), state) < 0) return;
+    if (splitmpc::lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), state) < 0) return;
     sim_time = state.sim_time;
     last_state = std::chrono::steady_clock::now();
   }
   void onCommand(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    if (splitmpc::lcmio::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), command) < 0) return;
+    if (splitmpc::lcmtypes::decodeChecked(rbuf->data, static_cast<int>(rbuf->data_size), command) < 0) return;
     ++received;
     commands << sim_time << ',' << command.base_velocity[0] << ',' << command.base_velocity[1] << ','
              << command.yaw_rate << ',' << command.base_height << ',' << command.gait << ','
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     steps.push_back({std::atof(a.substr(0, eq).c_str()), a.substr(eq + 1)});
   }
 
-  lcm::LCM lcm(splitmpc::lcm_net::kDefaultUdpmUrl);
+  lcm::LCM lcm(splitmpc::lcmtypes::kDefaultUdpmUrl);
   if (!lcm.good()) return fail("cannot open LCM");
   Recorder rec;
   rec.commands.open(out + "/user_commands.csv");
@@ -96,8 +96,8 @@ int main(int argc, char** argv) {
   rec.commands.precision(9);
   std::ofstream keys_csv(out + "/keys.csv");
   keys_csv << "sim_time,keys\n";
-  lcm.subscribe(splitmpc::lcm_net::kRobotStateChannel, &Recorder::onState, &rec);
-  lcm.subscribe(splitmpc::lcm_net::kUserCommandChannel, &Recorder::onCommand, &rec);
+  lcm.subscribe(splitmpc::lcmtypes::kRobotStateChannel, &Recorder::onState, &rec);
+  lcm.subscribe(splitmpc::lcmtypes::kUserCommandChannel, &Recorder::onCommand, &rec);
 
   winsize ws{};
   ws.ws_row = 40;
