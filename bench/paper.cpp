@@ -19,6 +19,10 @@
 //   realtime   centralized and distributed, seed 1, the simulator's shipped state rate (the
 //              coordinator answers the first state of each 20 ms period):
 //              cycle p99 and the share of cycles over the 20 ms period;
+//   consensus  distributed with 2 to 4 ADMM iterations per cycle (--admm-iterations), seed 1: the
+//              closed-loop ADMM residual (mean and worst over the cycles) against the cycle time,
+//              the curve of the residual's trade-off with the budget (the shipped 1 from the
+//              lockstep runs above);
 //   scaling    distributed with every process pinned to core 0 (taskset -c 0, --cores 0) against
 //              the 2-core run of the same seed; the per-leg partition (one subsystem per leg, plus
 //              the arm) on 2 cores; a projection to more cores from the measured solve times.
@@ -32,7 +36,10 @@
 // Figures: <robot>.<mode>.cycle_{p50,p90,p99,max}_ms, <robot>.speedup_p50 (centralized p50 over
 // distributed p50), <robot>.speedup_equal_budget_p50 (the same with the centralized run at the
 // distributed budget, seed 1), <robot>.distributed.realtime_cycle_p99_ms, <robot>.distributed.deadline_miss_share,
-// arm_cycle_ratio (distributed cycle p50 with the arm over without), scaling.* and projection.*;
+// arm_cycle_ratio (distributed cycle p50 with the arm over without), <robot>.closed_loop.residual_mean
+// and residual_worst (the shipped budget, pooled over the seeds), <robot>.closed_loop.admm_<n>.{
+// residual_mean, residual_worst, cycle_p50_ms, fell} (n = 1 from seed 1 of the lockstep runs),
+// scaling.* and projection.*;
 // the goals of the issue are in the notes ("met" / "not met", with the core count).
 //
 //   splitmpc_bench_paper [--out DIR] [--quick] [--duration S (5; --quick 2)] [--seeds N (3; --quick 1)]
@@ -73,6 +80,7 @@ struct Run {
   int seed = 1;
   bool one_core = false;
   int max_iter = 0;  // > 0: centralized with solver.max_iter replaced (a copy of config/ocp.yaml in dir)
+  int admm_iterations = 0;  // > 0: distributed with this many ADMM iterations per cycle (else the shipped 1)
   std::string tag, dir;
   // Results
   bool ok = false;
@@ -125,6 +133,7 @@ void execute(Run& r, const std::string& source, double duration) {
   if (r.robot == "quadruped_arm") coordinator += " --ee-task spiral";
   if (!r.partition.empty()) coordinator += " --partition " + r.partition;
   if (r.one_core) coordinator += " --cores 0";
+  if (r.admm_iterations > 0) coordinator += " --admm-iterations " + std::to_string(r.admm_iterations);
   if (r.max_iter > 0) {
     // config/ocp.yaml with its one `max_iter:` line replaced (the loader validates the copy).
     std::stringstream in(readFile(source + "/config/ocp.yaml")), out;
@@ -338,10 +347,12 @@ int main(int argc, char** argv) {
   }
   std::vector<Run> runs;
   auto plan = [&](const std::string& robot, const std::string& mode, const std::string& clock, int seed,
-                  const std::string& partition, bool one_core, const std::string& what, int max_iter = 0) {
+                  const std::string& partition, bool one_core, const std::string& what, int max_iter = 0,
+                  int admm_iterations = 0) {
     Run r;
     r.robot = robot, r.mode = mode, r.clock = clock, r.seed = seed, r.partition = partition, r.one_core = one_core;
     r.max_iter = max_iter;
+    r.admm_iterations = admm_iterations;
     r.tag = robot + "_" + what + "_s" + std::to_string(seed);
     r.dir = dir + "/" + r.tag;
     runs.push_back(r);
@@ -352,6 +363,8 @@ int main(int argc, char** argv) {
       if (realtime) plan(robot, mode, "realtime", 1, "", false, std::string(mode) + "_realtime");
     }
     plan(robot, "centralized", "lockstep", 1, "", false, "centralized_equal_budget", budget.at(robot));
+    for (int n = 2; n <= 4; ++n)
+      plan(robot, "distributed", "lockstep", 1, "", false, "distributed_admm" + std::to_string(n), 0, n);
     if (scaling) {
       plan(robot, "distributed", "lockstep", 1, "", true, "distributed_1core");
       plan(robot, "distributed", "lockstep", 1, robot == "quadruped" ? "quadruped_per_leg" : "quadruped_arm_per_leg_arm",
@@ -383,7 +396,7 @@ int main(int argc, char** argv) {
   auto lockstepRuns = [&](const std::string& robot, const std::string& mode) {
     return select([&](const Run& r) {
       return r.robot == robot && r.mode == mode && r.clock == "lockstep" && r.partition.empty() && !r.one_core &&
-             r.max_iter == 0;
+             r.max_iter == 0 && r.admm_iterations == 0;
     });
   };
   std::map<std::string, double> p50;  // "<robot>.<mode>": pooled lockstep cycle p50, ms
@@ -466,6 +479,40 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // Closed-loop consensus: the ADMM residual over the cycles at the shipped budget (pooled over the
+  // seeds), and its curve against the ADMM iterations per cycle (seed 1).
+  for (const std::string& robot : robots) {
+    std::vector<double> pooled;
+    for (const Run* r : lockstepRuns(robot, "distributed")) pooled.insert(pooled.end(), r->residual.begin(), r->residual.end());
+    if (pooled.empty()) continue;
+    auto mean = [](const std::vector<double>& v) {
+      double m = 0.0;
+      for (double x : v) m += x / static_cast<double>(v.size());
+      return m;
+    };
+    const std::string goal_mean = robot == "quadruped" ? "<= 2e-3" : "<= 5e-3";  // issue 29's goals
+    const double pooled_mean = mean(pooled);
+    report.add(robot + ".closed_loop.residual_mean", pooled_mean, "m/s",
+               "ADMM residual ||r||_2 per cycle, mean over the distributed lockstep runs, shipped budget; " +
+                   goal(pooled_mean <= (robot == "quadruped" ? 2e-3 : 5e-3), goal_mean));
+    const double pooled_worst = *std::max_element(pooled.begin(), pooled.end());
+    report.add(robot + ".closed_loop.residual_worst", pooled_worst, "m/s",
+               "worst cycle" + (robot == "quadruped" ? "; " + goal(pooled_worst <= 1e-2, "<= 1e-2") : std::string()));
+    for (int n = 1; n <= 4; ++n) {
+      const auto rs = select([&](const Run& r) {
+        return r.robot == robot && r.mode == "distributed" && r.clock == "lockstep" && r.partition.empty() && !r.one_core &&
+               r.seed == 1 && (n == 1 ? r.admm_iterations == 0 : r.admm_iterations == n);
+      });
+      if (rs.empty() || rs.front()->residual.empty()) continue;
+      const Run& r = *rs.front();
+      const std::string key = robot + ".closed_loop.admm_" + std::to_string(n);
+      report.add(key + ".residual_mean", mean(r.residual), "m/s",
+                 std::to_string(n) + " ADMM iteration(s) per cycle, seed 1, the last iteration's residual per cycle");
+      report.add(key + ".residual_worst", *std::max_element(r.residual.begin(), r.residual.end()), "m/s");
+      report.add(key + ".cycle_p50_ms", 1e3 * splitmpc::bench::summarize(r.cycle_s).p50, "ms", "on " + cores_text);
+      report.add(key + ".fell", r.fell > 0.5 ? 1.0 : 0.0, "runs", "of 1");
+    }
+  }
   if (p50.count("quadruped.distributed") && p50.count("quadruped_arm.distributed")) {
     const double ratio = p50["quadruped_arm.distributed"] / p50["quadruped.distributed"];
     report.add("arm_cycle_ratio", ratio, "-",
@@ -475,7 +522,7 @@ int main(int argc, char** argv) {
 
   // Core scaling and the projection.
   for (const std::string& robot : robots) {
-    const auto two = select([&](const Run& r) { return r.robot == robot && r.mode == "distributed" && r.clock == "lockstep" && r.partition.empty() && !r.one_core && r.seed == 1; });
+    const auto two = select([&](const Run& r) { return r.robot == robot && r.mode == "distributed" && r.clock == "lockstep" && r.partition.empty() && !r.one_core && r.admm_iterations == 0 && r.seed == 1; });
     const auto one = select([&](const Run& r) { return r.robot == robot && r.one_core; });
     const auto leg = select([&](const Run& r) { return r.robot == robot && !r.partition.empty(); });
     const std::string k = "scaling." + robot;

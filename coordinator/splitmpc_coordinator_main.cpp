@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -56,6 +57,8 @@ const char* kUsage =
     "  --ocp FILE            OCP settings (default config/ocp.yaml)\n"
     "  --admm FILE           ADMM settings (default config/admm.yaml)\n"
     "  --nodes N             override the OCP horizon\n"
+    "  --admm-iterations N   ADMM iterations per MPC cycle (default 1, the paper's; more lower the\n"
+    "                        consensus residual and lengthen the cycle: bench paper's closed-loop curve)\n"
     "  --cores LIST          cores of the solver processes, e.g. 0,1 (default: subsystem i on core\n"
     "                        i mod cores online)\n"
     "  --run-id ID           shared-memory segment /dev/shm/splitmpc_ID (default coord_<pid>)\n"
@@ -236,6 +239,11 @@ int main(int argc, char** argv) {
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
+      else if (a == "--admm-iterations") {
+        const double n = number(a, v, 1, 20);
+        if (n != std::floor(n)) throw splitmpc::ConfigError(a + ": '" + v + "' (expected an integer in [1, 20])");
+        mpc_settings.admm_iterations = static_cast<int>(n);
+      }
       else if (a == "--cores") cores_text = v;
       else if (a == "--run-id") run_id = v;
       else if (a == "--log-dir") log_dir = v;
