@@ -35,6 +35,8 @@ check partition_gap "$tmp/partition_gap.yaml" --partition "$tmp/partition_gap.ya
 printf 'gait: trot\nduty_factor: 1.5\n' > "$tmp/gait.yaml"
 check gait_value "$tmp/gait.yaml: duty_factor: 1.5" --gait-config "$tmp/gait.yaml"
 check cores "--cores: '0,7'" --cores 0,7
+check admm_iterations_fraction "--admm-iterations: '2.5' (expected an integer in [1, 20])" --admm-iterations 2.5
+check admm_iterations_zero "--admm-iterations: '0' (expected a number in [1" --admm-iterations 0
 check robot "nosuchrobot" --robot nosuchrobot
 # A robot YAML pointing to a URDF whose trunk mass is negative (the URDF loader's check).
 sed 's|<mass value="9"/>|<mass value="-9"/>|' "$src/config/robots/quadruped.urdf" > "$tmp/bad_mass.urdf"
