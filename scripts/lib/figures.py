@@ -60,7 +60,7 @@ def machine_line(build, cores=True):
 def lockstep_runs(runs, robot, mode):
     return [r for r in runs if r["robot"] == robot and r["mode"] == mode and r["clock"] == "lockstep"
             and r["partition"] == "default" and r["ok"] == "1" and "1core" not in r["tag"]
-            and "equal_budget" not in r["tag"]]
+            and "equal_budget" not in r["tag"] and "_admm" not in r["tag"]]
 
 
 def fig4_iterations(build, out, machine, written, skipped):
@@ -105,6 +105,38 @@ def fig4_closed_loop(paper, runs, out, machine, written, skipped):
               "%s, distributed (red ticks: fallback / safe stand)" % robot, fontsize=8)
     save(fig, "Fig. 4 (right): ADMM residual over time in closed loop, one ADMM iteration per cycle\n" + machine,
          out, "fig4_closed_loop_residual.png", written)
+
+
+def fig4_budget(paper, runs, out, machine, written, skipped):
+    """The closed-loop residual against the cycle time, one point per ADMM iterations per cycle."""
+    curves = {}
+    for robot in ROBOTS:
+        points = []
+        for n in (1, 2, 3, 4):
+            tag = "%s_distributed_s1" % robot if n == 1 else "%s_distributed_admm%d_s1" % (robot, n)
+            if not any(r["tag"] == tag and r["ok"] == "1" for r in runs):
+                continue
+            rows = read_csv(os.path.join(paper, tag, "cycles.csv"))
+            residual = column(rows, "residual")
+            cycle = sorted(column(rows, "cycle_s"))
+            points.append((n, 1e3 * cycle[len(cycle) // 2], sum(residual) / len(residual)))
+        if len(points) > 1:
+            curves[robot] = points
+    if not curves:
+        skipped.append("fig4_residual_budget.png: no distributed_admm<n> runs in runs.csv")
+        return
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for robot, points in curves.items():
+        ax.plot([p[1] for p in points], [p[2] for p in points], "o-", label=robot)
+        for n, ms, res in points:
+            ax.annotate("%d" % n, (ms, res), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    ax.axvline(20.0, color="r", ls="--", lw=1, label="20 ms period")
+    ax.axhline(2e-3, color="k", ls=":", lw=1, label="2e-3 (paper: ~1e-3)")
+    ax.set_yscale("log")
+    decorate(ax, "MPC cycle p50, ms", "mean ||r||_2 over the cycles",
+             "ADMM iterations per cycle (labels), seed 1, lockstep", fontsize=8)
+    save(fig, "Fig. 4 (budget): closed-loop residual against the cycle time\n" + machine,
+         out, "fig4_residual_budget.png", written)
 
 
 def fig5(paper, runs, out, machine, written, skipped):
@@ -201,6 +233,7 @@ def main():
         skipped.append("Fig. 4 (closed loop), 5, 6: no %s (run scripts/bench paper)" % runs_csv)
     else:
         fig4_closed_loop(paper, runs, out, machine, written, skipped)
+        fig4_budget(paper, runs, out, machine, written, skipped)
         fig5(paper, runs, out, machine, written, skipped)
         fig6(paper, runs, out, machine, written, skipped)
     for path in written:
