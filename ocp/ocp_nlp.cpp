@@ -580,17 +580,7 @@ double OcpNlp::computeCost(const double* x, bool derivatives) {
       }
       addPointResidual(k, r, w, Jt3_, R, G, derivatives, f);
     };
-    for (int c = 0; c < L_.nc; ++c) {
-      const int cf = p_.subsystem.contacts[static_cast<std::size_t>(c)];
-      if (ref_.stance(cf, k)) continue;
-      point(md.contact_frames[static_cast<std::size_t>(cf)], ref_.foot_position[static_cast<std::size_t>(cf)].col(k),
-            s * W.swing_foot);
-    }
-    for (int e : p_.tracked_end_effectors) {
-      const auto eu = static_cast<std::size_t>(e);
-      if (!ref_.end_effector_active[eu]) continue;
-      point(md.end_effector_frames[eu], ref_.end_effector_position[eu].col(k), s * W.end_effector);
-    }
+    forEachPointResidual(ref_, k, s, point);
   }
   return f;
 }

@@ -143,6 +143,25 @@ class OcpNlp : public Ipopt::TNLP {
   /// only the (row, col) pairs are meaningful (structure pass).
   template <typename Emit>
   void forEachJacobianEntry(const double* x, bool compute, Emit&& emit);
+  /// Calls point(frame, target, weight) for each point residual of node k under `ref`: every own
+  /// swing foot (weight s * swing_foot) and every tracked end-effector whose target is active
+  /// (s * end_effector); s is the node's state scale (terminal_scale at node N, else 1).
+  template <typename Point>
+  void forEachPointResidual(const Reference& ref, int k, double s, Point&& point) const {
+    const model::Model& md = p_.model;
+    const CostWeights& W = p_.settings.weights;
+    for (int c = 0; c < L_.nc; ++c) {
+      const auto cf = static_cast<std::size_t>(p_.subsystem.contacts[static_cast<std::size_t>(c)]);
+      if (!ref.stance(static_cast<Eigen::Index>(cf), k))
+        point(md.contact_frames[cf], Eigen::Vector3d(ref.foot_position[cf].col(k)), Eigen::Vector3d(s * W.swing_foot));
+    }
+    for (int e : p_.tracked_end_effectors) {
+      const auto eu = static_cast<std::size_t>(e);
+      if (ref.end_effector_active[eu])
+        point(md.end_effector_frames[eu], Eigen::Vector3d(ref.end_effector_position[eu].col(k)),
+              Eigen::Vector3d(s * W.end_effector));
+    }
+  }
   /// Adds 0.5 w |r|^2 of a residual r = J_raw dq_k + ... (3 rows, nonlinear in q_k) at node k.
   void addPointResidual(int k, const Eigen::Vector3d& r, const Eigen::Vector3d& w, const Eigen::Matrix3Xd& Jt,
                         const Eigen::Matrix3d& R, const Eigen::Matrix<double, 3, 4>& G, bool derivatives, double& f);

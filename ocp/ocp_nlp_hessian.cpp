@@ -392,17 +392,7 @@ void OcpNlp::ExactHessian::node(const double* x, double obj_factor, const double
         for (int i = 0; i < md.nv; ++i) addScaled(g_theta[i], dq(d, i), c);
       }
     };
-    for (int c = 0; c < L_.nc; ++c) {
-      const int cf = p_.subsystem.contacts[static_cast<std::size_t>(c)];
-      if (ref.stance(cf, k)) continue;
-      point(md.contact_frames[static_cast<std::size_t>(cf)], ref.foot_position[static_cast<std::size_t>(cf)].col(k),
-            s * W.swing_foot);
-    }
-    for (int e : p_.tracked_end_effectors) {
-      const auto eu = static_cast<std::size_t>(e);
-      if (!ref.end_effector_active[eu]) continue;
-      point(md.end_effector_frames[eu], ref.end_effector_position[eu].col(k), s * W.end_effector);
-    }
+    nlp_.forEachPointResidual(ref, k, s, point);
   }
   ADVec grad(nx);
   rawStateGradient(b, g_theta, g_v, joints, nq, grad);
