@@ -16,7 +16,6 @@ using model::yaml::at;
 using model::yaml::boolean;
 using model::yaml::integer;
 using model::yaml::number;
-using model::yaml::onlyKeys;
 
 constexpr double kGoldenRatio = 1.6180339887498949;  // (1 + sqrt 5) / 2: the bound of the dual step
 
@@ -56,13 +55,14 @@ AdmmSettings forRobot(AdmmSettings settings, const model::RobotDescription& robo
 }
 
 AdmmSettings loadAdmmSettings(const std::string& path) {
-  const YAML::Node root = model::yaml::loadFile(path, "an ADMM settings YAML");
+  const YAML::Node root = model::yaml::loadSettingsFile(
+      path, "an ADMM settings YAML",
+      {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "dual_step",
+       "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base", "coupling_prices",
+       "share_base_correction", "wrench_sharing", "share_weight"});
   AdmmSettings s;
   s.source = path;
   if (root.IsNull()) return s;
-  onlyKeys(path, root, "", {"rho", "rho_tail_scale", "sigma", "sigma_terminal_scale", "epsilon", "max_iterations", "ipopt_iterations", "dual_step",
-                           "accept_infeasibility", "coupling_relaxation", "split_base_cost", "free_contactless_base",
-                           "coupling_prices", "share_base_correction", "wrench_sharing", "share_weight"});
   if (root["rho"]) s.rho = number(path, root["rho"], "rho");
   if (root["rho_tail_scale"]) s.rho_tail_scale = number(path, root["rho_tail_scale"], "rho_tail_scale");
   if (root["sigma"]) s.sigma = number(path, root["sigma"], "sigma");

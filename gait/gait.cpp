@@ -83,14 +83,14 @@ void validateGaitSettings(const GaitSettings& s) {
 }
 
 GaitSettings loadGaitSettings(const std::string& path) {
-  const YAML::Node root = model::yaml::loadFile(path, "a gait settings YAML");
+  const YAML::Node root = model::yaml::loadSettingsFile(
+      path, "a gait settings YAML",
+      {"gait", "duty_factor", "step_frequency_froude", "step_height_ratio", "velocity", "yaw_rate", "base_height", "ee_task",
+       "spiral_radius", "spiral_period", "max_velocity", "max_yaw_rate", "base_height_limits"});
   GaitSettings s;
   s.source = path;
   if (root.IsNull()) return s;
   using namespace model::yaml;
-  onlyKeys(path, root, "", {"gait", "duty_factor", "step_frequency_froude", "step_height_ratio", "velocity", "yaw_rate",
-                           "base_height", "ee_task", "spiral_radius", "spiral_period", "max_velocity", "max_yaw_rate",
-                           "base_height_limits"});
   auto text = [&](const char* key) {
     const YAML::Node n = root[key];
     if (!n.IsScalar()) throw configError(path, at(n, key), "is not a scalar (expected a name)");

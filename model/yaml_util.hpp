@@ -43,6 +43,16 @@ inline void onlyKeys(const std::string& file, const YAML::Node& map, const std::
   }
 }
 
+/// A settings file whose every key is optional: its root mapping, every key checked against
+/// `known` (a null node for an empty file, which keeps every default). ConfigError as loadFile and
+/// onlyKeys give.
+inline YAML::Node loadSettingsFile(const std::string& path, const std::string& expected,
+                                   const std::vector<std::string>& known) {
+  YAML::Node root = loadFile(path, expected);
+  if (!root.IsNull()) onlyKeys(path, root, "", known);
+  return root;
+}
+
 inline double number(const std::string& file, const YAML::Node& node, const std::string& key) {
   if (!node.IsScalar()) throw configError(file, at(node, key), "is not a scalar (expected a number)");
   double v = 0.0;

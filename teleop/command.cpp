@@ -28,13 +28,13 @@ void validateTeleopSettings(const TeleopSettings& s) {
 }
 
 TeleopSettings loadTeleopSettings(const std::string& path) {
-  const YAML::Node root = model::yaml::loadFile(path, "a teleop settings YAML");
+  const YAML::Node root = model::yaml::loadSettingsFile(
+      path, "a teleop settings YAML",
+      {"velocity_step", "yaw_rate_step", "height_step", "ee_step", "ee_reach", "publish_rate", "refresh_rate"});
   TeleopSettings s;
   s.source = path;
   if (root.IsNull()) return s;
   using namespace model::yaml;
-  onlyKeys(path, root, "", {"velocity_step", "yaw_rate_step", "height_step", "ee_step", "ee_reach", "publish_rate",
-                            "refresh_rate"});
   auto read = [&](const char* key, double& v) {
     if (root[key]) v = number(path, root[key], key);
   };
