@@ -14,12 +14,10 @@
 #   joint's own spread (the RMS of its centralized q and qdot about their means) and the mean
 #   difference; a joint's portraits are taken to agree when its position differs by at most
 #   0.1 rad RMS (below the 0.13-0.16 rad spread of the hips and knees in the trot, so that the
-#   orbits overlap). Fails for any of the quadruped's joints (Fig. 5's robot; on this seed they
-#   differ by 0.007-0.015 rad) and for the arm robot's legs (0.006-0.018 rad); the arm robot's arm
-#   joints are reported, not failed: they agree on this seed (0.0005-0.089 rad), but arm_j2's
-#   0.089 rad is too close to the bound to fail on (it was 0.148 before 9196709, docs/log.md,
-#   "The arm's copy of the base"); the line says NOT MET
-#   if one differs. Velocities are not bounded: sampled once per 20 ms cycle through touch-downs, their
+#   orbits overlap). Fails for any joint of either robot, the arm's included (issue 29's Fig. 5
+#   item; on this seed the quadruped's differ by 0.014-0.035 rad, the arm robot's legs by
+#   0.018-0.040 rad and its arm joints by 0.0008-0.060 rad, arm_j2 the largest: it was 0.148 before
+#   9196709, docs/log.md, "The arm's copy of the base"). Velocities are not bounded: sampled once per 20 ms cycle through touch-downs, their
 #   difference is of the order of the signal in either mode.
 #   Missing or short joints.csv files fail.
 # After each run: the solver processes and the segment are gone, no started pid remains.
@@ -126,5 +124,5 @@ grep -q "fell: no." "$logs/distributed_arm/out.txt" || fail "distributed_arm: th
 ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/distributed_arm/summary.json" | awk '{print $2}')
 awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "distributed_arm: end-effector RMS error $ee m above 3 cm"
 echo "distributed_arm: end-effector RMS error $ee m"
-compare_joints quadruped_arm "$logs/arm/joints.csv" "$logs/distributed_arm/joints.csv" '^(LF|RF|LH|RH)_'
+compare_joints quadruped_arm "$logs/arm/joints.csv" "$logs/distributed_arm/joints.csv" '.'
 echo "mpc loop: passed"
