@@ -22,3 +22,6 @@ catch_discover_tests(splitmpc_test_fuzz EXTRA_ARGS --warn NoTests PROPERTIES LAB
 add_test(NAME faults.launcher_process_dies
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launcher_faults.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(faults.launcher_process_dies PROPERTIES LABELS faults TIMEOUT 180)
+
+add_test(NAME faults.demo_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_options.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(faults.demo_options PROPERTIES LABELS faults TIMEOUT 60)
