@@ -299,9 +299,10 @@ void AdmmCore::sharingParameters(int i, ocp::OcpParameters& out) const {
   // each copy takes back (S - 1) / S of its own last base prices.
   const ocp::BaseRowPrices& mine = it.prices;
   if (mine.base_q.cols() != N_ + 1) return;
-  // With share_base_correction the own forces count c_k times in the own rows: their conditions
-  // take back (c_k - 1) of their own prices (at a fixed point: w u once).
-  if (settings_.share_base_correction && base_row_subsystems_ > 1)
+  // With the shared correction (parameters() set base_force_scale above 1) the own forces count
+  // c_k times in the own rows: their conditions take back (c_k - 1) of their own prices (at a
+  // fixed point: w u once).
+  if (out.base_force_scale[0] > 1.0)
     for (int c = 0; c < L.nc; ++c) {
       const int cg = p.subsystem.contacts[static_cast<std::size_t>(c)];
       for (int k = 0; k < N_; ++k)
