@@ -11,6 +11,9 @@ lcm_url: "udpm://239.255.76.67:7667?ttl=0"   # only inside a private network nam
 channels: {state: ROBOT_STATE, command: JOINT_COMMAND}
 torque_clipping: true       # clip tau to the joint effort limits
 trunk_contact: true         # the trunk's collision box touches the floor too (feet always do)
+fall_tilt: 0.5              # rad: a |roll| or |pitch| beyond it counts as a fall (a maneuver's file gives its own)
+hold_pitch: 0.0             # rad, > 0: the summary's pitch_hold_s is the longest time the trunk stayed at
+                            # least this much nose-up (a maneuver's file gives it); 0: not counted
 push:                       # disturbances on the base, as in the paper
   enabled: true
   max_force_per_mass: 1.47  # N/kg, magnitude uniform in [0, max_force_per_mass x robot mass] (30 N for the 20.4 kg quadruped),

@@ -453,6 +453,16 @@ void Simulator::updateFallStats() {
   stats_.min_base_height = std::min(stats_.min_base_height, h);
   stats_.max_base_height = std::max(stats_.max_base_height, h);
   stats_.max_tilt = std::max(stats_.max_tilt, tilt);
+  // rpy[1] is the rotation about the base y axis: nose-up is negative.
+  stats_.max_pitch_up = std::max(stats_.max_pitch_up, -rpy[1]);
+  if (config_.hold_pitch > 0.0) {
+    if (-rpy[1] >= config_.hold_pitch && stats_.fall_time < 0.0) {
+      if (stats_.pitch_hold_start < 0.0) stats_.pitch_hold_start = d->time;
+      stats_.pitch_hold = std::max(stats_.pitch_hold, d->time - stats_.pitch_hold_start);
+    } else {
+      stats_.pitch_hold_start = -1.0;
+    }
+  }
   if (stats_.fall_time >= 0.0) return;
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& con = d->contact[i];
@@ -462,9 +472,9 @@ void Simulator::updateFallStats() {
       return;
     }
   }
-  if (tilt > kFallTilt) {
+  if (tilt > config_.fall_tilt) {
     stats_.fall_time = d->time;
-    stats_.fall_cause = std::abs(rpy[0]) > kFallTilt ? "roll beyond 0.5 rad" : "pitch beyond 0.5 rad";
+    stats_.fall_cause = std::abs(rpy[0]) > config_.fall_tilt ? "roll beyond fall_tilt" : "pitch beyond fall_tilt";
   }
 }
 
@@ -504,10 +514,12 @@ std::string Simulator::summary() const {
   const double dx = stats_.end_x - stats_.start_x, dy = stats_.end_y - stats_.start_y;
   std::snprintf(falls, sizeof falls,
                 " Base moved (%.3f, %.3f) m, mean velocity %.3f m/s (x, world); height %.3f..%.3f m, max |roll|,|pitch| "
-                "%.3f rad; ",
+                "%.3f rad, nose-up %.3f rad; ",
                 dx, dy, data_->time > 0.0 ? dx / data_->time : 0.0, stats_.min_base_height, stats_.max_base_height,
-                stats_.max_tilt);
+                stats_.max_tilt, stats_.max_pitch_up);
   out += falls;
+  if (config_.hold_pitch > 0.0)
+    out += "held at least " + formatNumber(config_.hold_pitch) + " rad nose-up for " + formatNumber(stats_.pitch_hold) + " s; ";
   out += stats_.fall_time < 0.0 ? std::string("fell: no.")
                                  : std::string("fell: yes, ") + stats_.fall_cause + " at t=" + formatNumber(stats_.fall_time) + " s.";
   return out;
@@ -522,12 +534,14 @@ std::string Simulator::summaryJson() const {
                 "{\n  \"robot\": \"%s\",\n  \"sim_time_s\": %.6g,\n  \"fell\": %s,\n  \"fall_time_s\": %s,\n"
                 "  \"fall_cause\": %s,\n  \"displacement_m\": [%.6g, %.6g],\n  \"mean_velocity\": %.6g,\n"
                 "  \"min_base_height_m\": %.6g,\n  \"max_base_height_m\": %.6g,\n  \"max_tilt_rad\": %.6g,\n"
+                "  \"max_pitch_up_rad\": %.6g,\n  \"pitch_hold_s\": %s,\n"
                 "  \"states_published\": %lld,\n  \"commands_accepted\": %lld,\n  \"commands_refused\": %lld,\n"
                 "  \"commands_late\": %lld,\n  \"torque_clips\": %lld,\n  \"pushes\": %zu,\n  \"ended\": \"%s\"\n}\n",
                 robot_.name.c_str(), t, stats_.fall_time >= 0.0 ? "true" : "false",
                 stats_.fall_time >= 0.0 ? std::to_string(stats_.fall_time).c_str() : "null",
                 stats_.fall_time >= 0.0 ? ("\"" + std::string(stats_.fall_cause) + "\"").c_str() : "null", dx, dy,
                 t > 0.0 ? dx / t : 0.0, stats_.min_base_height, stats_.max_base_height, stats_.max_tilt,
+                stats_.max_pitch_up, config_.hold_pitch > 0.0 ? formatNumber(stats_.pitch_hold).c_str() : "null",
                 static_cast<long long>(stats_.states_published), static_cast<long long>(stats_.commands_accepted),
                 static_cast<long long>(stats_.commands_refused), static_cast<long long>(stats_.commands_late),
                 static_cast<long long>(stats_.torque_clips), pushes_.size(), ended);

@@ -49,17 +49,18 @@ struct SimulatorStats {
   std::string last_refusal;             // why the latest refused command was refused
   // Falls (checked after every physics step): base height range, largest |roll| and |pitch|, and
   // the first time the trunk touched the floor (trunk_contact) or |roll| or |pitch| passed
-  // kFallTilt; fall_time < 0 while the robot has not fallen.
+  // config fall_tilt; fall_time < 0 while the robot has not fallen.
   double min_base_height = 0.0, max_base_height = 0.0;  // m, world z of the base origin
   double max_tilt = 0.0;                                 // rad, max(|roll|, |pitch|)
+  double max_pitch_up = 0.0;                             // rad, largest nose-up pitch
+  // With config hold_pitch > 0: the longest stretch of sim time with the trunk at least hold_pitch
+  // nose-up, and the current stretch's start (< 0: not in one).
+  double pitch_hold = 0.0, pitch_hold_start = -1.0;     // s
   double fall_time = -1.0;                               // s, sim time of the first fall
   double start_x = 0.0, start_y = 0.0;                  // m, base position after the first step
   double end_x = 0.0, end_y = 0.0;                      // m, base position after the last step
   const char* fall_cause = "";                           // "trunk touched the floor", "roll beyond ..."
 };
-
-/// A roll or pitch beyond this (rad) counts as a fall (issue 8's "within 0.5 rad").
-inline constexpr double kFallTilt = 0.5;
 
 enum class StopReason { Completed, Interrupted, CommandTimeout, Unstable, HookStopped };
 /// "completed", "interrupted", "command timeout", "unstable simulation", "viewer closed".
@@ -96,7 +97,7 @@ class Simulator {
   std::string summary() const;
   /// The same as a JSON object, one "key": value per line (robot, sim_time_s, fell, fall_time_s,
   /// fall_cause, displacement_m [x, y], mean_velocity (x, world, m/s), min/max_base_height_m,
-  /// max_tilt_rad, states_published, commands_accepted, commands_refused, commands_late,
+  /// max_tilt_rad, max_pitch_up_rad, pitch_hold_s (null unless hold_pitch > 0), states_published, commands_accepted, commands_refused, commands_late,
   /// torque_clips, pushes, ended).
   std::string summaryJson() const;
 

@@ -94,6 +94,10 @@ void validateSimulatorConfig(const SimulatorConfig& c, const std::string& src) {
                                                      " Hz does not divide physics_rate " +
                                                      formatNumber(c.physics_rate) + " Hz");
   positive("lockstep_timeout", c.lockstep_timeout);
+  if (!(c.fall_tilt > 0.0 && c.fall_tilt < 3.14159))
+    throw configError(src, "fall_tilt", formatNumber(c.fall_tilt) + " (expected rad in (0, pi))");
+  if (!(c.hold_pitch >= 0.0 && c.hold_pitch < c.fall_tilt))
+    throw configError(src, "hold_pitch", formatNumber(c.hold_pitch) + " (expected rad in [0, fall_tilt " + formatNumber(c.fall_tilt) + "))");
   nonNegative("push.max_force_per_mass", c.push.max_force_per_mass);
   positive("push.duration", c.push.duration);
   if (c.stepsPerPush() < 1)
@@ -130,7 +134,7 @@ SimulatorConfig loadSimulatorConfig(const std::string& path) {
   Reader r(path, root);
   if (!root || root.IsNull()) return c;
   r.checkKeys(root, "", {"physics_rate", "control_period", "state_publish_rate", "clock", "lockstep_timeout", "push",
-                         "seed", "lcm_url", "channels", "torque_clipping", "trunk_contact", "initial_base_height", "gravity_z",
+                         "seed", "lcm_url", "channels", "torque_clipping", "trunk_contact", "fall_tilt", "hold_pitch", "initial_base_height", "gravity_z",
                          "friction", "joint_damping", "joint_armature", "duration"});
   r.get(root, "", "physics_rate", c.physics_rate);
   r.get(root, "", "control_period", c.control_period);
@@ -171,6 +175,8 @@ SimulatorConfig loadSimulatorConfig(const std::string& path) {
   }
   r.get(root, "", "torque_clipping", c.torque_clipping);
   r.get(root, "", "trunk_contact", c.trunk_contact);
+  r.get(root, "", "fall_tilt", c.fall_tilt);
+  r.get(root, "", "hold_pitch", c.hold_pitch);
   r.get(root, "", "initial_base_height", c.initial_base_height);
   r.get(root, "", "gravity_z", c.gravity_z);
   r.get(root, "", "friction", c.friction);

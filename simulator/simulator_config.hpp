@@ -35,6 +35,9 @@ struct SimulatorConfig {
   std::string command_channel = "JOINT_COMMAND";
   bool torque_clipping = true;         // clip tau to the joint effort limits
   bool trunk_contact = true;           // the base link's collision box touches the floor (falls)
+  double fall_tilt = 0.5;              // rad, a |roll| or |pitch| beyond it counts as a fall, in (0, pi)
+  double hold_pitch = 0.0;             // rad, > 0: the summary's pitch_hold_s counts the longest time
+                                       //   the trunk stays at least this much nose-up; in [0, fall_tilt)
   double initial_base_height = -1.0;   // m; < 0: the robot YAML's nominal base height
   double gravity_z = -9.81;            // m/s^2 (tests switch it off)
   double friction = 0.9;               // foot-floor sliding friction (-)

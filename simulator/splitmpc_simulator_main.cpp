@@ -78,6 +78,10 @@ const char* kUsage =
     "  --fps F             frames per simulated second for --viewer/--record (default 30)\n"
     "  --caption TEXT      --viewer/--record: the command shown until a USER_COMMAND arrives (the\n"
     "                      caption also shows the robot and the MPC_TELEMETRY mode)\n"
+    "  --fall-tilt RAD     a |roll| or |pitch| beyond it counts as a fall (default: the config's, 0.5)\n"
+    "  --hold-pitch RAD    the summary's pitch_hold_s: the longest time at least this nose-up (default:\n"
+    "                      the config's, 0 = not counted); scripts/demo --maneuver passes both from the\n"
+    "                      maneuver's file\n"
     "  --summary FILE      also write the closing summary as JSON (fell, mean_velocity, ...)\n"
     "  --lcm-url URL       LCM URL (default: the config's lcm_url, udpm://239.255.76.67:7667?ttl=0;\n"
     "                      udpm:// only inside a private network namespace, see scripts/netns-run)\n";
@@ -93,7 +97,7 @@ int main(int argc, char** argv) {
   std::string lcm_url, clock, record_dir, summary_path, caption_text = "as the coordinator was started";
   bool viewer = false;
   double fps = 30.0;
-  std::optional<double> state_rate;
+  std::optional<double> state_rate, fall_tilt, hold_pitch;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -118,6 +122,8 @@ int main(int argc, char** argv) {
       else if (a == "--fps") fps = std::stod(value());
       else if (a == "--caption") caption_text = value();
       else if (a == "--summary") summary_path = value();
+      else if (a == "--fall-tilt") fall_tilt = std::stod(value());
+      else if (a == "--hold-pitch") hold_pitch = std::stod(value());
       else if (a == "--help" || a == "-h") {
         std::cout << kUsage;
         return 0;
@@ -139,6 +145,8 @@ int main(int argc, char** argv) {
     if (no_push) config.push.enabled = false;
     if (!lcm_url.empty()) config.lcm_url = lcm_url;
     if (state_rate) config.state_publish_rate = *state_rate;
+    if (fall_tilt) config.fall_tilt = *fall_tilt;
+    if (hold_pitch) config.hold_pitch = *hold_pitch;
     if (clock == "lockstep") config.clock = splitmpc::simulator::ClockMode::Lockstep;
     else if (clock == "realtime") config.clock = splitmpc::simulator::ClockMode::Realtime;
     else if (!clock.empty()) throw splitmpc::ConfigError("--clock: '" + clock + "' (expected lockstep or realtime)");

@@ -34,6 +34,8 @@ TEST_CASE("config/simulator.yaml loads with the documented values", "[simulator_
   CHECK(c.push.horizontal);
   CHECK(c.torque_clipping);
   CHECK(c.trunk_contact);
+  CHECK(c.fall_tilt == 0.5);
+  CHECK(c.hold_pitch == 0.0);
   CHECK(c.lcm_url == "udpm://239.255.76.67:7667?ttl=0");
 }
 
@@ -56,6 +58,8 @@ TEST_CASE("bad simulator settings fail with file, key, value and expectation", "
       {"push: {strength: 3}\n", "push.strength", "unknown key"},
       {"friction: -0.1\n", "friction", "-0.1"},
       {"lockstep_timeout: 0\n", "lockstep_timeout", "0"},
+      {"fall_tilt: 4\n", "fall_tilt", "4 (expected rad in (0, pi))"},
+      {"fall_tilt: 1.0\nhold_pitch: 1.2\n", "hold_pitch", "1.2 (expected rad in [0, fall_tilt 1))"},
   };
   for (const auto& c : cases) {
     INFO(c.yaml);
