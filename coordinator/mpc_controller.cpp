@@ -15,6 +15,7 @@ MpcController::MpcController(admm::AdmmDriver& driver, const model::RobotDescrip
       generator_(robot_, driver_.problem(0).model, driver_.problem(0).layout.N, driver_.problem(0).settings.dt,
                  settings_.gait),
       fk_(driver_.problem(0).model) {
+  if (settings_.maneuver) generator_.setManeuver(*settings_.maneuver);
   const model::Model& md = driver_.problem(0).model;
   const auto nj = static_cast<std::size_t>(md.nj);
   q_ = Eigen::VectorXd::Zero(md.nq);

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,8 @@ namespace splitmpc::coordinator {
 
 struct MpcSettings {
   gait::GaitSettings gait;     ///< gait, its timing and the initial command (gait/gait.hpp)
+  /// A maneuver whose references replace the gait's from the start (gait/maneuver.hpp).
+  std::optional<gait::ManeuverSettings> maneuver;
   int admm_iterations = 1;     ///< ADMM iterations per MPC cycle (the paper: 1), >= 1
   double kp = 30.0;            ///< Nm/rad, joint PD around the plan's node 1
   double kd = 3.0;             ///< Nm s/rad (both capped per joint: jointGains); damps, between MPC

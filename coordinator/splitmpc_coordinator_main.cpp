@@ -52,6 +52,8 @@ const char* kUsage =
     "  --gait GAIT           trot, pace, crawl or stand (default: the gait config's, trot)\n"
     "  --velocity VX,VY      commanded base velocity, heading frame, m/s (default 0,0)\n"
     "  --yaw-rate W          commanded yaw rate, rad/s (default 0)\n"
+"  --maneuver NAME|PATH  config/maneuvers/NAME.yaml or a maneuver YAML path: its planned references\n"
+    "                        replace the gait's from the start (gait/maneuver.hpp; e.g. stand_up)\n"
     "  --ee-task TASK        none (default) or spiral: the end-effector follows a triangular spiral\n"
     "                        in the world frame along the commanded walk (robots with an arm)\n"
     "  --ocp FILE            OCP settings (default config/ocp.yaml)\n"
@@ -217,7 +219,7 @@ int main(int argc, char** argv) {
   bool kp_set = false, kd_set = false;
   std::optional<Eigen::Vector2d> velocity;
   std::optional<double> yaw_rate;
-  std::string ee_task;
+  std::string ee_task, maneuver;
   double kp = 0, kd = 0, duration = 0.0, period = 0.02;
   double solver_timeout_ms = static_cast<double>(splitmpc::runtime::RuntimeOptions{}.hung_timeout.count());
   std::string summary_path, cycle_csv, joint_csv;
@@ -236,6 +238,7 @@ int main(int argc, char** argv) {
         velocity = {number(a, v.substr(0, comma), -kAny, kAny), number(a, v.substr(comma + 1), -kAny, kAny)};
       } else if (a == "--yaw-rate") yaw_rate = number(a, v, -kAny, kAny);
       else if (a == "--ee-task") ee_task = v;
+      else if (a == "--maneuver") maneuver = v;
       else if (a == "--ocp") config.ocp_yaml = v;
       else if (a == "--admm") config.admm_yaml = v;
       else if (a == "--nodes") config.nodes = static_cast<int>(number(a, v, 1, 1000));
@@ -270,6 +273,10 @@ int main(int argc, char** argv) {
       if (!ee_task.empty()) mpc_settings.gait.ee_task = ee_task;
       mpc_settings.gait.source = gait_config + " with the command line";
       splitmpc::gait::validateGaitSettings(mpc_settings.gait);
+      // A name from config/maneuvers/, or a path to a maneuver YAML (anything with a '/').
+      if (!maneuver.empty())
+        mpc_settings.maneuver = splitmpc::gait::loadManeuverSettings(
+            maneuver.find('/') == std::string::npos ? splitmpc::gait::maneuverPath(maneuver) : maneuver);
     }
     mpc_settings.mode = mode;
     mpc_settings.period = period;

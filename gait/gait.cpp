@@ -200,6 +200,11 @@ void ReferenceGenerator::setCommand(const Eigen::Vector2d& velocity, double yaw_
   offsets_ = offsets;
 }
 
+void ReferenceGenerator::setManeuver(ManeuverSettings maneuver) {
+  maneuver_.emplace(robot_, model_, std::move(maneuver));
+  if (anchored_) maneuver_->start(anchor_p_, anchor_yaw_);
+}
+
 void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference& ref) {
   if (ref.nodes != N_ || ref.base_position.cols() != N_ + 1) ref = base_;
   if (!anchored_) {
@@ -207,6 +212,11 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
     anchor_t_ = t;
     anchor_p_ = q.head<2>();
     anchor_yaw_ = yawOf(q.segment<4>(3));
+    if (maneuver_) maneuver_->start(anchor_p_, anchor_yaw_);
+  }
+  if (maneuver_) {
+    maneuver_->fill(t - anchor_t_, dt_, ref);
+    return;
   }
   const GaitSettings& s = settings_;
   const double yaw0 = yawOf(q.segment<4>(3));

@@ -14,11 +14,13 @@
 //   crawl  LF 0.0, RH 0.25, RF 0.5, LH 0.75 (duty 0.8: three feet on the ground)
 //   stand  every contact in stance
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "gait/maneuver.hpp"
 #include "model/model.hpp"
 #include "model/robot_description.hpp"
 #include "ocp/reference.hpp"
@@ -99,6 +101,15 @@ class ReferenceGenerator {
   /// An operator's end-effector target (world, m) replaces the task while `active`.
   void setEndEffectorTarget(bool active, const Eigen::Vector3d& target);
 
+  /// The maneuver's references replace the gait's. Its clock starts at the first fill, from the
+  /// measured base's xy and heading there (at once if a fill came before); its last pose holds
+  /// after its end. Throws ConfigError as ManeuverReference does for names the robot lacks.
+  void setManeuver(ManeuverSettings maneuver);
+  /// The maneuver, if one is set.
+  const ManeuverReference* maneuver() const { return maneuver_ ? &*maneuver_ : nullptr; }
+  /// s since the first fill (the maneuver's clock).
+  double timeSinceStart(double t) const { return anchored_ ? t - anchor_t_ : 0.0; }
+
  private:
   const model::RobotDescription& robot_;
   const model::Model& model_;
@@ -115,6 +126,7 @@ class ReferenceGenerator {
   double anchor_t_ = 0.0, anchor_yaw_ = 0.0;
   Eigen::Vector2d anchor_p_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d user_target_position_ = Eigen::Vector3d::Zero();
+  std::optional<ManeuverReference> maneuver_;
 };
 
 /// Yaw (rad) of the base quaternion (w, x, y, z).

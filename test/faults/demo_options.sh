@@ -11,10 +11,10 @@ fail() { echo "FAILED: $*"; exit 1; }
 help=$(scripts/demo --help) || fail "--help: exit code $? (expected 0)"
 # The options of README.md's "Running it" section for scripts/demo.
 for option in --robot --mode --partition --gait --velocity --duration --seed --no-push --realtime \
-              --viewer --record --teleop --spy --log --summary; do
+              --viewer --record --teleop --spy --log --summary --maneuver; do
   grep -qE -- "^#? *${option}( |$)" <<< "$help" || fail "--help does not describe $option"
 done
-echo "demo --help: 15 options described"
+echo "demo --help: 16 options described"
 
 # CASE EXPECTED-TEXT ARGS...: exit code 2 and the text on stderr, nothing started.
 refused() {
@@ -40,4 +40,6 @@ refused "--velocity: 'fast'" --velocity fast
 refused "--partition: no config/partitions/nosuch.yaml" --partition nosuch
 refused "run.avi' (expected a file name ending in .mp4)" --record run.avi
 refused "--viewer: no DISPLAY" --viewer
+refused "--maneuver: no config/maneuvers/nosuch.yaml" --maneuver nosuch
+refused "--maneuver: needs --mode distributed or centralized" --maneuver stand_up --mode stand
 echo "demo options: passed"
