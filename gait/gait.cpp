@@ -215,7 +215,7 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
     if (maneuver_) maneuver_->start(anchor_p_, anchor_yaw_);
   }
   if (maneuver_) {
-    maneuver_->fill(t - anchor_t_, dt_, ref);
+    maneuver_->fill(t - anchor_t_, dt_, q.head<2>(), ref);
     return;
   }
   const GaitSettings& s = settings_;

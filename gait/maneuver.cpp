@@ -68,7 +68,7 @@ ManeuverSettings loadManeuverSettings(const std::string& path) {
   for (std::size_t i = 0; i < phases.size(); ++i) {
     const std::string key = "phases[" + std::to_string(i) + "]";
     const YAML::Node p = phases[i];
-    onlyKeys(path, p, key, {"name", "duration", "stance", "pitch", "posture"});
+    onlyKeys(path, p, key, {"name", "duration", "stance", "pitch", "posture", "velocity", "stepping"});
     ManeuverPhase ph;
     if (!p["name"] || !p["name"].IsScalar()) throw configError(path, at(p, key + ".name"), "missing (expected a name)");
     ph.name = p["name"].Scalar();
@@ -82,6 +82,30 @@ ManeuverSettings loadManeuverSettings(const std::string& path) {
     if (p["pitch"]) ph.pitch = number(path, p["pitch"], where + ".pitch");
     if (!(std::abs(ph.pitch) < 1.5))
       throw configError(path, at(p["pitch"], where + ".pitch"), formatNumber(ph.pitch) + " (expected rad in (-1.5, 1.5))");
+    if (p["velocity"]) ph.velocity = number(path, p["velocity"], where + ".velocity");
+    if (!(std::abs(ph.velocity) <= 2.0))
+      throw configError(path, at(p["velocity"], where + ".velocity"), formatNumber(ph.velocity) + " (expected m/s in [-2, 2])");
+    if (const YAML::Node st = p["stepping"]) {
+      const std::string sk = where + ".stepping";
+      onlyKeys(path, st, sk, {"contacts", "period", "duty", "height"});
+      if (!st["contacts"] || !st["period"] || !st["duty"] || !st["height"])
+        throw configError(path, at(st, sk), "is incomplete (expected {contacts, period, duty, height})");
+      ph.stepping = names(path, st["contacts"], sk + ".contacts");
+      ph.step_period = number(path, st["period"], sk + ".period");
+      ph.step_duty = number(path, st["duty"], sk + ".duty");
+      ph.step_height = number(path, st["height"], sk + ".height");
+      if (ph.stepping.empty()) throw configError(path, at(st["contacts"], sk + ".contacts"), "is empty (expected contact names)");
+      if (!(ph.step_period > 0.0 && ph.step_period <= 10.0))
+        throw configError(path, at(st["period"], sk + ".period"), formatNumber(ph.step_period) + " (expected s in (0, 10])");
+      if (!(ph.step_duty > 0.0 && ph.step_duty < 1.0))
+        throw configError(path, at(st["duty"], sk + ".duty"), formatNumber(ph.step_duty) + " (expected a stance share in (0, 1))");
+      if (!(ph.step_height >= 0.0 && ph.step_height <= 0.5))
+        throw configError(path, at(st["height"], sk + ".height"), formatNumber(ph.step_height) + " (expected m in [0, 0.5])");
+      const double periods = ph.duration / ph.step_period;
+      if (std::abs(periods - std::round(periods)) > 1e-9 || std::round(periods) < 1)
+        throw configError(path, at(p["duration"], where + ".duration"),
+                          formatNumber(ph.duration) + " (expected a whole number of stepping periods of " + formatNumber(ph.step_period) + " s)");
+    }
     if (const YAML::Node posture = p["posture"]) {
       if (!posture.IsMap()) throw configError(path, at(posture, where + ".posture"), "is not a mapping (expected {JOINT: rad})");
       for (const auto& kv : posture) {
@@ -113,10 +137,17 @@ ManeuverReference::ManeuverReference(const model::RobotDescription& robot, const
     const std::string where = "phases[" + std::to_string(i) + "] (" + ph.name + ")";
     std::vector<bool> stance(contacts.size(), false);
     for (const auto& c : ph.stance) stance[static_cast<std::size_t>(contactIndex(where + ".stance", c))] = true;
+    std::vector<int> stepping;
+    for (const auto& c : ph.stepping) {
+      const int index = contactIndex(where + ".stepping.contacts", c);
+      if (stance[static_cast<std::size_t>(index)])
+        throw configError(src, where + ".stepping.contacts", "'" + c + "' is also in stance (expected a contact either on the ground or stepping)");
+      stepping.push_back(index);
+    }
     for (std::size_t j = 0; j < pivot_.size(); ++j)
-      if (!stance[static_cast<std::size_t>(pivot_[j])])
+      if (!stance[static_cast<std::size_t>(pivot_[j])] && std::find(stepping.begin(), stepping.end(), pivot_[j]) == stepping.end())
         throw configError(src, where + ".stance",
-                          "does not have the pivot contact '" + settings_.pivot[j] + "' (expected the pivot in stance in every phase)");
+                          "does not have the pivot contact '" + settings_.pivot[j] + "' (expected the pivot on the ground or stepping in every phase)");
     Eigen::VectorXd posture = robot_.nominal_posture;
     for (std::size_t j = 0; j < ph.joints.size(); ++j) {
       const int index = robot_.jointIndex(ph.joints[j]);
@@ -133,10 +164,17 @@ ManeuverReference::ManeuverReference(const model::RobotDescription& robot, const
     }
     if (!(ph.duration > 0.0)) throw configError(src, where + ".duration", formatNumber(ph.duration) + " (expected s > 0)");
     t += ph.duration;
+    // Travel over the phase: the velocity moves along a smoothstep S from the previous phase's,
+    // and the integral of S over [0, 1] is 1/2.
+    const double v0 = i == 0 ? 0.0 : settings_.phases[i - 1].velocity;
+    key_distance_.push_back((i == 0 ? 0.0 : key_distance_.back()) + ph.duration * 0.5 * (v0 + ph.velocity));
     key_posture_.push_back(posture);
     key_stance_.push_back(stance);
+    key_stepping_.push_back(stepping);
     key_end_.push_back(t);
   }
+  stepping_p_.assign(contacts.size(), Eigen::Vector3d::Zero());
+  stepping_on_.assign(contacts.size(), -1);
   duration_ = t;
   q_ = robot_.nominalConfiguration();
   q_ahead_ = q_;
@@ -159,6 +197,55 @@ double ManeuverReference::pitchAt(double s) const {
   return from + u * (settings_.phases[iu].pitch - from);
 }
 
+double ManeuverReference::distanceAt(double s) const {
+  const int i = phaseAt(s);
+  const auto iu = static_cast<std::size_t>(i);
+  const double T = settings_.phases[iu].duration, begin = key_end_[iu] - T;
+  const double u = std::clamp((s - begin) / T, 0.0, 1.0);
+  const double v0 = i == 0 ? 0.0 : settings_.phases[iu - 1].velocity, v1 = settings_.phases[iu].velocity;
+  const double before = i == 0 ? 0.0 : key_distance_[iu - 1];
+  // The integral of v0 + (v1 - v0) S over [0, u T], S(u) = 3 u^2 - 2 u^3: v0 u + (v1 - v0)(u^3 - u^4 / 2).
+  const double d = before + T * (v0 * u + (v1 - v0) * (u * u * u - 0.5 * u * u * u * u));
+  // Beyond the end the last velocity goes on.
+  return s > key_end_.back() ? d + (s - key_end_.back()) * settings_.phases.back().velocity : d;
+}
+
+Eigen::Vector3d ManeuverReference::footAt(double s, int c) {
+  configurationAt(s);
+  return model::updateFramePlacement(model_, data_, model_.contact_frames[static_cast<std::size_t>(c)]).p + q_.head<3>();
+}
+
+bool ManeuverReference::steppingFoot(int i, int j, double s, Eigen::Vector3d& p) {
+  const auto iu = static_cast<std::size_t>(i);
+  const ManeuverPhase& ph = settings_.phases[iu];
+  const int c = key_stepping_[iu][static_cast<std::size_t>(j)];
+  const double begin = key_end_[iu] - ph.duration, T = ph.step_period, duty = ph.step_duty;
+  const double offset = static_cast<double>(j) / static_cast<double>(key_stepping_[iu].size());
+  const double phi = (s - begin) / T + offset;
+  const double cycle = std::floor(phi), f = phi - cycle;
+  const double t_stance = duty * T;
+  // The touch-down place of the stance that began at cycle n: the reference configuration's foot
+  // then, half a stance's travel ahead; a stance begun before the phase stays where it was.
+  auto touchdown = [&](double n) -> Eigen::Vector3d {
+    const double t_td = begin + (n - offset) * T;
+    if (t_td <= begin) return footAt(begin, c);
+    Eigen::Vector3d q = footAt(t_td, c);
+    const double ahead = 0.5 * (distanceAt(t_td + t_stance) - distanceAt(t_td));
+    q.head<2>() += ahead * Eigen::Vector2d(std::cos(yaw_), std::sin(yaw_));
+    return q;
+  };
+  if (f < duty) {
+    p = touchdown(cycle);
+    return true;
+  }
+  const double sigma = (f - duty) / (1.0 - duty);
+  const Eigen::Vector3d from = touchdown(cycle), to = touchdown(cycle + 1.0);
+  p = from + smoothstep(sigma) * (to - from);
+  const double bump = std::sin(kPi * sigma);
+  p[2] = pivot_start_[2] + ph.step_height * bump * bump;
+  return false;
+}
+
 Eigen::Vector3d ManeuverReference::pivotMean() {
   model::forwardKinematics(model_, data_, q_);
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -175,8 +262,10 @@ void ManeuverReference::configurationAt(double s) {
   q_.tail(robot_.nj()) = from + u * (key_posture_[iu] - from);
   q_.head<3>().setZero();
   q_.segment<4>(3) = yawPitchQuaternion(yaw_, pitchAt(s));
-  // The base where the pivot's mean is at its start.
-  q_.head<3>() = pivot_start_ - pivotMean();
+  // The base where the pivot's mean is: at its start, moved forward by the travel so far.
+  const double d = distanceAt(s);
+  const Eigen::Vector3d target = pivot_start_ + d * Eigen::Vector3d(std::cos(yaw_), std::sin(yaw_), 0.0);
+  q_.head<3>() = target - pivotMean();
 }
 
 void ManeuverReference::start(const Eigen::Vector2d& position, double yaw) {
@@ -185,16 +274,27 @@ void ManeuverReference::start(const Eigen::Vector2d& position, double yaw) {
   q_.segment<4>(3) = yawPitchQuaternion(yaw, 0.0);
   pivot_start_ = pivotMean();
   pivot_start_.head<2>() += position;
+  shift_.setZero();
 }
 
-void ManeuverReference::fill(double s, double dt, ocp::Reference& ref) {
+void ManeuverReference::fill(double s, double dt, const Eigen::Vector2d& base_xy, ocp::Reference& ref) {
   const double h = 1e-3;  // s, central differences of the base pose
+  if (!key_stepping_[static_cast<std::size_t>(phaseAt(s))].empty()) {
+    configurationAt(s);
+    shift_ = base_xy - q_.head<2>();
+  }
   for (int k = 0; k <= ref.nodes; ++k) {
     const double t = s + k * dt;
     configurationAt(t + h);
     q_ahead_ = q_;
     configurationAt(t - h);
     q_behind_ = q_;
+    const int phase = phaseAt(t);
+    const std::vector<int>& stepping = key_stepping_[static_cast<std::size_t>(phase)];
+    for (std::size_t j = 0; j < stepping.size(); ++j) {
+      const auto c = static_cast<std::size_t>(stepping[j]);
+      stepping_on_[c] = steppingFoot(phase, static_cast<int>(j), t, stepping_p_[c]) ? 1 : 0;
+    }
     configurationAt(t);  // leaves data_ at the node's configuration
     ref.base_position.col(k) = q_.head<3>();
     ref.base_orientation.col(k) = q_.segment<4>(3);
@@ -203,11 +303,19 @@ void ManeuverReference::fill(double s, double dt, ocp::Reference& ref) {
     const Eigen::Matrix3d R = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).toRotationMatrix();
     ref.base_twist.col(k).head<3>() = R.transpose() * (q_ahead_.head<3>() - q_behind_.head<3>()) / (2 * h);
     ref.base_twist.col(k).tail<3>() << 0.0, -(pitchAt(t + h) - pitchAt(t - h)) / (2 * h), 0.0;
-    const std::vector<bool>& stance = key_stance_[static_cast<std::size_t>(phaseAt(t))];
+    const std::vector<bool>& stance = key_stance_[static_cast<std::size_t>(phase)];
     for (std::size_t c = 0; c < stance.size(); ++c) {
+      if (stepping_on_[c] >= 0) {
+        ref.stance(static_cast<Eigen::Index>(c), k) = stepping_on_[c] == 1;
+        ref.foot_position[c].col(k) = stepping_p_[c];
+        continue;
+      }
       ref.stance(static_cast<Eigen::Index>(c), k) = stance[c];
       ref.foot_position[c].col(k) = model::updateFramePlacement(model_, data_, model_.contact_frames[c]).p + q_.head<3>();
     }
+    for (std::size_t j = 0; j < stepping.size(); ++j) stepping_on_[static_cast<std::size_t>(stepping[j])] = -1;
+    ref.base_position.col(k).head<2>() += shift_;
+    for (std::size_t c = 0; c < stance.size(); ++c) ref.foot_position[c].col(k).head<2>() += shift_;
   }
 }
 

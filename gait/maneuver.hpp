@@ -29,11 +29,20 @@ struct ManeuverPhase {
   double pitch = 0.0;                  // rad, trunk pitch at the phase's end, nose-up positive
   std::vector<std::string> joints;     // posture at the phase's end: these joints (names) ...
   std::vector<double> angles;          // ... at these angles (rad); every other joint nominal
+  double velocity = 0.0;               // m/s, forward speed of the pivot at the phase's end
+  // Stepping: these contacts (not in `stance`) step in turn, contact j of n on the ground while
+  // ((s - phase start) / step_period + j / n) mod 1 < step_duty, swinging from one touch-down to
+  // the next with a step_height apex; the phase lasts a whole number of periods.
+  std::vector<std::string> stepping;
+  double step_period = 0.0;            // s, > 0 when stepping
+  double step_duty = 0.0;              // stance share of a period, in (0, 1)
+  double step_height = 0.0;            // m, >= 0
 };
 
 struct ManeuverSettings {
   std::string name;                    // the file's stem (stand_up)
-  std::vector<std::string> pivot;      // contacts in stance in every phase; their mean is held
+  std::vector<std::string> pivot;      // contacts on the ground (or stepping) in every phase; their
+                                       // mean stays where it started, moved by the phases' velocity
   // For the simulator's statistics of a run of this maneuver (scripts/demo passes them as
   // --fall-tilt and --hold-pitch): roll or pitch beyond fall_tilt counts as a fall; the summary's
   // pitch_hold_s is the longest time the trunk stayed at least hold_pitch nose-up.
@@ -65,32 +74,47 @@ class ManeuverReference {
   int phaseAt(double s) const;
   /// Trunk pitch (rad, nose-up positive) of the reference at time s since the start.
   double pitchAt(double s) const;
+  /// m, the pivot's forward travel from the start at time s (the integral of the velocity).
+  double distanceAt(double s) const;
 
   /// Starts the maneuver with the base at world xy `position` and heading `yaw` (rad): the pivot
   /// is held where the nominal stance there puts it.
   void start(const Eigen::Vector2d& position, double yaw);
   /// References of nodes k = 0..ref.nodes at times s + k dt since the start (ref sized by the
-  /// caller, e.g. ocp::standingReference). Allocates nothing.
-  void fill(double s, double dt, ocp::Reference& ref);
+  /// caller, e.g. ocp::standingReference). While contacts step (node 0 in a stepping phase), the
+  /// whole reference moves in xy so that node 0's base is at `base_xy`, the measured base (world,
+  /// m): the touch-downs follow the robot, as the gait's do; that offset stays for the phases
+  /// after. Allocates nothing.
+  void fill(double s, double dt, const Eigen::Vector2d& base_xy, ocp::Reference& ref);
 
  private:
   /// Configuration (nq) of the reference at time s into q_.
   void configurationAt(double s);
   /// World mean (m) of the pivot contacts at q_ (updates the forward kinematics in data_).
   Eigen::Vector3d pivotMean();
+  /// World position (m) of contact c in the reference configuration at time s (configurationAt).
+  Eigen::Vector3d footAt(double s, int c);
+  /// A stepping contact c (index j of n in its phase i) at time s: whether on the ground, and where
+  /// (touch-down places: footAt at the touch-down, half a stance's travel ahead).
+  bool steppingFoot(int i, int j, double s, Eigen::Vector3d& p);
 
   const model::RobotDescription& robot_;
   const model::Model& model_;
   ManeuverSettings settings_;
   std::vector<Eigen::VectorXd> key_posture_;   // per phase: posture at its end (nj)
   std::vector<std::vector<bool>> key_stance_;  // per phase: per contact
+  std::vector<std::vector<int>> key_stepping_; // per phase: the stepping contacts' indices
+  std::vector<double> key_distance_;           // per phase: the pivot's travel at its end (m)
   std::vector<double> key_end_;                // per phase: end time (s)
   std::vector<int> pivot_;                     // contact indices
   double duration_ = 0.0;
   Eigen::Vector3d pivot_start_ = Eigen::Vector3d::Zero();  // world, m
   double yaw_ = 0.0;
+  Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();  // m, world xy offset of the reference (fill)
   model::Data data_;
   Eigen::VectorXd q_, q_ahead_, q_behind_;
+  std::vector<Eigen::Vector3d> stepping_p_;    // per contact: this node's stepping foot position
+  std::vector<int> stepping_on_;               // per contact: -1 not stepping, else 0 swing, 1 stance
 };
 
 }  // namespace splitmpc::gait

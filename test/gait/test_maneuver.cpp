@@ -30,6 +30,9 @@ struct Setup {
   gait::ManeuverSettings settings = gait::loadManeuverSettings(gait::maneuverPath("stand_up"));
 };
 
+/// World height (m) of the foot centres standing: the foot radius.
+double nominalHeight(const Setup& s) { return ocp::nominalFootPositions(s.robot, s.md)(2, 0); }
+
 /// Nose-up pitch (rad) of a quaternion (w x y z) without roll.
 double pitchUp(const Eigen::Vector4d& q) { return -std::asin(std::clamp(2.0 * (q[0] * q[2] - q[3] * q[1]), -1.0, 1.0)); }
 
@@ -42,6 +45,9 @@ TEST_CASE("stand_up: the phases' schedule, the pivot feet fixed, the phases' pos
   for (const auto& p : s.settings.phases) total += p.duration;
   CHECK(m.duration() == Approx(total).epsilon(1e-12));
   REQUIRE(s.settings.pivot == std::vector<std::string>{"LH", "RH"});
+  REQUIRE(s.settings.phases.size() == 4);
+  REQUIRE(s.settings.phases[3].stepping == std::vector<std::string>{"LH", "RH"});
+  const double stepping_from = m.duration() - s.settings.phases[3].duration;
   const Eigen::Matrix3Xd nominal = ocp::nominalFootPositions(s.robot, s.md);
   const Eigen::Vector2d start(0.3, -0.2);
   const double yaw = 0.4;
@@ -49,11 +55,10 @@ TEST_CASE("stand_up: the phases' schedule, the pivot feet fixed, the phases' pos
   ocp::Reference r = ocp::standingReference(s.robot, s.md, 0);
   model::Data data(s.md);
   double max_pitch = 0.0;
-  // Every 10 ms over the maneuver and 0.5 s beyond its end.
-  for (double t = 0.0; t <= m.duration() + 0.5; t += 0.01) {
-    m.fill(t, 0.01, r);
-    const int phase = m.phaseAt(t);
-    const auto& stance = s.settings.phases[static_cast<std::size_t>(phase)].stance;
+  // Every 10 ms up to the stepping (settle, push, rear): the base xy given to fill is not used.
+  for (double t = 0.0; t < stepping_from; t += 0.01) {
+    m.fill(t, 0.01, Eigen::Vector2d(5.0, 5.0), r);
+    const auto& stance = s.settings.phases[static_cast<std::size_t>(m.phaseAt(t))].stance;
     for (std::size_t c = 0; c < s.robot.contacts.size(); ++c) {
       const bool in = std::find(stance.begin(), stance.end(), s.robot.contacts[c].name) != stance.end();
       CHECK(r.stance(static_cast<Eigen::Index>(c), 0) == in);
@@ -76,16 +81,65 @@ TEST_CASE("stand_up: the phases' schedule, the pivot feet fixed, the phases' pos
     CHECK(pitchUp(r.base_orientation.col(0)) == Approx(m.pitchAt(t)).margin(1e-9));
     max_pitch = std::max(max_pitch, m.pitchAt(t));
   }
-  // The hold phase's pose: pitch 1.25 rad and the upright posture; after the end, standing.
-  const double hold_end = m.duration() - s.settings.phases.back().duration - s.settings.phases[s.settings.phases.size() - 2].duration;
-  CHECK(s.settings.phases[3].name == "hold");
-  CHECK(m.pitchAt(hold_end - 0.01) == Approx(1.25).margin(1e-12));
-  CHECK(max_pitch == Approx(1.25).margin(1e-12));
+  // The rear's end pose: pitch 1.25 rad; held through the stepping and after the end.
+  CHECK(m.pitchAt(stepping_from) == Approx(1.25).margin(1e-12));
+  CHECK(m.pitchAt(m.duration() + 5.0) == Approx(1.25).margin(1e-12));
+  CHECK(max_pitch <= 1.25 + 1e-12);
   CHECK(s.settings.hold_pitch == 1.2);
-  m.fill(m.duration() + 0.2, 0.01, r);
-  CHECK((r.posture.col(0) - s.robot.nominal_posture).norm() < 1e-12);
-  CHECK(r.base_position(2, 0) == Approx(s.robot.nominal_base_height).margin(1e-9));
-  CHECK(r.stanceCount(0) == 4);
+}
+
+TEST_CASE("stand_up: the hind feet step in turn, the reference follows the measured base", "[gait]") {
+  Setup s;
+  gait::ManeuverReference m(s.robot, s.md, s.settings);
+  m.start(Eigen::Vector2d::Zero(), 0.0);
+  const gait::ManeuverPhase& hold = s.settings.phases[3];
+  const double from = m.duration() - hold.duration, T = hold.step_period, duty = hold.step_duty;
+  const int N = 100;
+  ocp::Reference r = ocp::standingReference(s.robot, s.md, N);
+  model::Data data(s.md);
+  // One fill from the hold's start: node k at from + k dt covers 1.35 periods.
+  const double dt = 0.01;
+  const Eigen::Vector2d base(0.02, -0.01);
+  m.fill(from, dt, base, r);
+  CHECK((r.base_position.col(0).head<2>() - base).norm() < 1e-12);
+  int lifts[2] = {0, 0};
+  for (int k = 0; k <= N; ++k) {
+    const double u = k * dt / T;
+    for (int j = 0; j < 2; ++j) {
+      const int c = 2 + j;  // LH, RH: offsets 0 and 1/2
+      const double f = u + 0.5 * j - std::floor(u + 0.5 * j);
+      INFO("node " << k << ", contact " << c);
+      // Away from the switching instants (1e-9 of a period), the schedule of the phase.
+      if (std::abs(f - duty) > 1e-9 && f > 1e-9) CHECK(r.stance(c, k) == (f < duty));
+      if (k > 0 && r.stance(c, k - 1) && !r.stance(c, k)) ++lifts[j];
+      // A foot on the ground stays where it touched down (within the fill).
+      if (k > 0 && r.stance(c, k) && r.stance(c, k - 1))
+        CHECK((r.foot_position[static_cast<std::size_t>(c)].col(k) - r.foot_position[static_cast<std::size_t>(c)].col(k - 1)).norm() < 1e-12);
+      // Mid-swing: the apex, step_height above the ground.
+      if (std::abs(f - (1.0 + duty) / 2) < 1e-9)
+        CHECK(r.foot_position[static_cast<std::size_t>(c)](2, k) == Approx(nominalHeight(s) + hold.step_height).margin(1e-9));
+    }
+    // Both hind feet down at the start; the front feet where the configuration puts them.
+    Eigen::VectorXd q(s.robot.nq());
+    q << r.base_position.col(k), r.base_orientation.col(k), r.posture.col(k);
+    model::forwardKinematics(s.md, data, q);
+    for (std::size_t c = 0; c < 2; ++c) {
+      CHECK_FALSE(r.stance(static_cast<Eigen::Index>(c), k));
+      CHECK((model::updateFramePlacement(s.md, data, s.md.contact_frames[c]).p - r.foot_position[c].col(k)).norm() < 1e-9);
+    }
+  }
+  CHECK(r.stanceCount(0) == 2);
+  CHECK(lifts[0] == 1);  // LH lifts at 0.65 T, RH at 0.15 T and again at 1.15 T
+  CHECK(lifts[1] == 2);
+  // Another measured base moves the whole reference by the difference.
+  ocp::Reference r2 = r;
+  const Eigen::Vector2d moved = base + Eigen::Vector2d(-0.05, 0.03);
+  m.fill(from, dt, moved, r2);
+  for (int k = 0; k <= N; ++k) {
+    CHECK((r2.base_position.col(k).head<2>() - r.base_position.col(k).head<2>() - (moved - base)).norm() < 1e-12);
+    for (std::size_t c = 0; c < 4; ++c)
+      CHECK((r2.foot_position[c].col(k).head<2>() - r.foot_position[c].col(k).head<2>() - (moved - base)).norm() < 1e-12);
+  }
 }
 
 TEST_CASE("stand_up: the base twist is the time derivative of the base pose", "[gait]") {
@@ -94,8 +148,8 @@ TEST_CASE("stand_up: the base twist is the time derivative of the base pose", "[
   m.start(Eigen::Vector2d::Zero(), 0.0);
   ocp::Reference r = ocp::standingReference(s.robot, s.md, 50);
   const double dt = 0.01;
-  for (double t0 : {0.0, 0.6, 1.2, 5.0}) {  // settle/push, push/rear, rear, lower
-    m.fill(t0, dt, r);
+  for (double t0 : {0.0, 0.6, 1.0}) {  // settle/push, push/rear, rear/hold
+    m.fill(t0, dt, Eigen::Vector2d::Zero(), r);
     for (int k = 1; k < 50; ++k) {
       // Across a phase boundary the acceleration jumps (one smoothstep ends, the next begins) and
       // the 2-node difference is off by about the jump times dt / 4: those nodes are skipped.
@@ -111,6 +165,31 @@ TEST_CASE("stand_up: the base twist is the time derivative of the base pose", "[
       CHECK(std::abs(r.base_twist(3, k)) + std::abs(r.base_twist(5, k)) == 0.0);
     }
   }
+}
+
+TEST_CASE("a phase's velocity moves the pivot along the heading by its integral", "[gait]") {
+  Setup s;
+  const std::string f = "/tmp/splitmpc_test_maneuver_walk_" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::ofstream(f) << "pivot: [LH, RH]\nphases:\n"
+                        "  - {name: go, duration: 1.48, stance: [LF, RF], velocity: 0.2,\n"
+                        "     stepping: {contacts: [LH, RH], period: 0.74, duty: 0.65, height: 0.05}}\n"
+                        "  - {name: on, duration: 1.0, stance: [LF, RF, LH, RH], velocity: 0.2}\n";
+  }
+  gait::ManeuverReference m(s.robot, s.md, gait::loadManeuverSettings(f));
+  std::remove(f.c_str());
+  // The velocity rises along a smoothstep over the first phase (mean 0.1 m/s), then stays.
+  CHECK(m.distanceAt(0.0) == 0.0);
+  CHECK(m.distanceAt(0.74) == Approx(1.48 * 0.2 * (0.125 - 0.03125)).margin(1e-12));  // u = 1/2: u^3 - u^4 / 2
+  CHECK(m.distanceAt(1.48) == Approx(0.148).margin(1e-12));
+  CHECK(m.distanceAt(2.48) == Approx(0.348).margin(1e-12));
+  CHECK(m.distanceAt(3.48) == Approx(0.548).margin(1e-12));  // the last velocity goes on
+  double numeric = 0.0;
+  for (int i = 0; i < 1480; ++i) {
+    const double t = (i + 0.5) * 1e-3, u = t / 1.48;
+    numeric += 1e-3 * 0.2 * u * u * (3 - 2 * u);
+  }
+  CHECK(m.distanceAt(1.48) == Approx(numeric).margin(1e-8));
 }
 
 TEST_CASE("the generator hands over to the maneuver from the measured base", "[gait]") {
@@ -129,9 +208,11 @@ TEST_CASE("the generator hands over to the maneuver from the measured base", "[g
   CHECK(r.base_position(0, 0) == Approx(1.0).margin(1e-9));
   CHECK(r.base_position(1, 0) == Approx(2.0).margin(1e-9));
   CHECK(gait::yawOf(r.base_orientation.col(0)) == Approx(yaw).margin(1e-12));
-  gen.fill(11.5, q, r);  // in the hold: hind feet only, pitched up
+  gen.fill(11.2, q, r);  // in the rear: hind feet only, pitching up
   CHECK(r.stanceCount(0) == 2);
-  CHECK(pitchUp(r.base_orientation.col(0)) == Approx(gen.maneuver()->pitchAt(1.5)).margin(1e-9));
+  CHECK(r.stance(0, 0) == false);
+  CHECK(pitchUp(r.base_orientation.col(0)) == Approx(gen.maneuver()->pitchAt(1.2)).margin(1e-9));
+  CHECK(gen.maneuver()->pitchAt(1.2) > 1.0);
 }
 
 TEST_CASE("bad maneuver files are refused naming file, key and value", "[gait]") {
@@ -156,6 +237,18 @@ TEST_CASE("bad maneuver files are refused naming file, key and value", "[gait]")
   CHECK_THAT(refused(head + "  - {name: up, stance: [LH, RH]}\n"), Contains("phases[0] (up).duration") && Contains("missing"));
   CHECK_THAT(refused(head + "  - {name: up, duration: 1, stance: [LH]}\n"),
              Contains("phases[0] (up).stance") && Contains("pivot contact 'RH'"));
+  const std::string stepping = "stepping: {contacts: [LH, RH], period: 0.5, duty: 0.6, height: 0.05}";
+  CHECK(refused(head + "  - {name: s, duration: 1, stance: [], " + stepping + "}\n") == "accepted");
+  CHECK_THAT(refused(head + "  - {name: s, duration: 1.2, stance: [], " + stepping + "}\n"),
+             Contains("(s).duration") && Contains("1.2 (expected a whole number of stepping periods of 0.5 s)"));
+  CHECK_THAT(refused(head + "  - {name: s, duration: 1, stance: [LH], " + stepping + "}\n"),
+             Contains("'LH' is also in stance"));
+  CHECK_THAT(refused(head + "  - {name: s, duration: 1, stance: [], stepping: {contacts: [LH, RH], period: 0.5}}\n"),
+             Contains("(s).stepping") && Contains("incomplete"));
+  CHECK_THAT(refused(head + "  - {name: s, duration: 1, stance: [], stepping: {contacts: [LH, RH], period: 0.5, duty: 1, height: 0}}\n"),
+             Contains("(s).stepping.duty") && Contains("1 (expected a stance share in (0, 1))"));
+  CHECK_THAT(refused(head + "  - {name: s, duration: 1, stance: [LH, RH], velocity: 3}\n"),
+             Contains("(s).velocity") && Contains("3 (expected m/s in [-2, 2])"));
   CHECK_THAT(refused(head + "  - {name: up, duration: 1, stance: [LH, RH, XX]}\n"),
              Contains("'XX' is not a contact of quadruped"));
   CHECK_THAT(refused(head + "  - {name: up, duration: 1, stance: [LH, RH], posture: {LF_KNEE: 1}}\n"),
