@@ -23,6 +23,9 @@
 //              closed-loop ADMM residual (mean and worst over the cycles) against the cycle time,
 //              the curve of the residual's trade-off with the budget (the shipped 1 from the
 //              lockstep runs above);
+//   stand_up   the quadruped only, centralized and distributed: the maneuver stand_up
+//              (config/maneuvers/stand_up.yaml; rearing onto the hind feet, the paper's Fig. 1 top)
+//              for its length and 1 s, no pushes, as scripts/demo --maneuver runs it;
 //   scaling    distributed with every process pinned to core 0 (taskset -c 0, --cores 0) against
 //              the 2-core run of the same seed; the per-leg partition (one subsystem per leg, plus
 //              the arm) on 2 cores; a projection to more cores from the measured solve times.
@@ -39,7 +42,9 @@
 // arm_cycle_ratio (distributed cycle p50 with the arm over without), <robot>.closed_loop.residual_mean
 // and residual_worst (the shipped budget, pooled over the seeds), <robot>.closed_loop.admm_<n>.{
 // residual_mean, residual_worst, cycle_p50_ms, fell} (n = 1 from seed 1 of the lockstep runs),
-// scaling.* and projection.*;
+// quadruped.stand_up.{hold_s, max_pitch_rad} (centralized; .distributed.* the same distributed: the
+// longest time at least the file's hold_pitch nose-up, the largest nose-up pitch), scaling.* and
+// projection.*;
 // the goals of the issue are in the notes ("met" / "not met", with the core count).
 //
 //   splitmpc_bench_paper [--out DIR] [--quick] [--duration S (5; --quick 2)] [--seeds N (3; --quick 1)]
@@ -64,6 +69,7 @@
 
 #include "admm/settings.hpp"
 #include "bench/report.hpp"
+#include "gait/maneuver.hpp"
 #include "model/robot_description.hpp"
 #include "ocp/settings.hpp"
 
@@ -81,6 +87,8 @@ struct Run {
   bool one_core = false;
   int max_iter = 0;  // > 0: centralized with solver.max_iter replaced (a copy of config/ocp.yaml in dir)
   int admm_iterations = 0;  // > 0: distributed with this many ADMM iterations per cycle (else the shipped 1)
+  std::string maneuver;     // non-empty: config/maneuvers/<maneuver>.yaml instead of the trot, no pushes
+  double fall_tilt = 0.0, hold_pitch = 0.0, maneuver_s = 0.0;  // from its file: rad, rad, s
   std::string tag, dir;
   // Results
   bool ok = false;
@@ -88,6 +96,7 @@ struct Run {
   double other_cpu = NAN;  // share of the machine's CPU used by other processes during the run
   double steal = NAN;      // share of the machine's CPU time the host took from this VM during the run
   double fallback = NAN, safe_stand = NAN, rejected = NAN, misses = NAN;
+  double max_pitch_up = NAN, pitch_hold = NAN;  // rad, s (the simulator's summary)
   std::vector<std::string> subsystems;
   std::vector<int> cores;                    // per subsystem, from the coordinator's log
   std::vector<double> cycle_s, residual;     // per cycle
@@ -129,7 +138,7 @@ double childrenCpu() {
 void execute(Run& r, const std::string& source, double duration) {
   fs::remove_all(r.dir);
   fs::create_directories(r.dir);
-  std::string coordinator = "--mode " + r.mode + " --gait trot --velocity 0.3,0";
+  std::string coordinator = "--mode " + r.mode + (r.maneuver.empty() ? " --gait trot --velocity 0.3,0" : " --maneuver " + r.maneuver);
   if (r.robot == "quadruped_arm") coordinator += " --ee-task spiral";
   if (!r.partition.empty()) coordinator += " --partition " + r.partition;
   if (r.one_core) coordinator += " --cores 0";
@@ -155,8 +164,12 @@ void execute(Run& r, const std::string& source, double duration) {
   }
   coordinator += " --cycle-csv '" + r.dir + "/cycles.csv' --joint-csv '" + r.dir + "/joints.csv' --run-id paper" +
                  std::to_string(::getpid()) + "_" + r.tag;
-  char sim[160];
-  std::snprintf(sim, sizeof sim, "--duration %g --seed %d --clock %s", duration, r.seed, r.clock.c_str());
+  char sim[224];
+  if (r.maneuver.empty())
+    std::snprintf(sim, sizeof sim, "--duration %g --seed %d --clock %s", duration, r.seed, r.clock.c_str());
+  else  // the maneuver and 1 s, as scripts/demo --maneuver runs it
+    std::snprintf(sim, sizeof sim, "--duration %g --no-push --clock %s --fall-tilt %g --hold-pitch %g", r.maneuver_s + 1.0,
+                  r.clock.c_str(), r.fall_tilt, r.hold_pitch);
   const std::string cmd = "cd '" + source + "' && OPENBLAS_NUM_THREADS=1 " +
                           (r.one_core ? "taskset -c 0 " : "") + "scripts/netns-run bash scripts/lib/demo-inside.sh '" +
                           r.dir + "' " + r.robot + " '' " + coordinator + " -- " + sim + " > '" + r.dir +
@@ -178,6 +191,8 @@ void execute(Run& r, const std::string& source, double duration) {
   const std::string sim_json = readFile(r.dir + "/simulator.json"), coord_json = readFile(r.dir + "/coordinator.json");
   r.fell = summaryValue(sim_json, "fell");
   r.velocity = summaryValue(sim_json, "mean_velocity");
+  r.max_pitch_up = summaryValue(sim_json, "max_pitch_up_rad");
+  r.pitch_hold = summaryValue(sim_json, "pitch_hold_s");
   r.late = summaryValue(sim_json, "commands_late");
   r.ee = summaryValue(coord_json, "ee_rms_error_m");
   r.fallback = summaryValue(coord_json, "fallback_cycles");
@@ -335,7 +350,9 @@ int main(int argc, char** argv) {
   // A subsystem's Ipopt iterations per cycle in the distributed MPC, per robot; the centralized MPC's.
   std::map<std::string, int> budget;
   int ocp_max_iter = 0;
+  splitmpc::gait::ManeuverSettings stand_up;
   try {
+    stand_up = splitmpc::gait::loadManeuverSettings(splitmpc::gait::maneuverPath("stand_up"));
     ocp_max_iter = splitmpc::ocp::loadOcpSettings(splitmpc::ocp::defaultOcpSettingsPath()).max_iter;
     const splitmpc::admm::AdmmSettings admm = splitmpc::admm::loadAdmmSettings(splitmpc::admm::defaultAdmmSettingsPath());
     for (const std::string& r : robots)
@@ -365,6 +382,13 @@ int main(int argc, char** argv) {
     plan(robot, "centralized", "lockstep", 1, "", false, "centralized_equal_budget", budget.at(robot));
     for (int n = 2; n <= 4; ++n)
       plan(robot, "distributed", "lockstep", 1, "", false, "distributed_admm" + std::to_string(n), 0, n);
+    if (robot == "quadruped")  // the paper's rearing (Fig. 1, top), both modes
+      for (const char* mode : {"centralized", "distributed"}) {
+        plan(robot, mode, "lockstep", 1, "", false, std::string(mode) + "_stand_up");
+        runs.back().maneuver = "stand_up";
+        runs.back().fall_tilt = stand_up.fall_tilt, runs.back().hold_pitch = stand_up.hold_pitch;
+        for (const auto& p : stand_up.phases) runs.back().maneuver_s += p.duration;
+      }
     if (scaling) {
       plan(robot, "distributed", "lockstep", 1, "", true, "distributed_1core");
       plan(robot, "distributed", "lockstep", 1, robot == "quadruped" ? "quadruped_per_leg" : "quadruped_arm_per_leg_arm",
@@ -387,10 +411,11 @@ int main(int argc, char** argv) {
 
   splitmpc::bench::Report report("paper", static_cast<int>(online));
   const std::string cores_text = std::to_string(online) + " cores";
+  // The trot's runs (the maneuver's are reported on their own below).
   auto select = [&](const std::function<bool(const Run&)>& keep) {
     std::vector<const Run*> out;
     for (const Run& r : runs)
-      if (r.ok && keep(r)) out.push_back(&r);
+      if (r.ok && r.maneuver.empty() && keep(r)) out.push_back(&r);
     return out;
   };
   auto lockstepRuns = [&](const std::string& robot, const std::string& mode) {
@@ -512,6 +537,19 @@ int main(int argc, char** argv) {
       report.add(key + ".cycle_p50_ms", 1e3 * splitmpc::bench::summarize(r.cycle_s).p50, "ms", "on " + cores_text);
       report.add(key + ".fell", r.fell > 0.5 ? 1.0 : 0.0, "runs", "of 1");
     }
+  }
+  // The rearing onto the hind feet (issue 29): the longest stretch at least the file's hold_pitch
+  // nose-up, and the largest nose-up pitch, per mode.
+  for (const Run& r : runs) {
+    if (r.maneuver.empty() || !r.ok) continue;
+    const std::string key = r.robot + "." + r.maneuver + (r.mode == "centralized" ? "" : "." + r.mode);
+    char what[256];
+    std::snprintf(what, sizeof what,
+                  "%s MPC, lockstep, %g s (the maneuver and 1 s), no pushes; time at least %g rad nose-up; fell %s; cycle p50 %.1f ms on %s",
+                  r.mode.c_str(), r.maneuver_s + 1.0, r.hold_pitch, r.fell > 0.5 ? "yes" : "no",
+                  1e3 * splitmpc::bench::summarize(r.cycle_s).p50, cores_text.c_str());
+    report.add(key + ".hold_s", r.pitch_hold, "s", std::string(what) + "; " + goal(r.pitch_hold >= 3.0 && r.fell < 0.5, ">= 3 s, no fall"));
+    report.add(key + ".max_pitch_rad", r.max_pitch_up, "rad", goal(r.max_pitch_up >= 1.2, ">= 1.2 rad nose-up"));
   }
   if (p50.count("quadruped.distributed") && p50.count("quadruped_arm.distributed")) {
     const double ratio = p50["quadruped_arm.distributed"] / p50["quadruped.distributed"];

@@ -60,7 +60,7 @@ def machine_line(build, cores=True):
 def lockstep_runs(runs, robot, mode):
     return [r for r in runs if r["robot"] == robot and r["mode"] == mode and r["clock"] == "lockstep"
             and r["partition"] == "default" and r["ok"] == "1" and "1core" not in r["tag"]
-            and "equal_budget" not in r["tag"] and "_admm" not in r["tag"]]
+            and "equal_budget" not in r["tag"] and "_admm" not in r["tag"] and "_stand_up" not in r["tag"]]
 
 
 def fig4_iterations(build, out, machine, written, skipped):
