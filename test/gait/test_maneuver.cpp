@@ -45,9 +45,9 @@ TEST_CASE("stand_up: the phases' schedule, the pivot feet fixed, the phases' pos
   for (const auto& p : s.settings.phases) total += p.duration;
   CHECK(m.duration() == Approx(total).epsilon(1e-12));
   REQUIRE(s.settings.pivot == std::vector<std::string>{"LH", "RH"});
-  REQUIRE(s.settings.phases.size() == 4);
+  REQUIRE(s.settings.phases.size() == 6);
   REQUIRE(s.settings.phases[3].stepping == std::vector<std::string>{"LH", "RH"});
-  const double stepping_from = m.duration() - s.settings.phases[3].duration;
+  const double stepping_from = s.settings.phases[0].duration + s.settings.phases[1].duration + s.settings.phases[2].duration;
   const Eigen::Matrix3Xd nominal = ocp::nominalFootPositions(s.robot, s.md);
   const Eigen::Vector2d start(0.3, -0.2);
   const double yaw = 0.4;
@@ -81,11 +81,18 @@ TEST_CASE("stand_up: the phases' schedule, the pivot feet fixed, the phases' pos
     CHECK(pitchUp(r.base_orientation.col(0)) == Approx(m.pitchAt(t)).margin(1e-9));
     max_pitch = std::max(max_pitch, m.pitchAt(t));
   }
-  // The rear's end pose: pitch 1.25 rad; held through the stepping and after the end.
+  // The rear's end pose: pitch 1.25 rad, held through the stepping; then down again.
   CHECK(m.pitchAt(stepping_from) == Approx(1.25).margin(1e-12));
-  CHECK(m.pitchAt(m.duration() + 5.0) == Approx(1.25).margin(1e-12));
+  CHECK(m.pitchAt(stepping_from + s.settings.phases[3].duration) == Approx(1.25).margin(1e-12));
   CHECK(max_pitch <= 1.25 + 1e-12);
   CHECK(s.settings.hold_pitch == 1.2);
+  // After the end: standing on four feet at the nominal posture, pitch 0, the base at the nominal
+  // height above the pivot (the stepping's measured-base offset aside: none in this test).
+  m.fill(m.duration() + 0.5, 0.01, Eigen::Vector2d::Zero(), r);
+  CHECK(r.stanceCount(0) == 4);
+  CHECK(m.pitchAt(m.duration() + 0.5) == 0.0);
+  CHECK((r.posture.col(0) - s.robot.nominal_posture).norm() < 1e-12);
+  CHECK(r.base_position(2, 0) == Approx(s.robot.nominal_base_height).margin(1e-9));
 }
 
 TEST_CASE("stand_up: the hind feet step in turn, the reference follows the measured base", "[gait]") {
@@ -93,7 +100,8 @@ TEST_CASE("stand_up: the hind feet step in turn, the reference follows the measu
   gait::ManeuverReference m(s.robot, s.md, s.settings);
   m.start(Eigen::Vector2d::Zero(), 0.0);
   const gait::ManeuverPhase& hold = s.settings.phases[3];
-  const double from = m.duration() - hold.duration, T = hold.step_period, duty = hold.step_duty;
+  const double from = s.settings.phases[0].duration + s.settings.phases[1].duration + s.settings.phases[2].duration;
+  const double T = hold.step_period, duty = hold.step_duty;
   const int N = 100;
   ocp::Reference r = ocp::standingReference(s.robot, s.md, N);
   model::Data data(s.md);
