@@ -1,5 +1,5 @@
-// Maneuvers (gait/maneuver.hpp) with the shipped config/maneuvers/stand_up.yaml: the schedule of
-// its phases, the pivot feet kept where they stood, the base twist the derivative of the base
+// Maneuvers (gait/maneuver.hpp) with the shipped config/maneuvers/stand_up.yaml (and the end of
+// stand_up_and_down.yaml): the schedule of its phases, the pivot feet kept where they stood, the base twist the derivative of the base
 // pose, the poses of the phases' ends reached, the generator handing over to the maneuver from the
 // measured base; bad files refused naming file, key and value; a fill allocates nothing.
 #include <catch2/catch.hpp>
@@ -45,7 +45,7 @@ TEST_CASE("stand_up: the phases' schedule, the pivot feet fixed, the phases' pos
   for (const auto& p : s.settings.phases) total += p.duration;
   CHECK(m.duration() == Approx(total).epsilon(1e-12));
   REQUIRE(s.settings.pivot == std::vector<std::string>{"LH", "RH"});
-  REQUIRE(s.settings.phases.size() == 6);
+  REQUIRE(s.settings.phases.size() == 7);
   REQUIRE(s.settings.phases[3].stepping == std::vector<std::string>{"LH", "RH"});
   const double stepping_from = s.settings.phases[0].duration + s.settings.phases[1].duration + s.settings.phases[2].duration;
   const Eigen::Matrix3Xd nominal = ocp::nominalFootPositions(s.robot, s.md);
@@ -81,18 +81,30 @@ TEST_CASE("stand_up: the phases' schedule, the pivot feet fixed, the phases' pos
     CHECK(pitchUp(r.base_orientation.col(0)) == Approx(m.pitchAt(t)).margin(1e-9));
     max_pitch = std::max(max_pitch, m.pitchAt(t));
   }
-  // The rear's end pose: pitch 1.25 rad, held through the stepping; then down again.
+  // The rear's end pose: pitch 1.25 rad, held through the stepping and the walk.
   CHECK(m.pitchAt(stepping_from) == Approx(1.25).margin(1e-12));
-  CHECK(m.pitchAt(stepping_from + s.settings.phases[3].duration) == Approx(1.25).margin(1e-12));
+  CHECK(m.pitchAt(m.duration() + 1.0) == Approx(1.25).margin(1e-12));
   CHECK(max_pitch <= 1.25 + 1e-12);
   CHECK(s.settings.hold_pitch == 1.2);
-  // After the end: standing on four feet at the nominal posture, pitch 0, the base at the nominal
-  // height above the pivot (the stepping's measured-base offset aside: none in this test).
+  // The walk: 0.2 m/s over 4 + 6 + 4 periods of 0.74 s, rising and falling along smoothsteps
+  // (half the speed on average over each ramp): 0.1 x 2.96 + 0.2 x 4.44 + 0.1 x 2.96 m.
+  CHECK(m.distanceAt(m.duration()) == Approx(0.1 * 2.96 + 0.2 * 4.44 + 0.1 * 2.96).margin(1e-9));
+  CHECK(m.distanceAt(stepping_from + s.settings.phases[3].duration) == 0.0);
+}
+
+TEST_CASE("stand_up_and_down ends standing on four feet", "[gait]") {
+  Setup s;
+  gait::ManeuverReference m(s.robot, s.md, gait::loadManeuverSettings(gait::maneuverPath("stand_up_and_down")));
+  m.start(Eigen::Vector2d::Zero(), 0.0);
+  ocp::Reference r = ocp::standingReference(s.robot, s.md, 0);
+  // After the end: the nominal posture, pitch 0, the base at the nominal height above the pivot
+  // (the stepping's measured-base offset aside: none here, no fill in the stepping).
   m.fill(m.duration() + 0.5, 0.01, Eigen::Vector2d::Zero(), r);
   CHECK(r.stanceCount(0) == 4);
   CHECK(m.pitchAt(m.duration() + 0.5) == 0.0);
   CHECK((r.posture.col(0) - s.robot.nominal_posture).norm() < 1e-12);
   CHECK(r.base_position(2, 0) == Approx(s.robot.nominal_base_height).margin(1e-9));
+  CHECK(m.distanceAt(m.duration()) == 0.0);
 }
 
 TEST_CASE("stand_up: the hind feet step in turn, the reference follows the measured base", "[gait]") {
