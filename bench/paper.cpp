@@ -24,7 +24,8 @@
 //              the curve of the residual's trade-off with the budget (the shipped 1 from the
 //              lockstep runs above);
 //   stand_up   the quadruped only, centralized and distributed: the maneuver stand_up
-//              (config/maneuvers/stand_up.yaml; rearing onto the hind feet, the paper's Fig. 1 top)
+//              (config/maneuvers/stand_up.yaml; rearing onto the hind feet and walking on them,
+//              the paper's Fig. 1 top)
 //              for its length and 1 s, no pushes, as scripts/demo --maneuver runs it;
 //   scaling    distributed with every process pinned to core 0 (taskset -c 0, --cores 0) against
 //              the 2-core run of the same seed; the per-leg partition (one subsystem per leg, plus
@@ -42,9 +43,9 @@
 // arm_cycle_ratio (distributed cycle p50 with the arm over without), <robot>.closed_loop.residual_mean
 // and residual_worst (the shipped budget, pooled over the seeds), <robot>.closed_loop.admm_<n>.{
 // residual_mean, residual_worst, cycle_p50_ms, fell} (n = 1 from seed 1 of the lockstep runs),
-// quadruped.stand_up.{hold_s, max_pitch_rad} (centralized; .distributed.* the same distributed: the
-// longest time at least the file's hold_pitch nose-up, the largest nose-up pitch), scaling.* and
-// projection.*;
+// quadruped.stand_up.{hold_s, max_pitch_rad, walk_m} (centralized; .distributed.* the same
+// distributed: the longest time at least the file's hold_pitch nose-up, the largest nose-up pitch,
+// the base's travel from the walk's start to the end), scaling.* and projection.*;
 // the goals of the issue are in the notes ("met" / "not met", with the core count).
 //
 //   splitmpc_bench_paper [--out DIR] [--quick] [--duration S (5; --quick 2)] [--seeds N (3; --quick 1)]
@@ -89,6 +90,7 @@ struct Run {
   int admm_iterations = 0;  // > 0: distributed with this many ADMM iterations per cycle (else the shipped 1)
   std::string maneuver;     // non-empty: config/maneuvers/<maneuver>.yaml instead of the trot, no pushes
   double fall_tilt = 0.0, hold_pitch = 0.0, maneuver_s = 0.0;  // from its file: rad, rad, s
+  double walk_from = -1.0;  // s, start of its first phase with a velocity (< 0: none)
   std::string tag, dir;
   // Results
   bool ok = false;
@@ -97,6 +99,7 @@ struct Run {
   double steal = NAN;      // share of the machine's CPU time the host took from this VM during the run
   double fallback = NAN, safe_stand = NAN, rejected = NAN, misses = NAN;
   double max_pitch_up = NAN, pitch_hold = NAN;  // rad, s (the simulator's summary)
+  double walk_m = NAN;  // m, base x at the end minus at walk_from (the coordinator's --joint-csv)
   std::vector<std::string> subsystems;
   std::vector<int> cores;                    // per subsystem, from the coordinator's log
   std::vector<double> cycle_s, residual;     // per cycle
@@ -227,6 +230,24 @@ void execute(Run& r, const std::string& source, double duration) {
     r.cycle_s.push_back(std::atof(cells[2].c_str()));
     r.residual.push_back(std::atof(cells[3].c_str()));
     for (std::size_t i = 0; i < solve_col.size(); ++i) r.solve_s[i].push_back(std::atof(cells[solve_col[i]].c_str()));
+  }
+  if (r.walk_from >= 0.0) {
+    std::stringstream joints(readFile(r.dir + "/joints.csv"));
+    std::getline(joints, line);
+    const std::vector<std::string> jh = split(line, ',');
+    std::size_t t_col = jh.size(), x_col = jh.size();
+    for (std::size_t c = 0; c < jh.size(); ++c) {
+      if (jh[c] == "sim_time_s") t_col = c;
+      if (jh[c] == "base_x") x_col = c;
+    }
+    double x0 = NAN, x1 = NAN;
+    while (t_col < jh.size() && x_col < jh.size() && std::getline(joints, line)) {
+      const std::vector<std::string> cells = split(line, ',');
+      if (cells.size() != jh.size()) continue;
+      x1 = std::atof(cells[x_col].c_str());
+      if (std::isnan(x0) && std::atof(cells[t_col].c_str()) >= r.walk_from - 1e-9) x0 = x1;
+    }
+    r.walk_m = x1 - x0;
   }
   r.ok = rc == 0 && std::isfinite(r.fell) && !r.cycle_s.empty();
   const auto st = splitmpc::bench::summarize(r.cycle_s);
@@ -387,7 +408,10 @@ int main(int argc, char** argv) {
         plan(robot, mode, "lockstep", 1, "", false, std::string(mode) + "_stand_up");
         runs.back().maneuver = "stand_up";
         runs.back().fall_tilt = stand_up.fall_tilt, runs.back().hold_pitch = stand_up.hold_pitch;
-        for (const auto& p : stand_up.phases) runs.back().maneuver_s += p.duration;
+        for (const auto& p : stand_up.phases) {
+          if (runs.back().walk_from < 0.0 && p.velocity != 0.0) runs.back().walk_from = runs.back().maneuver_s;
+          runs.back().maneuver_s += p.duration;
+        }
       }
     if (scaling) {
       plan(robot, "distributed", "lockstep", 1, "", true, "distributed_1core");
@@ -550,6 +574,10 @@ int main(int argc, char** argv) {
                   1e3 * splitmpc::bench::summarize(r.cycle_s).p50, cores_text.c_str());
     report.add(key + ".hold_s", r.pitch_hold, "s", std::string(what) + "; " + goal(r.pitch_hold >= 3.0 && r.fell < 0.5, ">= 3 s, no fall"));
     report.add(key + ".max_pitch_rad", r.max_pitch_up, "rad", goal(r.max_pitch_up >= 1.2, ">= 1.2 rad nose-up"));
+    if (r.walk_from >= 0.0)
+      report.add(key + ".walk_m", r.walk_m, "m",
+                 "base x at the end minus at the walk's start (" + std::to_string(r.walk_from).substr(0, 4) + " s); " +
+                     goal(r.walk_m >= 0.5 && r.fell < 0.5, ">= 0.5 m on the hind feet"));
   }
   if (p50.count("quadruped.distributed") && p50.count("quadruped_arm.distributed")) {
     const double ratio = p50["quadruped_arm.distributed"] / p50["quadruped.distributed"];
