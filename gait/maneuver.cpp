@@ -173,12 +173,7 @@ ManeuverReference::ManeuverReference(const model::RobotDescription& robot, const
     key_stepping_.push_back(stepping);
     key_end_.push_back(t);
   }
-  stepping_p_.assign(contacts.size(), Eigen::Vector3d::Zero());
-  stepping_on_.assign(contacts.size(), -1);
   duration_ = t;
-  q_ = robot_.nominalConfiguration();
-  q_ahead_ = q_;
-  q_behind_ = q_;
   start(Eigen::Vector2d::Zero(), 0.0);
 }
 
@@ -188,22 +183,26 @@ int ManeuverReference::phaseAt(double s) const {
   return static_cast<int>(key_end_.size()) - 1;
 }
 
+std::size_t ManeuverReference::progressAt(double s, double& u) const {
+  const auto i = static_cast<std::size_t>(phaseAt(s));
+  const double T = settings_.phases[i].duration;
+  u = std::clamp((s - (key_end_[i] - T)) / T, 0.0, 1.0);
+  return i;
+}
+
 double ManeuverReference::pitchAt(double s) const {
-  const int i = phaseAt(s);
-  const auto iu = static_cast<std::size_t>(i);
-  const double begin = key_end_[iu] - settings_.phases[iu].duration;
-  const double u = smoothstep((s - begin) / settings_.phases[iu].duration);
-  const double from = i == 0 ? 0.0 : settings_.phases[iu - 1].pitch;
-  return from + u * (settings_.phases[iu].pitch - from);
+  double u = 0.0;
+  const std::size_t i = progressAt(s, u);
+  const double from = i == 0 ? 0.0 : settings_.phases[i - 1].pitch;
+  return from + smoothstep(u) * (settings_.phases[i].pitch - from);
 }
 
 double ManeuverReference::distanceAt(double s) const {
-  const int i = phaseAt(s);
-  const auto iu = static_cast<std::size_t>(i);
-  const double T = settings_.phases[iu].duration, begin = key_end_[iu] - T;
-  const double u = std::clamp((s - begin) / T, 0.0, 1.0);
-  const double v0 = i == 0 ? 0.0 : settings_.phases[iu - 1].velocity, v1 = settings_.phases[iu].velocity;
-  const double before = i == 0 ? 0.0 : key_distance_[iu - 1];
+  double u = 0.0;
+  const std::size_t iu = progressAt(s, u);
+  const double T = settings_.phases[iu].duration;
+  const double v0 = iu == 0 ? 0.0 : settings_.phases[iu - 1].velocity, v1 = settings_.phases[iu].velocity;
+  const double before = iu == 0 ? 0.0 : key_distance_[iu - 1];
   // The integral of v0 + (v1 - v0) S over [0, u T], S(u) = 3 u^2 - 2 u^3: v0 u + (v1 - v0)(u^3 - u^4 / 2).
   const double d = before + T * (v0 * u + (v1 - v0) * (u * u * u - 0.5 * u * u * u * u));
   // Beyond the end the last velocity goes on.
@@ -254,12 +253,10 @@ Eigen::Vector3d ManeuverReference::pivotMean() {
 }
 
 void ManeuverReference::configurationAt(double s) {
-  const int i = phaseAt(s);
-  const auto iu = static_cast<std::size_t>(i);
-  const double begin = key_end_[iu] - settings_.phases[iu].duration;
-  const double u = smoothstep((s - begin) / settings_.phases[iu].duration);
-  const Eigen::VectorXd& from = i == 0 ? robot_.nominal_posture : key_posture_[iu - 1];
-  q_.tail(robot_.nj()) = from + u * (key_posture_[iu] - from);
+  double u = 0.0;
+  const std::size_t i = progressAt(s, u);
+  const Eigen::VectorXd& from = i == 0 ? robot_.nominal_posture : key_posture_[i - 1];
+  q_.tail(robot_.nj()) = from + smoothstep(u) * (key_posture_[i] - from);
   q_.head<3>().setZero();
   q_.segment<4>(3) = yawPitchQuaternion(yaw_, pitchAt(s));
   // The base where the pivot's mean is: at its start, moved forward by the travel so far.
@@ -286,36 +283,36 @@ void ManeuverReference::fill(double s, double dt, const Eigen::Vector2d& base_xy
   for (int k = 0; k <= ref.nodes; ++k) {
     const double t = s + k * dt;
     configurationAt(t + h);
-    q_ahead_ = q_;
+    const Eigen::Vector3d ahead = q_.head<3>();
     configurationAt(t - h);
-    q_behind_ = q_;
+    const Eigen::Vector3d behind = q_.head<3>();
+    // The stepping feet first (each evaluates other configurations), then the node's own, which
+    // leaves data_ at the node's configuration for the other feet.
     const int phase = phaseAt(t);
     const std::vector<int>& stepping = key_stepping_[static_cast<std::size_t>(phase)];
     for (std::size_t j = 0; j < stepping.size(); ++j) {
       const auto c = static_cast<std::size_t>(stepping[j]);
-      stepping_on_[c] = steppingFoot(phase, static_cast<int>(j), t, stepping_p_[c]) ? 1 : 0;
+      Eigen::Vector3d p;
+      ref.stance(stepping[j], k) = steppingFoot(phase, static_cast<int>(j), t, p);
+      ref.foot_position[c].col(k) = p;
     }
-    configurationAt(t);  // leaves data_ at the node's configuration
+    configurationAt(t);
     ref.base_position.col(k) = q_.head<3>();
     ref.base_orientation.col(k) = q_.segment<4>(3);
     ref.posture.col(k) = q_.tail(robot_.nj());
     const Eigen::Vector4d& quat = q_.segment<4>(3);
     const Eigen::Matrix3d R = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]).toRotationMatrix();
-    ref.base_twist.col(k).head<3>() = R.transpose() * (q_ahead_.head<3>() - q_behind_.head<3>()) / (2 * h);
+    ref.base_twist.col(k).head<3>() = R.transpose() * (ahead - behind) / (2 * h);
     ref.base_twist.col(k).tail<3>() << 0.0, -(pitchAt(t + h) - pitchAt(t - h)) / (2 * h), 0.0;
     const std::vector<bool>& stance = key_stance_[static_cast<std::size_t>(phase)];
     for (std::size_t c = 0; c < stance.size(); ++c) {
-      if (stepping_on_[c] >= 0) {
-        ref.stance(static_cast<Eigen::Index>(c), k) = stepping_on_[c] == 1;
-        ref.foot_position[c].col(k) = stepping_p_[c];
-        continue;
+      if (std::find(stepping.begin(), stepping.end(), static_cast<int>(c)) == stepping.end()) {
+        ref.stance(static_cast<Eigen::Index>(c), k) = stance[c];
+        ref.foot_position[c].col(k) = model::updateFramePlacement(model_, data_, model_.contact_frames[c]).p + q_.head<3>();
       }
-      ref.stance(static_cast<Eigen::Index>(c), k) = stance[c];
-      ref.foot_position[c].col(k) = model::updateFramePlacement(model_, data_, model_.contact_frames[c]).p + q_.head<3>();
+      ref.foot_position[c].col(k).head<2>() += shift_;
     }
-    for (std::size_t j = 0; j < stepping.size(); ++j) stepping_on_[static_cast<std::size_t>(stepping[j])] = -1;
     ref.base_position.col(k).head<2>() += shift_;
-    for (std::size_t c = 0; c < stance.size(); ++c) ref.foot_position[c].col(k).head<2>() += shift_;
   }
 }
 

@@ -88,6 +88,8 @@ class ManeuverReference {
   void fill(double s, double dt, const Eigen::Vector2d& base_xy, ocp::Reference& ref);
 
  private:
+  /// The phase at time s and the progress u in [0, 1] through it.
+  std::size_t progressAt(double s, double& u) const;
   /// Configuration (nq) of the reference at time s into q_.
   void configurationAt(double s);
   /// World mean (m) of the pivot contacts at q_ (updates the forward kinematics in data_).
@@ -112,9 +114,7 @@ class ManeuverReference {
   double yaw_ = 0.0;
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();  // m, world xy offset of the reference (fill)
   model::Data data_;
-  Eigen::VectorXd q_, q_ahead_, q_behind_;
-  std::vector<Eigen::Vector3d> stepping_p_;    // per contact: this node's stepping foot position
-  std::vector<int> stepping_on_;               // per contact: -1 not stepping, else 0 swing, 1 stance
+  Eigen::VectorXd q_;                          // the configuration of the last configurationAt
 };
 
 }  // namespace splitmpc::gait

@@ -94,7 +94,7 @@ void validateSimulatorConfig(const SimulatorConfig& c, const std::string& src) {
                                                      " Hz does not divide physics_rate " +
                                                      formatNumber(c.physics_rate) + " Hz");
   positive("lockstep_timeout", c.lockstep_timeout);
-  if (!(c.fall_tilt > 0.0 && c.fall_tilt < 3.14159))
+  if (!(c.fall_tilt > 0.0 && c.fall_tilt < std::acos(-1.0)))
     throw configError(src, "fall_tilt", formatNumber(c.fall_tilt) + " (expected rad in (0, pi))");
   if (!(c.hold_pitch >= 0.0 && c.hold_pitch < c.fall_tilt))
     throw configError(src, "hold_pitch", formatNumber(c.hold_pitch) + " (expected rad in [0, fall_tilt " + formatNumber(c.fall_tilt) + "))");

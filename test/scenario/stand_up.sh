@@ -20,16 +20,16 @@ cd "$src"
 fail() { echo "FAILED: $*"; exit 1; }
 # shellcheck source=scenario_lib.sh
 source "$src/test/scenario/scenario_lib.sh"
+# shellcheck source=../../scripts/lib/maneuver.sh
+source "$src/scripts/lib/maneuver.sh"
 
 run_maneuver() {  # NAME: runs it into $logs/NAME; sets hold, duration
   local name=$1 file=config/maneuvers/$1.yaml dir=$logs/$1 id=scenario_$1_$$
   mkdir -p "$dir"
-  key() { grep -oE "^$1: *[0-9.]+" "$file" | sed -E 's/^[a-z_]+: *//'; }
-  hold=$(key hold_pitch)
+  hold=$(maneuver_value "$file" hold_pitch)
   local tilt
-  tilt=$(key fall_tilt)
-  # One phase per line with its duration (gait/maneuver.hpp), as scripts/demo reads it.
-  duration=$(grep -oE "duration: *[0-9.]+" "$file" | sed -E 's/duration: *//' | awk '{s += $1} END {print s + 1}')
+  tilt=$(maneuver_value "$file" fall_tilt)
+  duration=$(awk -v s="$(maneuver_length "$file")" 'BEGIN { print s + 1 }')
   local states
   states=$(awk -v d="$duration" 'BEGIN { printf "%d", d / 0.02 + 0.5 }')
   SPLITMPC_BUILD=$build scripts/netns-run bash scripts/lib/demo-inside.sh "$dir" quadruped "" --run-id "$id" \
