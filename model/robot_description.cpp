@@ -32,6 +32,20 @@ std::string robotYamlPath(const std::string& name) {
 
 std::string packageShareDir() { return SPLITMPC_PACKAGE_SHARE_DIR; }
 
+std::string resolveResourcePath(const std::string& urdf_path, const std::string& uri) {
+  const std::string package = "package://", file = "file://";
+  if (uri.compare(0, package.size(), package) == 0) {
+    const std::string rest = uri.substr(package.size());
+    const std::size_t slash = rest.find('/');
+    if (slash == 0 || slash == std::string::npos || slash + 1 == rest.size()) return "";
+    return (std::filesystem::path(packageShareDir()) / rest).lexically_normal().string();
+  }
+  std::string path = uri.compare(0, file.size(), file) == 0 ? uri.substr(file.size()) : uri;
+  if (path.empty() || path.find("://") != std::string::npos) return "";
+  const std::filesystem::path p(path);
+  return (p.is_absolute() ? p : std::filesystem::path(urdf_path).parent_path() / p).lexically_normal().string();
+}
+
 Eigen::VectorXd RobotDescription::nominalConfiguration() const {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nq());
   q[2] = nominal_base_height;

@@ -42,8 +42,8 @@
 //     `limits` gives both lower and upper. Its velocity and effort limits come from its URDF
 //     <limit> or the YAML `limits`; without either, loading fails. Consumers that need finite
 //     bounds treat an infinite position limit as "no bound".
-//   * <visual>/<collision> geometry is not needed by the dynamics; mesh file names (package://,
-//     relative, absolute) are never opened and the MJCF generator draws primitives only.
+//   * <visual>/<collision> geometry is not needed by the dynamics: mesh files are never opened
+//     here (the simulator's MJCF draws the visual meshes it can read, simulator/mjcf.hpp).
 //   * Kinematic loops (a link that is the child of two joints, or links not below the root) and
 //     moving joints of other types (prismatic unless locked, floating, planar) are refused.
 
@@ -134,6 +134,12 @@ RobotDescription loadRobotDescription(const std::string& yaml_path);
 /// Folder holding the installed packages that package://PACKAGE/PATH URIs name (set at build time:
 /// SPLITMPC_ROBOT_DATA_DIR's share/ folder, where scripts/install-deps installs example-robot-data).
 std::string packageShareDir();
+
+/// The file a URDF resource URI names (a <mesh filename>): package://PACKAGE/PATH under
+/// packageShareDir(), file://PATH, an absolute path, or a path relative to the folder of
+/// `urdf_path`. The file is not opened and need not exist; "" for an empty URI, a package:// URI
+/// without a path, or another scheme (http://, ...).
+std::string resolveResourcePath(const std::string& urdf_path, const std::string& uri);
 
 /// Path of the YAML of the robot `name` in the source tree's config/robots/ folder (set at build
 /// time), e.g. robotYamlPath("quadruped") -> ".../config/robots/quadruped.yaml".

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <climits>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <functional>
+#include <iostream>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -156,7 +159,7 @@ Inertia bodyInertia(const Body& body) {
   return out;
 }
 
-std::string geometry(const urdf::Geometry& g) {
+std::string primitive(const urdf::Geometry& g) {
   switch (g.type) {
     case urdf::Geometry::SPHERE:
       return "type=\"sphere\" size=\"" + num(static_cast<const urdf::Sphere&>(g).radius) + "\"";
@@ -169,10 +172,19 @@ std::string geometry(const urdf::Geometry& g) {
       return "type=\"cylinder\" size=\"" + num(c.radius) + " " + num(c.length / 2) + "\"";
     }
     default:
-      // Meshes are not drawn (primitive geometry only): their file names (package://, relative or
-      // absolute) are never opened, so an unresolvable one cannot stop loading.
       return "";
   }
+}
+
+/// The STL file that draws the mesh at `path`: the file itself if it is an STL, else the copy
+/// FILE.stl beside it (scripts/lib/collada_to_stl.py), else "" (not drawn).
+std::string drawableMesh(const std::string& path) {
+  if (path.empty()) return "";
+  std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::error_code ec;
+  if (ext == ".stl") return std::filesystem::is_regular_file(path, ec) ? path : "";
+  return std::filesystem::is_regular_file(path + ".stl", ec) ? path + ".stl" : "";
 }
 
 void requirePositive(const model::RobotDescription& robot, const char* field, double value) {
@@ -207,20 +219,23 @@ class Writer {
          "    <quality shadowsize=\"4096\"/>\n"
          "    <map znear=\"0.01\"/>\n"
          "  </visual>\n";
+    writeBody(0, 2);  // into body_, collecting the mesh assets
     o << "  <asset>\n"
          "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.4 0.6 0.8\" rgb2=\"0 0 0\" "
          "width=\"256\" height=\"256\"/>\n"
          "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.25 0.3 0.35\" rgb2=\"0.15 0.2 0.25\" "
          "width=\"512\" height=\"512\"/>\n"
-         "    <material name=\"grid\" texture=\"grid\" texrepeat=\"20 20\" reflectance=\"0.1\"/>\n"
-         "  </asset>\n";
+         "    <material name=\"grid\" texture=\"grid\" texrepeat=\"20 20\" reflectance=\"0.1\"/>\n";
+    for (std::size_t i = 0; i < meshes_.size(); ++i)
+      o << "    <mesh name=\"mesh" << i << "\" file=\"" << meshes_[i].first << "\" scale=\"" << vec(meshes_[i].second) << "\"/>\n";
+    o << "  </asset>\n";
     o << "  <worldbody>\n";
     o << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 4\" dir=\"-0.3 0.3 -1\" diffuse=\"0.8 0.8 0.8\" "
          "castshadow=\"true\"/>\n";
     o << "    <geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"grid\" contype=\"1\" "
          "conaffinity=\"2\" condim=\"3\" "
       << contactParams() << "/>\n";
-    writeBody(0, 2);
+    o << body_.str();
     o << "  </worldbody>\n";
     writeActuators();
     writeSensors();
@@ -239,7 +254,7 @@ class Writer {
   void writeBody(int id, int depth) {
     const Body& b = bodies_[id];
     const std::string ind(2 * depth, ' ');
-    std::ostringstream& o = out_;
+    std::ostringstream& o = body_;
     Isometry3d pose = b.pose_in_parent;
     if (id == 0) pose.translation() = Vector3d(0, 0, robot_.nominal_base_height);
     o << ind << "<body name=\"" << b.link->name << "\" " << posQuat(pose) << ">\n";
@@ -280,25 +295,30 @@ class Writer {
 
     for (const auto& [link, T] : b.links) {
       o << ind << "  <site name=\"" << link->name << "\" " << posQuat(T) << " size=\"0.008\" group=\"5\"/>\n";
-      // Drawn shapes: the link's <visual> primitives, or its <collision> ones if it has no visual.
-      auto draw = [&](const auto& shapes) {
-        for (const auto& shape : shapes) {
+      // Drawn shapes: the link's <visual> primitives and meshes, or its <collision> primitives if
+      // none of its visuals can be drawn.
+      int drawn = 0;
+      for (const auto& shape : link->visual_array) {
+        if (!shape->geometry) continue;
+        const std::string g = visualGeometry(*shape->geometry);
+        if (g.empty()) continue;
+        o << ind << "  <geom " << g << " " << posQuat(T * toIsometry(shape->origin)) << " contype=\"0\" conaffinity=\"0\" group=\"1\" rgba=\""
+          << color(shape->material) << "\"/>\n";
+        ++drawn;
+      }
+      if (drawn == 0)
+        for (const auto& shape : link->collision_array) {
           if (!shape->geometry) continue;
-          const std::string g = geometry(*shape->geometry);
+          const std::string g = primitive(*shape->geometry);
           if (g.empty()) continue;
           o << ind << "  <geom " << g << " " << posQuat(T * toIsometry(shape->origin))
-            << " contype=\"0\" conaffinity=\"0\" group=\"1\" rgba=\"0.55 0.57 0.6 1\"/>\n";
+            << " contype=\"0\" conaffinity=\"0\" group=\"1\" rgba=\"" << color(nullptr) << "\"/>\n";
         }
-      };
-      if (!link->visual_array.empty())
-        draw(link->visual_array);
-      else
-        draw(link->collision_array);
       if (opt_.trunk_contact && id == 0) {
         int shapes = 0;  // a link's first primitive is LINK_collision, the next LINK_collision1, ...
         for (const auto& col : link->collision_array) {
           if (!col->geometry) continue;
-          const std::string g = geometry(*col->geometry);
+          const std::string g = primitive(*col->geometry);
           if (g.empty()) continue;
           o << ind << "  <geom name=\"" << link->name << "_collision" << (shapes > 0 ? std::to_string(shapes) : "") << "\" " << g << " "
             << posQuat(T * toIsometry(col->origin)) << " contype=\"2\" conaffinity=\"1\" condim=\"3\" group=\"3\" "
@@ -346,9 +366,39 @@ class Writer {
     out_ << "\"/>\n  </keyframe>\n";
   }
 
+  /// A <visual>'s geometry attributes: a primitive, or a mesh drawn from an STL (a mesh asset
+  /// per file and scale); "" if it cannot be drawn.
+  std::string visualGeometry(const urdf::Geometry& g) {
+    if (g.type != urdf::Geometry::MESH) return primitive(g);
+    if (!opt_.visual_meshes) return "";
+    const auto& mesh = static_cast<const urdf::Mesh&>(g);
+    const Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+    if (!scale.allFinite() || (scale.array() == 0.0).any()) return "";
+    const std::string file = drawableMesh(model::resolveResourcePath(robot_.urdf_path, mesh.filename));
+    // MuJoCo reads the file attribute verbatim: a quote would end it.
+    if (file.empty() || file.find_first_of("\"<>&") != std::string::npos) return "";
+    std::size_t i = 0;
+    while (i < meshes_.size() && !(meshes_[i].first == file && meshes_[i].second == scale)) ++i;
+    if (i == meshes_.size()) meshes_.emplace_back(file, scale);
+    return "type=\"mesh\" mesh=\"mesh" + std::to_string(i) + "\"";
+  }
+
+  /// rgba of a visual: its URDF material's colour if it has one, else grey.
+  static std::string color(const urdf::MaterialSharedPtr& material) {
+    if (material) {
+      const urdf::Color& c = material->color;
+      const Eigen::Vector4d rgba(c.r, c.g, c.b, c.a);
+      if (rgba.allFinite() && (rgba.array() >= 0.0).all() && (rgba.array() <= 1.0).all() && c.a > 0.0f)
+        return num(c.r) + " " + num(c.g) + " " + num(c.b) + " " + num(c.a);
+    }
+    return "0.55 0.57 0.6 1";
+  }
+
   const model::RobotDescription& robot_;
   const MjcfOptions& opt_;
   std::vector<Body> bodies_;
+  std::vector<std::pair<std::string, Vector3d>> meshes_;  // mesh assets: STL file, scale
+  std::ostringstream body_;                               // the <body> tree, written before the assets
   std::vector<int> hinge_order_;  // YAML index of each hinge in MuJoCo order
   std::ostringstream out_;
 };
@@ -379,21 +429,43 @@ std::string generateMjcf(const model::RobotDescription& robot, const MjcfOptions
   return Writer(robot, options).write();
 }
 
-MjModelPtr loadMujocoModel(const model::RobotDescription& robot, const MjcfOptions& options) {
-  const std::string xml = generateMjcf(robot, options);
-  const std::string file = robot.name + ".xml";
+namespace {
+
+mjModel* compileMjcf(const std::string& file, const std::string& xml, std::string& error_out) {
   // mjVFS holds fixed arrays of ~2 MB: heap, not stack.
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(xml.size())) != 0)
-    throw configError(robot.yaml_path, "generated MJCF", "could not create the in-memory file '" + file + "'");
+  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(xml.size())) != 0) {
+    error_out = "could not create the in-memory file '" + file + "'";
+    return nullptr;
+  }
   const int idx = mj_findFileVFS(vfs.get(), file.c_str());
   std::memcpy(vfs->filedata[idx], xml.data(), xml.size());
   char error[1024] = "";
   mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error, sizeof error);
   mj_deleteVFS(vfs.get());
-  if (!m) throw configError(robot.yaml_path, "generated MJCF", std::string("MuJoCo rejected it: ") + error);
-  return MjModelPtr(m);
+  if (!m) error_out = std::string("MuJoCo rejected it: ") + error;
+  return m;
+}
+
+}  // namespace
+
+MjModelPtr loadMujocoModel(const model::RobotDescription& robot, const MjcfOptions& options) {
+  const std::string file = robot.name + ".xml";
+  const std::string xml = generateMjcf(robot, options);
+  std::string error;
+  if (mjModel* m = compileMjcf(file, xml, error)) return MjModelPtr(m);
+  if (options.visual_meshes && xml.find("<mesh ") != std::string::npos) {
+    MjcfOptions plain = options;
+    plain.visual_meshes = false;
+    std::string again;
+    if (mjModel* m = compileMjcf(file, generateMjcf(robot, plain), again)) {
+      std::cerr << "simulator: " << robot.yaml_path << ": the visual meshes of robot '" << robot.name
+                << "' are not drawn (" << error << ")\n";
+      return MjModelPtr(m);
+    }
+  }
+  throw configError(robot.yaml_path, "generated MJCF", error);
 }
 
 MujocoMap mapMujocoModel(const mjModel& m, const model::RobotDescription& robot) {

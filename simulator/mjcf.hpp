@@ -9,8 +9,11 @@
 // frame can be looked up with mj_name2id(m, mjOBJ_SITE, link). The base gets a free joint named
 // "root"; motors are named like their joints and numbered in YAML joint order (ctrl[i] = tau_i);
 // each contact gets a sphere geom "<contact>_contact" at its frame, the only geoms (with the trunk,
-// if enabled) that touch the floor. Visual geoms come from the URDF <visual> (or <collision>)
-// primitives, group 1, no contacts; mesh geometry is skipped (mesh files are never opened).
+// if enabled) that touch the floor. Visual geoms (group 1, no contacts, the URDF material's colour
+// or grey) are the URDF <visual> primitives and meshes; a link none of whose visuals can be drawn
+// shows its <collision> primitives. MuJoCo 2.2 reads STL meshes only: a mesh is drawn from its file
+// if that is an STL, else from the copy FILE.stl beside it (scripts/install-deps writes those for the
+// Collada meshes of the published robots with scripts/lib/collada_to_stl.py), else not at all.
 
 #include <memory>
 #include <string>
@@ -38,6 +41,8 @@ struct MjcfOptions {
   bool trunk_contact = false;         // the base link's collision primitives also touch the floor
   bool elliptic_cone = false;         // friction cone: elliptic (true) or pyramidal (false)
   bool ctrl_limited = true;           // motors clamp ctrl to +-effort (URDF/YAML effort limit)
+  bool visual_meshes = true;          // draw the URDF's visual meshes (loadMujocoModel turns it off
+                                      // and retries if MuJoCo cannot read one of them)
   std::string integrator = "Euler";   // MuJoCo integrator: Euler | RK4 | implicit
   int offscreen_width = 1280;         // px, offscreen buffer (for --record)
   int offscreen_height = 720;         // px
@@ -57,8 +62,10 @@ struct MjDataDeleter {
 using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
-/// Generates the MJCF and compiles it with mj_loadXML from an in-memory VFS (no file written).
-/// MuJoCo's compiler message is rethrown as ConfigError naming the robot YAML.
+/// Generates the MJCF and compiles it with mj_loadXML from an in-memory VFS (no file written; mesh
+/// files are read from disk). MuJoCo's compiler message is rethrown as ConfigError naming the robot
+/// YAML. If the model compiles only without its visual meshes (an STL MuJoCo cannot read), it is
+/// compiled without them and a warning naming MuJoCo's message goes to stderr.
 MjModelPtr loadMujocoModel(const model::RobotDescription& robot, const MjcfOptions& options = {});
 
 /// Name of the MuJoCo sphere geom of a contact (e.g. "LF_contact").

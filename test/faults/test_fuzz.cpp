@@ -2,7 +2,8 @@
 //   fuzz.yaml_*   mutants of every shipped YAML file (config/*.yaml, config/partitions/*.yaml,
 //                 config/robots/*.yaml) through its loader;
 //   fuzz.urdf     mutants of every shipped URDF through loadRobotDescription (a copy of the robot
-//                 YAML pointing to the mutant);
+//                 YAML pointing to the mutant), and each robot it accepts through the simulator's
+//                 MJCF generator;
 //   fuzz.cores    random --cores lists through runtime::parseCores;
 //   fuzz.lcm_*    random, truncated and corrupted packets of every LCM type through
 //                 lcmtypes::decodeChecked, then robot states through checkState and user
@@ -53,6 +54,7 @@
 #include "model/model.hpp"
 #include "model/robot_description.hpp"
 #include "runtime/solver_processes.hpp"
+#include "simulator/mjcf.hpp"
 #include "simulator/simulator_config.hpp"
 #include "ocp/partition.hpp"
 #include "ocp/settings.hpp"
@@ -504,6 +506,13 @@ std::string robotProblem(const model::RobotDescription& d) {
     if (!model::crba(md, data, q).allFinite()) p << "non-finite mass matrix at the nominal posture; ";
   } catch (const std::exception& e) {
     p << "building the model throws " << typeName(e) << ": " << e.what();
+  }
+  // The simulator's MJCF (mesh URIs resolved, STL files looked up, not read) for every robot the
+  // loader accepts.
+  try {
+    if (simulator::generateMjcf(d).find("<mujoco") == std::string::npos) p << "no MJCF; ";
+  } catch (const std::exception& e) {
+    p << "generating the MJCF throws " << typeName(e) << ": " << e.what();
   }
   return p.str();
 }

@@ -541,3 +541,19 @@ TEST_CASE("package:// URDF paths name a file of an installed package", "[robot_d
   CHECK_THAT(e3, Contains("'package://example-robot-data/robots/x.urdf' cannot be read (resolved to '" +
                           splitmpc::model::packageShareDir() + "/example-robot-data/robots/x.urdf'"));
 }
+
+TEST_CASE("resource URIs of a URDF resolve to files without opening them", "[robot_description]") {
+  using splitmpc::model::resolveResourcePath;
+  const std::string urdf = "/robots/r/urdf/r.urdf", share = splitmpc::model::packageShareDir();
+  CHECK(resolveResourcePath(urdf, "package://pkg/meshes/a.dae") == share + "/pkg/meshes/a.dae");
+  CHECK(resolveResourcePath(urdf, "package://pkg/meshes/../b.stl") == share + "/pkg/b.stl");
+  CHECK(resolveResourcePath(urdf, "file:///abs/c.stl") == "/abs/c.stl");
+  CHECK(resolveResourcePath(urdf, "/abs/d.stl") == "/abs/d.stl");
+  CHECK(resolveResourcePath(urdf, "../meshes/e.stl") == "/robots/r/meshes/e.stl");
+  CHECK(resolveResourcePath(urdf, "f.stl") == "/robots/r/urdf/f.stl");
+  // Nothing to resolve: an empty URI, a package without a path, another scheme.
+  for (const char* uri : {"", "package://pkg", "package://pkg/", "package:///x.stl", "http://host/x.stl", "file://"}) {
+    INFO(uri);
+    CHECK(resolveResourcePath(urdf, uri).empty());
+  }
+}

@@ -2,8 +2,15 @@
 // URDF (mass, centre of mass, names, addresses) and the nominal posture stands on the floor.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -204,4 +211,117 @@ TEST_CASE("only the feet touch the floor unless trunk contact is asked for", "[m
     for (int g : map.contact_geom) CHECK(touchesFloor(*m, g));
     CHECK((mj_name2id(m.get(), mjOBJ_GEOM, "trunk_collision") >= 0) == trunk);
   }
+}
+
+namespace {
+
+// A binary STL tetrahedron with corners at the origin and at size (1, 0.6, 0.3) along the axes.
+std::string tetrahedronStl(float size) {
+  const float p[4][3] = {{0, 0, 0}, {size, 0, 0}, {0, 0.6f * size, 0}, {0, 0, 0.3f * size}};
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string out(80, '\0');
+  const std::uint32_t n = 4;
+  out.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& f : faces) {
+    const float normal[3] = {0, 0, 0};
+    out.append(reinterpret_cast<const char*>(normal), sizeof normal);
+    for (int v : f) out.append(reinterpret_cast<const char*>(p[v]), 3 * sizeof(float));
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+}
+
+// The quadruped's YAML and URDF copied to `dir`, with `visuals` added to the trunk link.
+RobotDescription quadrupedWithVisuals(const std::filesystem::path& dir, const std::string& visuals) {
+  std::filesystem::create_directories(dir);
+  std::ifstream in(std::string(SPLITMPC_CONFIG_DIR) + "/robots/quadruped.urdf");
+  std::stringstream urdf;
+  urdf << in.rdbuf();
+  std::string text = urdf.str();
+  const std::string trunk = "<link name=\"trunk\">";
+  text.insert(text.find(trunk) + trunk.size(), visuals);
+  writeText(dir / "quadruped.urdf", text);
+  std::filesystem::copy_file(robotYaml("quadruped"), dir / "quadruped.yaml", std::filesystem::copy_options::overwrite_existing);
+  return splitmpc::model::loadRobotDescription((dir / "quadruped.yaml").string());
+}
+
+std::string meshVisual(const std::string& file, const std::string& scale = "") {
+  return "<visual><geometry><mesh filename=\"" + file + "\"" + (scale.empty() ? "" : " scale=\"" + scale + "\"") +
+         "/></geometry></visual>";
+}
+
+}  // namespace
+
+TEST_CASE("visual meshes are drawn from STL files without contacts, and unreadable ones are left out", "[mjcf]") {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("splitmpc_test_mjcf_meshes_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "meshes");
+  writeText(dir / "meshes" / "tet.stl", tetrahedronStl(0.1f));
+  writeText(dir / "meshes" / "part.dae", "<COLLADA/>");  // never opened: drawn from part.dae.stl
+  writeText(dir / "meshes" / "part.dae.stl", tetrahedronStl(0.05f));
+  const RobotDescription plain = splitmpc::model::loadRobotDescription(robotYaml("quadruped"));
+  auto m0 = loadMujocoModel(plain);
+
+  // The same file and scale twice (one asset), a Collada mesh with its STL copy, an absolute
+  // file:// URI, and three that cannot be drawn (no file, no package, no STL copy).
+  const RobotDescription robot = quadrupedWithVisuals(
+      dir, meshVisual("meshes/tet.stl", "2 2 2") + meshVisual("meshes/tet.stl", "2 2 2") +
+               meshVisual("meshes/part.dae") + meshVisual("file://" + (dir / "meshes" / "tet.stl").string()) +
+               meshVisual("meshes/missing.stl") + meshVisual("package://no-such-package/x.stl") +
+               meshVisual("meshes/tet.dae"));
+  const std::string xml = splitmpc::simulator::generateMjcf(robot);
+  auto m = loadMujocoModel(robot);
+  CHECK(m->nmesh == 3);  // tet at scale 2, part, tet at scale 1
+  int mesh_geoms = 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_type[g] != mjGEOM_MESH) continue;
+    ++mesh_geoms;
+    CHECK(m->geom_contype[g] == 0);
+    CHECK(m->geom_conaffinity[g] == 0);
+    CHECK(m->geom_group[g] == 1);
+    CHECK(m->body_parentid[m->geom_bodyid[g]] == 0);  // on the trunk, the world's child
+  }
+  CHECK(mesh_geoms == 4);
+  CHECK(m->ngeom == m0->ngeom + 4);
+  // Drawing changes no dynamics: the same masses and inertias, body by body.
+  REQUIRE(m->nbody == m0->nbody);
+  for (int b = 0; b < m->nbody; ++b) {
+    CHECK(m->body_mass[b] == m0->body_mass[b]);
+    for (int k = 0; k < 3; ++k) CHECK(m->body_inertia[3 * b + k] == m0->body_inertia[3 * b + k]);
+  }
+  // The files and the scale reach MuJoCo: the size of each mesh (RMS distance of its vertices from
+  // their mean, unchanged by the frame MuJoCo moves a mesh to) is that of its file times its scale.
+  // Vertices are floats: 1e-5 relative.
+  auto size = [&](int mesh) {
+    const int first = m->mesh_vertadr[mesh], n = m->mesh_vertnum[mesh];
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int v = first; v < first + n; ++v) mean += Eigen::Vector3f(m->mesh_vert + 3 * v).cast<double>();
+    mean /= n;
+    double sq = 0.0;
+    for (int v = first; v < first + n; ++v) sq += (Eigen::Vector3f(m->mesh_vert + 3 * v).cast<double>() - mean).squaredNorm();
+    return std::sqrt(sq / n);
+  };
+  CHECK(size(0) == Approx(2.0 * size(2)).epsilon(1e-5));
+  CHECK(size(1) == Approx(0.5 * size(2)).epsilon(1e-5));
+  CHECK(xml.find("missing.stl") == std::string::npos);
+  CHECK(xml.find("tet.dae") == std::string::npos);
+
+  // A visual_meshes = false model draws none of them.
+  splitmpc::simulator::MjcfOptions no_meshes;
+  no_meshes.visual_meshes = false;
+  CHECK(loadMujocoModel(robot, no_meshes)->nmesh == 0);
+
+  // An STL MuJoCo cannot read: the model is compiled without the visual meshes.
+  writeText(dir / "meshes" / "bad.stl", std::string(84, '\x7f'));
+  const RobotDescription bad = quadrupedWithVisuals(dir / "bad", meshVisual("../meshes/tet.stl") + meshVisual("../meshes/bad.stl"));
+  auto mb = loadMujocoModel(bad);
+  CHECK(mb->nmesh == 0);
+  CHECK(mb->ngeom == m0->ngeom);
+  std::filesystem::remove_all(dir);
 }

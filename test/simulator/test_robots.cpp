@@ -108,9 +108,10 @@ TEST_CASE("the published robots load from the installed example-robot-data and s
     double mass_lo, mass_hi;  // kg: the published figures (solo12 2.5 kg, ANYmal C 52 kg, ANYmal B + Kinova 36 kg) +-10 %
     int joints;
     int trunk_shapes;  // primitive <collision> shapes of the base and the links fixed to it (solo12: meshes only)
+    int visual_meshes;  // <visual> meshes of the URDF
   };
-  for (const Case& c : {Case{"solo12", 2.25, 2.75, 12, 0}, Case{"anymal_c", 47.0, 57.0, 12, 13},
-                        Case{"anymal_kinova", 32.5, 39.5, 18, 11}}) {
+  for (const Case& c : {Case{"solo12", 2.25, 2.75, 12, 0, 17}, Case{"anymal_c", 47.0, 57.0, 12, 13, 45},
+                        Case{"anymal_kinova", 32.5, 39.5, 18, 11, 36}}) {
     INFO(c.name);
     const RobotDescription r = load(c.name);
     // Read from the installed package, not from a copy in the repository.
@@ -138,5 +139,13 @@ TEST_CASE("the published robots load from the installed example-robot-data and s
     int touching = 0;
     for (int g = 0; g < mt->ngeom; ++g) touching += mt->geom_contype[g] == 2 ? 1 : 0;
     CHECK(touching == static_cast<int>(r.contacts.size()) + c.trunk_shapes);
+    // Every <visual> mesh of the URDF is drawn: solo12's are STL, the ANYmals' and the Kinova's
+    // Collada, drawn from the STL copies scripts/install-deps writes beside them.
+    int visual_meshes = 0, mesh_geoms = 0;
+    for (const auto& [name, link] : r.urdf->links_)
+      for (const auto& v : link->visual_array) visual_meshes += v->geometry && v->geometry->type == urdf::Geometry::MESH;
+    for (int g = 0; g < m->ngeom; ++g) mesh_geoms += m->geom_type[g] == mjGEOM_MESH;
+    CHECK(visual_meshes == c.visual_meshes);
+    CHECK(mesh_geoms == visual_meshes);
   }
 }
