@@ -335,6 +335,13 @@ int main(int argc, char** argv) {
                 << (mode == "centralized" ? std::string("one solver process") : "partition " + partition) << ", N "
                 << run.ocp.nodes << ", " << mpc_settings.admm_iterations << " ADMM iteration(s) x "
                 << driver->ipoptIterations() << " Ipopt iterations per cycle, segment /dev/shm/" << rt->link().segment().name() << "\n";
+      if (mpc_settings.maneuver) {
+        double length = 0.0;
+        for (const auto& ph : mpc_settings.maneuver->phases) length += ph.duration;
+        std::cout << "splitmpc_coordinator: maneuver " << mpc_settings.maneuver->name << " (" << mpc_settings.maneuver->source
+                  << ", " << mpc_settings.maneuver->phases.size() << " phases, " << length
+                  << " s) replaces the gait's references; USER_COMMAND does not change it\n";
+      }
       if (mode == "distributed")
         std::cout << "splitmpc_coordinator: partition "
                   << (config.partition_rule.empty() ? config.partition_yaml
@@ -396,9 +403,15 @@ int main(int argc, char** argv) {
         std::ofstream f(summary_path);
         f << std::setprecision(6) << "{\n  \"robot\": \"" << robot.name << "\",\n  \"mode\": \"" << mode << "\",\n"
           << "  \"partition\": \"" << (splitmpc::runtime::partitionArgument(config).empty() ? std::string("centralized") : splitmpc::runtime::partitionArgument(config))
-          << "\",\n  \"gait\": \"" << mpc_settings.gait.gait << "\",\n  \"commanded_velocity\": "
-          << mpc_settings.gait.velocity[0] << ",\n  \"commanded_lateral_velocity\": " << mpc_settings.gait.velocity[1]
-          << ",\n  \"cycles\": " << mpc->cycleSeconds().size() << ",\n  \"cycle_p50_ms\": "
+          << "\",\n";
+        // A maneuver's references replace the gait's from the start: no gait or velocity command.
+        if (mpc_settings.maneuver)
+          f << "  \"maneuver\": \"" << mpc_settings.maneuver->name << "\",\n  \"gait\": null,\n  \"commanded_velocity\": null,\n"
+            << "  \"commanded_lateral_velocity\": null";
+        else
+          f << "  \"maneuver\": null,\n  \"gait\": \"" << mpc_settings.gait.gait << "\",\n  \"commanded_velocity\": "
+            << mpc_settings.gait.velocity[0] << ",\n  \"commanded_lateral_velocity\": " << mpc_settings.gait.velocity[1];
+        f << ",\n  \"cycles\": " << mpc->cycleSeconds().size() << ",\n  \"cycle_p50_ms\": "
           << 1e3 * percentile(mpc->cycleSeconds(), 0.5) << ",\n  \"cycle_p90_ms\": "
           << 1e3 * percentile(mpc->cycleSeconds(), 0.9) << ",\n  \"cycle_p99_ms\": "
           << 1e3 * percentile(mpc->cycleSeconds(), 0.99) << ",\n  \"cycle_max_ms\": "

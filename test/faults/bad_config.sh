@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Faults: a malformed config stops start-up with exit code 2 and an error naming the file, the key,
-# the value and what is expected; nothing is started (no solver process, no segment).
+# the value and what is expected; nothing is started (no solver process, no segment). The
+# simulator's values from its command line are named with their options.
 #   bad_config.sh SOURCE_DIR BUILD_DIR
 set -uo pipefail
 src=$1 build=$2
@@ -42,4 +43,13 @@ check robot "nosuchrobot" --robot nosuchrobot
 sed 's|<mass value="9"/>|<mass value="-9"/>|' "$src/config/robots/quadruped.urdf" > "$tmp/bad_mass.urdf"
 sed 's|^urdf: .*|urdf: bad_mass.urdf|' "$src/config/robots/quadruped.yaml" > "$tmp/bad_mass.yaml"
 check urdf_mass "$tmp/bad_mass.urdf" --robot "$tmp/bad_mass.yaml" --mode centralized
+# The simulator: a value from its command line that the config would refuse is named with the
+# option it came from (exit code 1, nothing published).
+simulator=$build/simulator/splitmpc_simulator
+"$simulator" --lcm-url memq:// --duration 0.1 --fall-tilt 0.3 --hold-pitch 0.4 > "$tmp/sim.out" 2> "$tmp/sim.err"
+rc=$?
+[ $rc = 1 ] || { cat "$tmp/sim.err"; fail "simulator_cli: exit code $rc (expected 1)"; }
+grep -qF "config/simulator.yaml with the command line's --duration, --lcm-url, --fall-tilt, --hold-pitch: hold_pitch: 0.4 (expected rad in [0, fall_tilt 0.3))" "$tmp/sim.err" \
+  || { cat "$tmp/sim.err"; fail "simulator_cli: the error does not name the command line's options"; }
+echo "simulator_cli: refused: $(head -n 1 "$tmp/sim.err")"
 echo "bad configs: passed"

@@ -10,7 +10,8 @@
 #     run ends standing (|pitch| and |roll| within 0.1 rad, the base at least 0.3 m up; nominal
 #     0.38 m).
 # Both fail on a fall (the file's fall_tilt, or the trunk on the floor), on less than 3 s in one
-# stretch at least the file's hold_pitch (1.2 rad) nose-up, or if a state is not answered once.
+# stretch at least the file's hold_pitch (1.2 rad) nose-up, if a state is not answered once, or if
+# the coordinator's summary does not name the maneuver (and no gait).
 #   stand_up.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1 build=$2
@@ -43,6 +44,9 @@ run_maneuver() {  # NAME: runs it into $logs/NAME; sets hold, duration
   awk -v p="$pitch" -v h="$hold" 'BEGIN { exit !(p >= h) }' || fail "$name: largest nose-up pitch $pitch rad (expected >= $hold)"
   awk -v s="$held" 'BEGIN { exit !(s >= 3) }' || fail "$name: pitch_hold_s $held (expected >= 3 s)"
   echo "$name: nose-up pitch up to $pitch rad, at least $hold rad for $held s, no fall"
+  # The coordinator's summary names the maneuver, not the gait it replaced.
+  grep -q "^  \"maneuver\": \"$name\"," "$dir/coordinator.json" && grep -q '^  "gait": null,' "$dir/coordinator.json" \
+    || fail "$name: coordinator.json does not name the maneuver (or still names a gait): $(grep -E '"(maneuver|gait)"' "$dir/coordinator.json" | tr -d '\n')"
 }
 
 # The measured state at time T (s; the last row if T < 0) of DIR/joints.csv: nose-up pitch, roll
