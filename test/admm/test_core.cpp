@@ -259,7 +259,7 @@ TEST_CASE("core: the centralized problem (one subsystem) carries neither the con
   REQUIRE(as.sigma > 0.0);
   admm::AdmmDriver d(robot, {ocp::centralized(model::buildModel(robot))}, os, as);
   const model::Model& md = d.problem(0).model;
-  const ocp::Reference ref = testing::ShippedGait(robot, md, 10, os.dt).at(0.2);
+  const ocp::Reference ref = test::ShippedGait(robot, md, 10, os.dt).at(0.2);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   REQUIRE(d.initialize(q, v, ref));
   d.iterate(q, v, ref);

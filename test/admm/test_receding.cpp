@@ -68,7 +68,7 @@ void receding(const std::string& robot_name, const std::string& partition, doubl
   ocp::SubsystemSolver cs(central);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   const double t0 = 0.2;
-  testing::ShippedGait gait(robot, md, kNodes, os.dt);
+  test::ShippedGait gait(robot, md, kNodes, os.dt);
   ocp::Reference ref = gait.at(t0);
   // Start: the centralized plan as the whole-body guess, then ADMM to convergence (<= 20 its).
   REQUIRE(cs.solve(q, v, ref, ocp::makeParameters(central), ocp::StartMode::Cold).accepted);
@@ -141,7 +141,7 @@ void linearSolversAgree(const std::string& robot_name, const std::string& partit
   const model::Model& md = dm.problem(0).model;
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   const double t0 = 0.2;
-  testing::ShippedGait gait(robot, md, os.nodes, os.dt);
+  test::ShippedGait gait(robot, md, os.nodes, os.dt);
   ocp::Reference ref = gait.at(t0);
   REQUIRE(dm.initialize(q, v, ref));
   REQUIRE(dr.initialize(q, v, ref));

@@ -9,7 +9,7 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-namespace splitmpc::testing {
+namespace splitmpc::test {
 
 void startAllocationCount() {
   g_allocations = 0;
@@ -29,7 +29,7 @@ bool counterSeesAllocations() {
          }) > 0;
 }
 
-}  // namespace splitmpc::testing
+}  // namespace splitmpc::test
 
 #if SPLITMPC_COUNT_ALLOCATIONS
 namespace {

@@ -11,7 +11,7 @@
 #define SPLITMPC_COUNT_ALLOCATIONS 1
 #endif
 
-namespace splitmpc::testing {
+namespace splitmpc::test {
 
 void startAllocationCount();
 /// Allocations since startAllocationCount(); stops counting.
@@ -29,4 +29,4 @@ long allocationsDuring(F&& f) {
   return stopAllocationCount();
 }
 
-}  // namespace splitmpc::testing
+}  // namespace splitmpc::test

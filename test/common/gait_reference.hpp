@@ -9,7 +9,7 @@
 #include "model/robot_description.hpp"
 #include "ocp/reference.hpp"
 
-namespace splitmpc::testing {
+namespace splitmpc::test {
 
 /// The shipped gait's references over nodes k = 0..nodes at dt (s) for a robot measured at its
 /// nominal standing configuration (the tests' initial state): base at the nominal position, yaw 0.
@@ -33,4 +33,4 @@ class ShippedGait {
   Eigen::VectorXd q_;
 };
 
-}  // namespace splitmpc::testing
+}  // namespace splitmpc::test

@@ -8,7 +8,7 @@
 #include "model/robot_description.hpp"
 #include "splitmpc/lcmt_robot_state.hpp"
 
-namespace splitmpc::testing {
+namespace splitmpc::test {
 
 inline lcmt_robot_state robotStateMessage(const model::RobotDescription& robot, const Eigen::VectorXd& q, int64_t seq,
                                           double sim_time) {
@@ -23,4 +23,4 @@ inline lcmt_robot_state robotStateMessage(const model::RobotDescription& robot, 
   return s;
 }
 
-}  // namespace splitmpc::testing
+}  // namespace splitmpc::test

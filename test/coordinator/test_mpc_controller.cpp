@@ -23,7 +23,7 @@ namespace {
 lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, double t) {
   Eigen::VectorXd q = robot.nominalConfiguration();
   q[2] -= 0.005;
-  return testing::robotStateMessage(robot, q, seq, t);
+  return test::robotStateMessage(robot, q, seq, t);
 }
 
 /// ADMM settings under which every capped solve of one Ipopt iteration (the centralized MPC's
@@ -304,7 +304,7 @@ StartUp startAt(double velocity, int ipopt_iterations = 0) {
   ms.gait.velocity = Eigen::Vector2d(velocity, 0.0);
   coordinator::MpcController mpc(driver, robot, ms);
   std::string why;
-  REQUIRE(mpc.answer(testing::robotStateMessage(robot, robot.nominalConfiguration(), 0, 0.0), 0, &why) ==
+  REQUIRE(mpc.answer(test::robotStateMessage(robot, robot.nominalConfiguration(), 0, 0.0), 0, &why) ==
           coordinator::StateCheck::kOk);
   StartUp out;
   out.converged = mpc.startupConverged();

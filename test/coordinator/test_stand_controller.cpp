@@ -14,7 +14,7 @@ using namespace splitmpc;
 namespace {
 
 lcmt_robot_state standingState(const model::RobotDescription& robot, int64_t seq) {
-  return testing::robotStateMessage(robot, robot.nominalConfiguration(), seq, 0.0);
+  return test::robotStateMessage(robot, robot.nominalConfiguration(), seq, 0.0);
 }
 
 }  // namespace

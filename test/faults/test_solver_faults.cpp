@@ -26,7 +26,7 @@ using namespace splitmpc;
 namespace {
 
 lcmt_robot_state stateAt(const model::RobotDescription& robot, int64_t seq, double t) {
-  return testing::robotStateMessage(robot, robot.nominalConfiguration(), seq, t);
+  return test::robotStateMessage(robot, robot.nominalConfiguration(), seq, t);
 }
 
 coordinator::MpcSettings trotSettings() {

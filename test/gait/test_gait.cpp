@@ -265,7 +265,7 @@ TEST_CASE("a fill allocates nothing after the first", "[gait][no_alloc]") {
 #if !SPLITMPC_COUNT_ALLOCATIONS
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
-  REQUIRE(testing::counterSeesAllocations());
+  REQUIRE(test::counterSeesAllocations());
   // The arm robot walking and turning with the spiral task: every branch of fill (stance and
   // swing feet, end-effector targets) within the 200 nodes of the loop below.
   const model::RobotDescription robot = model::loadRobotDescription(model::robotYamlPath("quadruped_arm"));
@@ -278,7 +278,7 @@ TEST_CASE("a fill allocates nothing after the first", "[gait][no_alloc]") {
   const Eigen::VectorXd q = robot.nominalConfiguration();
   ocp::Reference r;
   gen.fill(0.0, q, r);
-  const long count = testing::allocationsDuring([&] {
+  const long count = test::allocationsDuring([&] {
     for (int i = 1; i <= 200; ++i) gen.fill(0.01 * i, q, r);
   });
   CHECK(count == 0);

@@ -286,7 +286,7 @@ TEST_CASE("a maneuver's fill allocates nothing after the first", "[gait][no_allo
 #if !SPLITMPC_COUNT_ALLOCATIONS
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
-  REQUIRE(testing::counterSeesAllocations());
+  REQUIRE(test::counterSeesAllocations());
   Setup s;
   gait::ReferenceGenerator gen(s.robot, s.md, 50, 0.01, gait::loadGaitSettings(gait::defaultGaitSettingsPath()));
   gen.setManeuver(s.settings);
@@ -294,7 +294,7 @@ TEST_CASE("a maneuver's fill allocates nothing after the first", "[gait][no_allo
   ocp::Reference r;
   gen.fill(0.0, q, r);
   // Every phase and beyond the end, at the MPC's period.
-  const long count = testing::allocationsDuring([&] {
+  const long count = test::allocationsDuring([&] {
     for (int i = 1; i <= 400; ++i) gen.fill(0.02 * i, q, r);
   });
   CHECK(count == 0);

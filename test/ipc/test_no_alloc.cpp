@@ -13,7 +13,7 @@
 
 #include "common/alloc_counter.hpp"
 
-using splitmpc::testing::allocationsDuring;
+using splitmpc::test::allocationsDuring;
 
 using namespace splitmpc;
 using std::chrono::microseconds;
@@ -23,7 +23,7 @@ TEST_CASE("the per-iteration calls allocate nothing", "[link][no_alloc]") {
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
   // Positive control: the counter sees an allocation (so a zero below means something).
-  CHECK(splitmpc::testing::counterSeesAllocations());
+  CHECK(splitmpc::test::counterSeesAllocations());
 
   // Set-up (allowed to allocate): both ends in this process, one thread, so that every call below
   // is counted; a wait finds its post already made and does not block.

@@ -229,7 +229,7 @@ TEST_CASE("the Riccati recursion allocates nothing after construction", "[kkt][n
 #if !SPLITMPC_COUNT_ALLOCATIONS
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
-  REQUIRE(splitmpc::testing::counterSeesAllocations());
+  REQUIRE(splitmpc::test::counterSeesAllocations());
   std::mt19937 rng(13);
   const Shape sh{10, 8, 4, 4, {0, 2, 0, 4, 1, 0, 3, 0, 2, 0, 1}};
   StageQp qp = randomQp(sh, rng);
@@ -238,7 +238,7 @@ TEST_CASE("the Riccati recursion allocates nothing after construction", "[kkt][n
   REQUIRE(ric.factor(qp) == FactorStatus::Ok);
   ric.solve(qp, sol);
   qp.nc[3] = 2;  // the active sizes change between factorizations
-  const long n = splitmpc::testing::allocationsDuring([&] {
+  const long n = splitmpc::test::allocationsDuring([&] {
     if (ric.factor(qp) == FactorStatus::Ok) ric.solve(qp, sol);
   });
   CHECK(n == 0);

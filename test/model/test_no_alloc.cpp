@@ -16,7 +16,7 @@
 
 #include "common/alloc_counter.hpp"
 
-using splitmpc::testing::allocationsDuring;
+using splitmpc::test::allocationsDuring;
 
 using namespace splitmpc;
 using namespace splitmpc::model;
@@ -26,7 +26,7 @@ TEST_CASE("hot functions do not allocate after set-up", "[no_alloc]") {
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
   // Positive control: the counter sees an allocation (so a zero below means something).
-  CHECK(splitmpc::testing::counterSeesAllocations());
+  CHECK(splitmpc::test::counterSeesAllocations());
   CHECK(allocationsDuring([] {
           Eigen::VectorXd x(50);
           x.setOnes();

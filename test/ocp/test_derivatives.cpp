@@ -55,7 +55,7 @@ Fixture makeFixture(const Case& c, unsigned seed) {
   settings.base_share = c.sharing;
   f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, settings);
   f.nlp = std::make_unique<ocp::OcpNlp>(*f.problem);
-  ocp::Reference ref = testing::ShippedGait(f.robot, f.problem->model, kNodes, 0.01).at(kT0);
+  ocp::Reference ref = test::ShippedGait(f.robot, f.problem->model, kNodes, 0.01).at(kT0);
   for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) {
     ref.end_effector_active[e] = true;
     ref.end_effector_position[e].row(0).array() += 0.1;
@@ -357,7 +357,7 @@ TEST_CASE("Ipopt derivative_test (first order) detects no error", "[derivatives]
   for (const Case& c : {Case{"quadruped", false}, Case{"quadruped_arm", false}}) {
     Fixture f = makeFixture(c, 19);
     Ipopt::SmartPtr<ocp::OcpNlp> nlp = new ocp::OcpNlp(*f.problem);
-    ocp::Reference ref = testing::ShippedGait(f.robot, f.problem->model, kNodes, 0.01).at(kT0);
+    ocp::Reference ref = test::ShippedGait(f.robot, f.problem->model, kNodes, 0.01).at(kT0);
     for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) ref.end_effector_active[e] = true;
     nlp->setReference(ref);
     nlp->setInitialState(f.x.head(f.problem->layout.nx()));

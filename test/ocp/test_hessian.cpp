@@ -65,7 +65,7 @@ Fixture makeFixture(const Case& c, int nodes, unsigned seed) {
   settings.base_share = c.sharing;
   f.problem = std::make_unique<ocp::OcpProblem>(f.robot, sub, settings);
   f.nlp = new ocp::OcpNlp(*f.problem);
-  ocp::Reference ref = testing::ShippedGait(f.robot, f.problem->model, nodes, 0.01).at(kT0);
+  ocp::Reference ref = test::ShippedGait(f.robot, f.problem->model, nodes, 0.01).at(kT0);
   for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) {
     ref.end_effector_active[e] = true;
     ref.end_effector_position[e].row(0).array() += 0.1;
@@ -191,7 +191,7 @@ TEST_CASE("exact Hessian: the constraint and point-residual curvature is present
   gn_settings.hessian = ocp::HessianMode::GaussNewton;
   const ocp::OcpProblem gn_problem(f.robot, f.problem->subsystem, gn_settings);
   ocp::OcpNlp gn(gn_problem);
-  gn.setReference(testing::ShippedGait(f.robot, gn_problem.model, kNodes, 0.01).at(kT0));
+  gn.setReference(test::ShippedGait(f.robot, gn_problem.model, kNodes, 0.01).at(kT0));
   auto dense = [n, m](ocp::OcpNlp& nlp, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) {
     const int nnz = nlp.hessianNonZeros();
     std::vector<int> iRow(static_cast<std::size_t>(nnz)), jCol(static_cast<std::size_t>(nnz));

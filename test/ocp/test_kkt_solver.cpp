@@ -41,7 +41,7 @@ void comparePaths(const std::string& robot_name) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(model.nv);
   const double t0 = 0.2;
-  testing::ShippedGait gait(robot, model, s.nodes, s.dt);
+  test::ShippedGait gait(robot, model, s.nodes, s.dt);
   ocp::Reference ref = gait.at(t0);
   double worst_x = 0.0, worst_dual = 0.0;
   int iterations = 0, rejected = 0;

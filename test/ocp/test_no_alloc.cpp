@@ -13,7 +13,7 @@
 #include "common/alloc_counter.hpp"
 #include "common/gait_reference.hpp"
 
-using splitmpc::testing::allocationsDuring;
+using splitmpc::test::allocationsDuring;
 
 using namespace splitmpc;
 
@@ -32,7 +32,7 @@ TEST_CASE("the TNLP callbacks allocate nothing after set-up", "[no_alloc]") {
     const model::Model model = model::buildModel(robot);
     const ocp::OcpProblem problem(robot, ocp::centralized(model), test::settingsWithNodes(10));
     ocp::OcpNlp nlp(problem);
-    ocp::Reference ref = testing::ShippedGait(robot, problem.model, 10, 0.01).at(0.98 / 1.35);  // swing + touch-down
+    ocp::Reference ref = test::ShippedGait(robot, problem.model, 10, 0.01).at(0.98 / 1.35);  // swing + touch-down
     for (std::size_t e = 0; e < ref.end_effector_active.size(); ++e) ref.end_effector_active[e] = true;
     nlp.setReference(ref);
     std::mt19937 rng(5);

@@ -32,7 +32,7 @@ Loop run(int warm_cap, bool with_cold) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
   const double t0 = 0.2;
-  testing::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
+  test::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
   ocp::Reference ref = gait.at(t0);
   const ocp::SolveResult first = mpc.solve(q, v, ref, par, ocp::StartMode::Cold);
   REQUIRE(first.accepted);
@@ -123,7 +123,7 @@ ScalingComparison compareScaling(const ocp::OcpSettings& settings, int cycles) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
   const double t0 = 0.2;
-  testing::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
+  test::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
   ScalingComparison out;
   {
     ocp::Reference ref = gait.at(t0);
@@ -187,7 +187,7 @@ TEST_CASE("receding: a capped solve's final convergence test reuses the previous
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::VectorXd q = robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(problem.model.nv);
   const double t0 = 0.2;
-  testing::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
+  test::ShippedGait gait(robot, problem.model, settings.nodes, settings.dt);
   constexpr int kCap = 2;
   int capped = 0;
   for (int i = 0; i <= 20; ++i) {

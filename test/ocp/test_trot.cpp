@@ -22,7 +22,7 @@ TEST_CASE("trot: swing feet reach the step height and stance feet stay put", "[t
   // both pairs lift, one from the measured stance start, and LF/RH touch down at node 50.
   const double t0 = 0.2;
   const Eigen::VectorXd q0 = robot.nominalConfiguration();
-  testing::ShippedGait gait(robot, md, settings.nodes, settings.dt);
+  test::ShippedGait gait(robot, md, settings.nodes, settings.dt);
   const ocp::Reference ref = gait.at(t0);
   const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(md.nv);
   const ocp::SolveResult r = solver.solve(q0, v0, ref, ocp::makeParameters(problem), ocp::StartMode::Cold);

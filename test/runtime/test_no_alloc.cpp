@@ -15,7 +15,7 @@ TEST_CASE("the shared-memory transport allocates nothing per job", "[processes][
 #if !SPLITMPC_COUNT_ALLOCATIONS
   WARN("allocation counting is unavailable under AddressSanitizer; test skipped");
 #else
-  CHECK(splitmpc::testing::counterSeesAllocations());
+  CHECK(splitmpc::test::counterSeesAllocations());
   const runtime::Run run = runtime::loadRun(test::runConfig("quadruped", "quadruped_front_hind", 5));
   runtime::RuntimeOptions opt;
   opt.run_id = test::uniqueRunId("noalloc");
@@ -34,7 +34,7 @@ TEST_CASE("the shared-memory transport allocates nothing per job", "[processes][
   for (int i = 0; i < 2; ++i) t->start(i, admm::Job::Cold, par[static_cast<std::size_t>(i)], -1, 0);
   for (int i = 0; i < 2; ++i) REQUIRE(t->finish(i).accepted);
   int accepted = 0;
-  const long n = splitmpc::testing::allocationsDuring([&] {
+  const long n = splitmpc::test::allocationsDuring([&] {
     for (std::uint64_t k = 1; k <= 20; ++k) {
       t->setTick(q, v, ref, k);
       for (int i = 0; i < 2; ++i) t->start(i, admm::Job::Warm, par[static_cast<std::size_t>(i)], 3, k);

@@ -68,7 +68,7 @@ TEST_CASE("packed parameters and references round-trip bitwise", "[packing]") {
       CHECK_THROWS_AS(ocp::packParameters(p, bad, buf.data()), std::invalid_argument);
     }
     const model::Model& md = problems[0].model;
-    ocp::Reference r = testing::ShippedGait(run.robot, md, 7, 0.01).at(0.3), back = ocp::referenceLike(md, 7);
+    ocp::Reference r = test::ShippedGait(run.robot, md, 7, 0.01).at(0.3), back = ocp::referenceLike(md, 7);
     randomize(r.base_position, rng);
     randomize(r.posture, rng);
     for (std::size_t e = 0; e < r.end_effector_active.size(); ++e) r.end_effector_active[e] = e % 2 == 0;

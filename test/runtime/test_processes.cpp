@@ -48,7 +48,7 @@ Trace drive(admm::AdmmDriver& d, const runtime::Run& run) {
   Eigen::VectorXd q = run.robot.nominalConfiguration(), v = Eigen::VectorXd::Zero(md.nv);
   q[2] -= 0.01;  // not the reference: the first solves have work to do
   const double dt = run.ocp.dt;
-  testing::ShippedGait gait(run.robot, md, kNodes, dt);
+  test::ShippedGait gait(run.robot, md, kNodes, dt);
   ocp::Reference ref = gait.at(0.2);
   REQUIRE(d.initialize(q, v, ref));
   record(d, t);
