@@ -2,7 +2,8 @@
 # The coordinator's command line (--gait, --velocity, --yaw-rate, --ee-task) overrides these, and
 # lcmt_user_command messages on USER_COMMAND change the command while it runs.
 gait: trot                # trot | pace | crawl | stand (phase patterns by contact name LF RF LH RH)
-duty_factor: 0.65         # stance share of a period, in (0, 1) (crawl needs > 0.75 for 3 feet down)
+duty_factor: 0.65         # stance share of a period of the trot and the pace, in (0, 1)
+crawl_duty_factor: 0.8    # the crawl's, in (0.75, 1): three feet always on the ground
 step_frequency_froude: 0.2664 # step frequency x sqrt(h / |g|), h the robot's nominal base height, in (0, 2]
                           # (dynamic similarity: 1.35 Hz for the quadruped, 1.71 Hz for solo12, 1.11 Hz for anymal_c)
 step_height_ratio: 0.2618 # swing-foot apex above its stance height / h, in [0, 1] (0.1 m for the quadruped,

@@ -55,6 +55,8 @@ void validateGaitSettings(const GaitSettings& s) {
   if (s.gait != "trot" && s.gait != "pace" && s.gait != "crawl" && s.gait != "stand")
     throw ConfigError(s.source + ": gait: '" + s.gait + "' (expected trot, pace, crawl or stand)");
   if (!(s.duty_factor > 0.0 && s.duty_factor < 1.0)) bad("duty_factor", s.duty_factor, "a number in (0, 1)");
+  if (!(s.crawl_duty_factor > 0.75 && s.crawl_duty_factor < 1.0))
+    bad("crawl_duty_factor", s.crawl_duty_factor, "a number in (0.75, 1): three feet on the ground");
   if (!(s.step_frequency_froude > 0.0 && s.step_frequency_froude <= 2.0))
     bad("step_frequency_froude", s.step_frequency_froude, "a step frequency x sqrt(h / g) in (0, 2]");
   if (!(s.step_height_ratio >= 0.0 && s.step_height_ratio <= 1.0))
@@ -85,7 +87,7 @@ void validateGaitSettings(const GaitSettings& s) {
 GaitSettings loadGaitSettings(const std::string& path) {
   const YAML::Node root = model::yaml::loadSettingsFile(
       path, "a gait settings YAML",
-      {"gait", "duty_factor", "step_frequency_froude", "step_height_ratio", "velocity", "yaw_rate", "base_height", "ee_task",
+      {"gait", "duty_factor", "crawl_duty_factor", "step_frequency_froude", "step_height_ratio", "velocity", "yaw_rate", "base_height", "ee_task",
        "spiral_radius", "spiral_period", "max_velocity", "max_yaw_rate", "base_height_limits"});
   GaitSettings s;
   s.source = path;
@@ -99,6 +101,7 @@ GaitSettings loadGaitSettings(const std::string& path) {
   if (root["gait"]) s.gait = text("gait");
   if (root["ee_task"]) s.ee_task = text("ee_task");
   if (root["duty_factor"]) s.duty_factor = number(path, root["duty_factor"], "duty_factor");
+  if (root["crawl_duty_factor"]) s.crawl_duty_factor = number(path, root["crawl_duty_factor"], "crawl_duty_factor");
   if (root["step_frequency_froude"]) s.step_frequency_froude = number(path, root["step_frequency_froude"], "step_frequency_froude");
   if (root["step_height_ratio"]) s.step_height_ratio = number(path, root["step_height_ratio"], "step_height_ratio");
   if (root["yaw_rate"]) s.yaw_rate = number(path, root["yaw_rate"], "yaw_rate");
@@ -228,7 +231,8 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
   auto yawAt = [&](double tau) { return yaw0 + w * tau; };
   auto positionAt = [&](double tau) -> Eigen::Vector2d { return p0 + arcDisplacement(yaw0, w, s.velocity, tau); };
   const double frequency = stepFrequency(), period = 1.0 / frequency, step_height = stepHeight();
-  const double t_stance = s.duty_factor * period, t_swing = (1.0 - s.duty_factor) * period;
+  const double duty = s.duty();
+  const double t_stance = duty * period, t_swing = (1.0 - duty) * period;
   for (int k = 0; k <= N_; ++k) {
     const double tau = k * dt_;
     const double yaw = yawAt(tau);
@@ -244,7 +248,7 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
       const auto ci = static_cast<Eigen::Index>(c);
       Eigen::Matrix3Xd& foot = ref.foot_position[c];
       const double phase = wrap01((t + tau) * frequency + offsets_[c]);
-      const bool stance = s.gait == "stand" || phase < s.duty_factor;
+      const bool stance = s.gait == "stand" || phase < duty;
       ref.stance(ci, k) = stance;
       // Where the foot sits under the hip at time u from now, shifted by d of the stride.
       auto footAt = [&](double u, double d) -> Eigen::Vector2d {
@@ -256,7 +260,7 @@ void ReferenceGenerator::fill(double t, const Eigen::VectorXd& q, ocp::Reference
         foot(2, k) = foot_offset_(2, ci);
         continue;
       }
-      const double sw = (phase - s.duty_factor) / (1.0 - s.duty_factor);  // swing progress in [0, 1)
+      const double sw = (phase - duty) / (1.0 - duty);  // swing progress in [0, 1)
       const double lift = tau - sw * t_swing, land = lift + t_swing;
       const Eigen::Vector2d from = footAt(lift, -0.5), to = footAt(land, 0.5);
       const double smooth = sw * sw * (3.0 - 2.0 * sw);

@@ -11,7 +11,7 @@
 // YAML's `tuning` gives them (model/robot_description.hpp).
 //   trot   LF, RH 0.0; RF, LH 0.5   (duty 0.65, 1.35 Hz: the paper's)
 //   pace   LF, LH 0.0; RF, RH 0.5
-//   crawl  LF 0.0, RH 0.25, RF 0.5, LH 0.75 (duty 0.8: three feet on the ground)
+//   crawl  LF 0.0, RH 0.25, RF 0.5, LH 0.75 (its own duty factor, 0.8: three feet on the ground)
 //   stand  every contact in stance
 
 #include <optional>
@@ -29,7 +29,8 @@ namespace splitmpc::gait {
 
 struct GaitSettings {
   std::string gait = "trot";     // trot | pace | crawl | stand
-  double duty_factor = 0.65;     // stance share of a period, (0, 1)
+  double duty_factor = 0.65;     // stance share of a period, (0, 1): trot and pace
+  double crawl_duty_factor = 0.8;  // the crawl's, in (0.75, 1): three feet always on the ground
   double step_frequency_froude = 0.2664;  // step frequency x sqrt(h / |g|) (1.35 Hz at h = 0.382 m), in (0, 2]
   double step_height_ratio = 0.2618;  // swing-foot apex / nominal base height, in [0, 1]
   // The command until an lcmt_user_command arrives.
@@ -51,6 +52,9 @@ struct GaitSettings {
   double spiral_radius = 0.08;  // m, distance of the triangle's corners from its centre
   double spiral_period = 2.0;   // s per lap of the triangle
   std::string source = "<defaults>";
+
+  /// The stance share of a period of `gait`: crawl_duty_factor for the crawl, else duty_factor.
+  double duty() const { return gait == "crawl" ? crawl_duty_factor : duty_factor; }
 };
 
 /// Phase offset of `contact` in `gait` (throws std::invalid_argument naming the contact and gait

@@ -35,9 +35,9 @@ TEST_CASE("gait schedules: trot pairs diagonals, pace pairs sides, crawl keeps t
   Setup s;
   const int N = 100;  // 1 s at dt 0.01: more than one period of every gait
   for (const std::string gait : {"trot", "pace", "crawl", "stand"}) {
-    gait::GaitSettings g;
+    // The shipped settings with this gait, as a USER_COMMAND's gait switch gives it.
+    gait::GaitSettings g = gait::loadGaitSettings(gait::defaultGaitSettingsPath());
     g.gait = gait;
-    if (gait == "crawl") g.duty_factor = 0.8;
     gait::ReferenceGenerator gen(s.robot, s.md, N, 0.01, g);
     ocp::Reference r;
     gen.fill(0.0, s.robot.nominalConfiguration(), r);
@@ -57,14 +57,15 @@ TEST_CASE("gait schedules: trot pairs diagonals, pace pairs sides, crawl keeps t
     }
     INFO(gait);
     if (gait == "stand") CHECK(min_stance == 4);
-    if (gait == "crawl") CHECK(min_stance == 3);  // duty 0.8 and quarter offsets: one foot up at a time
+    if (gait == "crawl") CHECK(min_stance == 3);  // crawl_duty_factor 0.8 and quarter offsets: one foot up at a time
     if (gait == "trot" || gait == "pace") CHECK(min_stance == 2);
     // Stance share of each foot over whole periods equals the duty factor (1 node of 0.01 s).
     if (gait != "stand") {
       const int period_nodes = static_cast<int>(std::lround(100.0 / gen.stepFrequency()));
       int stance = 0;
       for (int k = 0; k < period_nodes; ++k) stance += r.stance(lf, k) ? 1 : 0;
-      CHECK(std::abs(stance - g.duty_factor * period_nodes) <= 1.0);
+      CHECK(std::abs(stance - g.duty() * period_nodes) <= 1.0);
+      CHECK(g.duty() == (gait == "crawl" ? 0.8 : 0.65));
     }
   }
 }
@@ -199,6 +200,24 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
   const gait::GaitSettings d = gait::loadGaitSettings(gait::defaultGaitSettingsPath());
   CHECK(d.gait == "trot");
   CHECK(d.duty_factor == 0.65);
+  CHECK(d.crawl_duty_factor == 0.8);
+  // The code's defaults are the shipped file's values, field by field.
+  const gait::GaitSettings code;
+  CHECK(code.gait == d.gait);
+  CHECK(code.duty_factor == d.duty_factor);
+  CHECK(code.crawl_duty_factor == d.crawl_duty_factor);
+  CHECK(code.step_frequency_froude == d.step_frequency_froude);
+  CHECK(code.step_height_ratio == d.step_height_ratio);
+  CHECK(code.velocity == d.velocity);
+  CHECK(code.yaw_rate == d.yaw_rate);
+  CHECK(code.base_height == d.base_height);
+  CHECK(code.max_velocity == d.max_velocity);
+  CHECK(code.max_yaw_rate == d.max_yaw_rate);
+  CHECK(code.min_base_height == d.min_base_height);
+  CHECK(code.max_base_height == d.max_base_height);
+  CHECK(code.ee_task == d.ee_task);
+  CHECK(code.spiral_radius == d.spiral_radius);
+  CHECK(code.spiral_period == d.spiral_period);
   CHECK(d.step_frequency_froude == 0.2664);
   CHECK(d.step_height_ratio == 0.2618);
   const std::string f = "/tmp/splitmpc_test_gait_" + std::to_string(::getpid()) + ".yaml";
@@ -225,9 +244,12 @@ TEST_CASE("gait settings load from YAML, bad files are refused naming file, key 
   CHECK_THAT(refused("base_height_limits: [0.2, 0.4]\nbase_height: 0.5\n"),
              Contains("base_height: 0.5") && Contains("0 (nominal) or m in [0.2, 0.4]"));
   CHECK(refused("base_height_limits: [0.2, 0.4]\nbase_height: 0\n") == "accepted");  // 0: nominal
-  CHECK(refused("gait: crawl\nduty_factor: 0.8\nvelocity: [0.2, 0.0]\n") == "accepted");
+  CHECK_THAT(refused("crawl_duty_factor: 0.7\n"),
+             Contains("crawl_duty_factor: 0.7") && Contains("(expected a number in (0.75, 1): three feet on the ground)"));
+  CHECK(refused("gait: crawl\ncrawl_duty_factor: 0.85\nvelocity: [0.2, 0.0]\n") == "accepted");
   const gait::GaitSettings c = gait::loadGaitSettings(f);
   CHECK(c.gait == "crawl");
+  CHECK(c.duty() == 0.85);
   CHECK(c.velocity[0] == 0.2);
   std::remove(f.c_str());
 }
