@@ -1,6 +1,8 @@
 // Benchmark suite "trials" (issue 8, not in CI): seeded 5 s push trials per robot, as in the
 // paper: the demo's processes (simulator, coordinator, solver processes) in lockstep, trot at
-// 0.3 m/s, random pushes up to 30 N every 2 s, the arm robot with its end-effector spiral. Each
+// 0.3 m/s, random pushes every 2 s up to the simulator's bound for the robot (30 N for the paper's
+// two, 1.47 N/kg for the published ones: config/simulator.yaml, a robot YAML's tuning), the arm
+// robot with its end-effector spiral. Each
 // trial runs scripts/lib/demo-inside.sh in its own private network namespace and reads the run's
 // summary.json. Figures: <robot>.trials_fallen, <robot>.trials_mean_velocity (mean over trials),
 // <robot>.trials_velocity_error_max (worst |mean velocity - commanded| / commanded),
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
   splitmpc::bench::Report report("trials", 2);
   for (const std::string& robot : robots) {
     int fallen = 0, completed = 0;
-    double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0;
+    double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0, push = 0.0;
     std::vector<double> tilts;  // largest roll or pitch of each completed trial, rad
     for (int seed = 1; seed <= trials; ++seed) {
       const std::string dir = build + "/bench/trials/" + robot + "_" + std::to_string(seed);
@@ -88,11 +90,14 @@ int main(int argc, char** argv) {
       worst_velocity_error = std::max(worst_velocity_error, std::abs(v - commanded) / commanded);
       if (std::isfinite(e)) worst_ee = std::max(worst_ee, e);
       if (const double t = splitmpc::bench::summaryValue(s, "max_tilt_rad", 4); std::isfinite(t)) tilts.push_back(t);
+      if (const double f = splitmpc::bench::summaryValue(s, "push_max_force_n", 4); std::isfinite(f)) push = std::max(push, f);
       std::printf("trials: %s seed %d: fell %s, mean velocity %.3f m/s%s\n", robot.c_str(), seed,
                   fell > 0.5 ? "yes" : "no", v, std::isfinite(e) ? (", ee RMS " + std::to_string(e) + " m").c_str() : "");
       std::fflush(stdout);
     }
-    const std::string what = std::to_string(trials) + " seeded 5 s trials, " + mode + ", trot at 0.3 m/s, pushes up to 30 N";
+    char push_text[32];
+    std::snprintf(push_text, sizeof push_text, "%.3g N", push);  // the simulator's bound for this robot
+    const std::string what = std::to_string(trials) + " seeded 5 s trials, " + mode + ", trot at 0.3 m/s, pushes up to " + push_text;
     report.add(robot + ".trials_fallen", fallen, "trials", what + "; goal 0: " + (fallen == 0 ? "met" : "not met"));
     report.add(robot + ".trials_mean_velocity", completed ? velocity_sum / completed : 0.0, "m/s", "commanded 0.3");
     report.add(robot + ".trials_velocity_error_max", worst_velocity_error, "-", "worst |mean - commanded| / commanded");

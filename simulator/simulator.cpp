@@ -536,7 +536,8 @@ std::string Simulator::summaryJson() const {
                 "  \"min_base_height_m\": %.6g,\n  \"max_base_height_m\": %.6g,\n  \"max_tilt_rad\": %.6g,\n"
                 "  \"max_pitch_up_rad\": %.6g,\n  \"pitch_hold_s\": %s,\n"
                 "  \"states_published\": %lld,\n  \"commands_accepted\": %lld,\n  \"commands_refused\": %lld,\n"
-                "  \"commands_late\": %lld,\n  \"torque_clips\": %lld,\n  \"pushes\": %zu,\n  \"ended\": \"%s\"\n}\n",
+                "  \"commands_late\": %lld,\n  \"torque_clips\": %lld,\n  \"pushes\": %zu,\n  \"push_max_force_n\": %.6g,\n"
+                "  \"ended\": \"%s\"\n}\n",
                 robot_.name.c_str(), t, stats_.fall_time >= 0.0 ? "true" : "false",
                 stats_.fall_time >= 0.0 ? std::to_string(stats_.fall_time).c_str() : "null",
                 stats_.fall_time >= 0.0 ? ("\"" + std::string(stats_.fall_cause) + "\"").c_str() : "null", dx, dy,
@@ -544,7 +545,8 @@ std::string Simulator::summaryJson() const {
                 stats_.max_pitch_up, config_.hold_pitch > 0.0 ? formatNumber(stats_.pitch_hold).c_str() : "null",
                 static_cast<long long>(stats_.states_published), static_cast<long long>(stats_.commands_accepted),
                 static_cast<long long>(stats_.commands_refused), static_cast<long long>(stats_.commands_late),
-                static_cast<long long>(stats_.torque_clips), pushes_.size(), ended);
+                static_cast<long long>(stats_.torque_clips), pushes_.size(), config_.push.enabled ? maxPushForce() : 0.0,
+                ended);
   return buf;
 }
 

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <new>
@@ -260,6 +261,13 @@ TEST_CASE("a push delivers the configured impulse", "[simulator]") {
   // error, measured 7e-5 relative for this push (a wrong duration or a lost step would be >= 1e-2).
   CHECK((p_after - p_before - impulse).norm() < 1e-3 * impulse.norm());
   CHECK(p_before.norm() < 1e-9);
+  // The summary reports the push count and the bound the pushes were drawn under.
+  const std::string json = sim.summaryJson();
+  CHECK_THAT(json, Catch::Contains("\"pushes\": 1,"));
+  char bound[64];
+  std::snprintf(bound, sizeof bound, "\"push_max_force_n\": %.6g,", sim.maxPushForce());
+  CHECK_THAT(json, Catch::Contains(bound));
+  CHECK(sim.maxPushForce() == 30.0);  // config/robots/quadruped.yaml's tuning.push_max_force
 }
 
 TEST_CASE("NaN and wrong-size commands are refused, counted and reported, and the previous one is kept",
