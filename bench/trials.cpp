@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   splitmpc::bench::Report report("trials", 2);
   for (const std::string& robot : robots) {
     int fallen = 0, completed = 0;
-    double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0, push = 0.0;
+    double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0, push = -1.0;  // N, -1: not read
     std::vector<double> tilts;  // largest roll or pitch of each completed trial, rad
     for (int seed = 1; seed <= trials; ++seed) {
       const std::string dir = build + "/bench/trials/" + robot + "_" + std::to_string(seed);
@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
     char push_text[32];
-    std::snprintf(push_text, sizeof push_text, "%.3g N", push);  // the simulator's bound for this robot
+    if (push >= 0.0) std::snprintf(push_text, sizeof push_text, "%.3g N", push);  // the simulator's bound for this robot
+    else std::snprintf(push_text, sizeof push_text, "an unknown force");          // no summary had it
     const std::string what = std::to_string(trials) + " seeded 5 s trials, " + mode + ", trot at 0.3 m/s, pushes up to " + push_text;
     report.add(robot + ".trials_fallen", fallen, "trials", what + "; goal 0: " + (fallen == 0 ? "met" : "not met"));
     report.add(robot + ".trials_mean_velocity", completed ? velocity_sum / completed : 0.0, "m/s", "commanded 0.3");

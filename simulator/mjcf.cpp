@@ -460,8 +460,22 @@ MjModelPtr loadMujocoModel(const model::RobotDescription& robot, const MjcfOptio
     plain.visual_meshes = false;
     std::string again;
     if (mjModel* m = compileMjcf(file, generateMjcf(robot, plain), again)) {
+      // MuJoCo names a mesh by its asset name (meshK): say which file that is.
+      std::string which;
+      for (std::size_t at = error.find("mesh"); at != std::string::npos; at = error.find("mesh", at + 4)) {
+        std::size_t end = at + 4;
+        while (end < error.size() && std::isdigit(static_cast<unsigned char>(error[end]))) ++end;
+        if (end == at + 4) continue;
+        const std::string asset = error.substr(at, end - at);
+        const std::string key = "<mesh name=\"" + asset + "\" file=\"";
+        const std::size_t tag = xml.find(key);
+        if (tag == std::string::npos) continue;
+        const std::size_t from = tag + key.size(), to = xml.find('"', from);
+        which = "; " + asset + " is " + xml.substr(from, to - from);
+        break;
+      }
       std::cerr << "simulator: " << robot.yaml_path << ": the visual meshes of robot '" << robot.name
-                << "' are not drawn (" << error << ")\n";
+                << "' are not drawn (" << error << which << ")\n";
       return MjModelPtr(m);
     }
   }

@@ -143,13 +143,31 @@ int main(int argc, char** argv) {
     // Values given on the command line replace the file's; an error then names both.
     std::string given;
     auto take = [&given](const char* option) { given += std::string(given.empty() ? "" : ", ") + option; };
-    if (duration >= 0.0) config.duration = duration, take("--duration");
-    if (seed >= 0) config.seed = static_cast<std::uint64_t>(seed), take("--seed");
+    if (duration >= 0.0) {
+      config.duration = duration;
+      take("--duration");
+    }
+    if (seed >= 0) {
+      config.seed = static_cast<std::uint64_t>(seed);
+      take("--seed");
+    }
     if (no_push) config.push.enabled = false;
-    if (!lcm_url.empty()) config.lcm_url = lcm_url, take("--lcm-url");
-    if (state_rate) config.state_publish_rate = *state_rate, take("--state-rate");
-    if (fall_tilt) config.fall_tilt = *fall_tilt, take("--fall-tilt");
-    if (hold_pitch) config.hold_pitch = *hold_pitch, take("--hold-pitch");
+    if (!lcm_url.empty()) {
+      config.lcm_url = lcm_url;
+      take("--lcm-url");
+    }
+    if (state_rate) {
+      config.state_publish_rate = *state_rate;
+      take("--state-rate");
+    }
+    if (fall_tilt) {
+      config.fall_tilt = *fall_tilt;
+      take("--fall-tilt");
+    }
+    if (hold_pitch) {
+      config.hold_pitch = *hold_pitch;
+      take("--hold-pitch");
+    }
     if (clock == "lockstep") config.clock = splitmpc::simulator::ClockMode::Lockstep;
     else if (clock == "realtime") config.clock = splitmpc::simulator::ClockMode::Realtime;
     else if (!clock.empty()) throw splitmpc::ConfigError("--clock: '" + clock + "' (expected lockstep or realtime)");

@@ -8,7 +8,8 @@ published robots (example-robot-data's ANYmal and Kinova) ship their visual mesh
 The conversion is Debian's assimp (assimp-utils). assimp turns a Z_UP Collada scene into its own
 Y-up frame; the copy written here is rotated back, so its vertices are in the file's own axes, where
 the URDF's <visual> origin places them. A copy newer than its source is kept. Exit status 1 if a
-file could not be converted (each named on stderr); the others are still written.
+file could not be converted or a folder does not exist (each named on stderr); the others are
+still written.
 """
 import os
 import re
@@ -83,10 +84,14 @@ def convert(src, dst):
 
 def main(folders):
     if not folders:
-        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        print("usage: collada_to_stl.py FOLDER...", file=sys.stderr)
         return 2
     failed = written = 0
     for folder in folders:
+        if not os.path.isdir(folder):
+            print("collada_to_stl: %s: no such folder" % folder, file=sys.stderr)
+            failed += 1
+            continue
         for dirpath, _, files in os.walk(folder):
             for name in sorted(files):
                 if not name.lower().endswith(".dae"):
@@ -98,7 +103,7 @@ def main(folders):
                 try:
                     convert(src, dst)
                     written += 1
-                except (RuntimeError, OSError) as e:
+                except (RuntimeError, OSError, ValueError) as e:  # ValueError: UnicodeDecodeError, a bad number
                     print("collada_to_stl: %s: %s" % (src, e), file=sys.stderr)
                     failed += 1
     if written:

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Faults: a malformed config stops start-up with exit code 2 and an error naming the file, the key,
 # the value and what is expected; nothing is started (no solver process, no segment). The
-# simulator's values from its command line are named with their options.
+# simulator (exit code 1 on any error) names the options a refused value may have come from.
 #   bad_config.sh SOURCE_DIR BUILD_DIR
 set -uo pipefail
 src=$1 build=$2
@@ -44,7 +44,7 @@ sed 's|<mass value="9"/>|<mass value="-9"/>|' "$src/config/robots/quadruped.urdf
 sed 's|^urdf: .*|urdf: bad_mass.urdf|' "$src/config/robots/quadruped.yaml" > "$tmp/bad_mass.yaml"
 check urdf_mass "$tmp/bad_mass.urdf" --robot "$tmp/bad_mass.yaml" --mode centralized
 # The simulator: a value from its command line that the config would refuse is named with the
-# option it came from (exit code 1, nothing published).
+# command line's options (exit code 1, before LCM is opened).
 simulator=$build/simulator/splitmpc_simulator
 "$simulator" --lcm-url memq:// --duration 0.1 --fall-tilt 0.3 --hold-pitch 0.4 > "$tmp/sim.out" 2> "$tmp/sim.err"
 rc=$?

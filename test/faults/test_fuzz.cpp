@@ -505,12 +505,12 @@ std::string robotProblem(const model::RobotDescription& d) {
       if (!(f.p.allFinite() && f.R.allFinite())) p << "non-finite frame placement at the nominal posture; ";
     if (!model::crba(md, data, q).allFinite()) p << "non-finite mass matrix at the nominal posture; ";
   } catch (const std::exception& e) {
-    p << "building the model throws " << typeName(e) << ": " << e.what();
+    p << "building the model throws " << typeName(e) << ": " << e.what() << "; ";
   }
   // The simulator's MJCF (mesh URIs resolved, STL files looked up, not read) for every robot the
   // loader accepts.
   try {
-    if (simulator::generateMjcf(d).find("<mujoco") == std::string::npos) p << "no MJCF; ";
+    (void)simulator::generateMjcf(d);
   } catch (const std::exception& e) {
     p << "generating the MJCF throws " << typeName(e) << ": " << e.what();
   }

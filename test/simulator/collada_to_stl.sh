@@ -3,7 +3,8 @@
 # published robots' Collada meshes: a Z_UP and a Y_UP scene with the same triangle (vertices
 # (1,0,0), (0,2,0), (0,0,3) in the file's axes) and a line primitive each give a binary STL of that
 # one triangle in the file's axes (assimp itself turns a Z_UP scene to its Y-up frame); a copy
-# newer than its source is kept; an unreadable file fails with its name and exit status 1.
+# newer than its source is kept; an unreadable file, or a folder that does not exist, fails with
+# its name and exit status 1.
 #   collada_to_stl.sh SOURCE_DIR
 set -euo pipefail
 src=$1
@@ -63,4 +64,10 @@ set -e
 [ $rc = 1 ] || fail "exit status $rc for an unreadable scene (expected 1): $err"
 case "$err" in *"bad.dae: "*) ;; *) fail "the error does not name bad.dae: $err" ;; esac
 [ ! -e "$dir/a/bad.dae.stl" ] || fail "an STL was written for the unreadable scene"
-echo "collada_to_stl.sh: passed ($err)"
+# A folder that does not exist: named, exit status 1.
+set +e
+err2=$(python3 "$src/scripts/lib/collada_to_stl.py" "$dir/no_such_folder" 2>&1); rc=$?
+set -e
+[ $rc = 1 ] || fail "exit status $rc for a missing folder (expected 1): $err2"
+case "$err2" in *"no_such_folder: no such folder"*) ;; *) fail "the error does not name the missing folder: $err2" ;; esac
+echo "collada_to_stl.sh: passed ($err; $err2)"
