@@ -218,6 +218,10 @@ StateCheck MpcController::answer(const lcmt_robot_state& state, int64_t now_us, 
 }
 
 bool MpcController::applyUserCommand(const lcmt_user_command& c, std::string* why) {
+  if (settings_.maneuver) {  // the maneuver's references replace the command's for the whole run
+    if (why) *why = "the maneuver '" + settings_.maneuver->name + "' is running (its references replace the command's)";
+    return false;
+  }
   try {
     const Eigen::Vector3d target(c.ee_target[0], c.ee_target[1], c.ee_target[2]);
     if (c.has_ee_target && !target.allFinite()) throw std::invalid_argument("ee_target is not finite");

@@ -340,7 +340,7 @@ int main(int argc, char** argv) {
         for (const auto& ph : mpc_settings.maneuver->phases) length += ph.duration;
         std::cout << "splitmpc_coordinator: maneuver " << mpc_settings.maneuver->name << " (" << mpc_settings.maneuver->source
                   << ", " << mpc_settings.maneuver->phases.size() << " phases, " << length
-                  << " s) replaces the gait's references; USER_COMMAND does not change it\n";
+                  << " s) replaces the gait's references; a USER_COMMAND is refused while it runs\n";
       }
       if (mode == "distributed")
         std::cout << "splitmpc_coordinator: partition "

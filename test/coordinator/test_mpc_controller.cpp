@@ -165,6 +165,15 @@ TEST_CASE("user commands change the references, bad ones are refused and the pre
   CHECK(why.find("gallop") != std::string::npos);
   CHECK(mpc.references().settings().velocity[0] == 0.4);  // the previous command stays
   CHECK(mpc.references().settings().gait == "pace");
+
+  // During a maneuver a command is refused, naming the maneuver, and changes nothing.
+  coordinator::MpcSettings with_maneuver;
+  with_maneuver.maneuver = gait::loadManeuverSettings(gait::maneuverPath("stand_up"));
+  coordinator::MpcController rearing(driver, robot, with_maneuver);
+  CHECK_FALSE(rearing.applyUserCommand(c, &why));
+  CHECK(why == "the maneuver 'stand_up' is running (its references replace the command's)");
+  CHECK(rearing.references().settings().gait == "trot");
+  CHECK(rearing.references().settings().velocity[0] == 0.0);
 }
 
 TEST_CASE("rejected solves fall back to the shifted previous plan, then to the safe stand", "[mpc][faults]") {
