@@ -201,7 +201,9 @@ void requireNonNegative(const model::RobotDescription& robot, const char* field,
 
 class Writer {
  public:
-  Writer(const model::RobotDescription& robot, const MjcfOptions& opt) : robot_(robot), opt_(opt) {}
+  /// `skipped`: mesh files not to draw (MuJoCo refused them).
+  Writer(const model::RobotDescription& robot, const MjcfOptions& opt, const std::vector<std::string>& skipped)
+      : robot_(robot), opt_(opt), skipped_(skipped) {}
 
   std::string write() {
     bodies_ = TreeBuilder(robot_).build();
@@ -377,6 +379,7 @@ class Writer {
     const std::string file = drawableMesh(model::resolveResourcePath(robot_.urdf_path, mesh.filename));
     // MuJoCo reads the file attribute verbatim: a quote would end it.
     if (file.empty() || file.find_first_of("\"<>&") != std::string::npos) return "";
+    if (std::find(skipped_.begin(), skipped_.end(), file) != skipped_.end()) return "";
     std::size_t i = 0;
     while (i < meshes_.size() && !(meshes_[i].first == file && meshes_[i].second == scale)) ++i;
     if (i == meshes_.size()) meshes_.emplace_back(file, scale);
@@ -396,6 +399,7 @@ class Writer {
 
   const model::RobotDescription& robot_;
   const MjcfOptions& opt_;
+  const std::vector<std::string>& skipped_;
   std::vector<Body> bodies_;
   std::vector<std::pair<std::string, Vector3d>> meshes_;  // mesh assets: STL file, scale
   std::ostringstream body_;                               // the <body> tree, written before the assets
@@ -407,7 +411,21 @@ class Writer {
 
 std::string contactGeomName(const model::ContactSpec& contact) { return contact.name + "_contact"; }
 
+namespace {
+
+std::string generate(const model::RobotDescription& robot, const MjcfOptions& options,
+                     const std::vector<std::string>& skipped);
+
+}  // namespace
+
 std::string generateMjcf(const model::RobotDescription& robot, const MjcfOptions& options) {
+  return generate(robot, options, {});
+}
+
+namespace {
+
+std::string generate(const model::RobotDescription& robot, const MjcfOptions& options,
+                     const std::vector<std::string>& skipped) {
   if (!robot.urdf) throw configError(robot.yaml_path, "urdf", "the robot description has no parsed URDF");
   requirePositive(robot, "timestep", options.timestep);
   requirePositive(robot, "contact_timeconst", options.contact_timeconst);
@@ -426,10 +444,8 @@ std::string generateMjcf(const model::RobotDescription& robot, const MjcfOptions
     throw configError(robot.yaml_path, "MjcfOptions.offscreen_width/height",
                       std::to_string(options.offscreen_width) + "x" + std::to_string(options.offscreen_height) +
                           " is not a positive size in pixels");
-  return Writer(robot, options).write();
+  return Writer(robot, options, skipped).write();
 }
-
-namespace {
 
 mjModel* compileMjcf(const std::string& file, const std::string& xml, std::string& error_out) {
   // mjVFS holds fixed arrays of ~2 MB: heap, not stack.
@@ -448,34 +464,43 @@ mjModel* compileMjcf(const std::string& file, const std::string& xml, std::strin
   return m;
 }
 
+/// The file of the mesh asset (meshK) that MuJoCo's `error` names in `xml`, or "".
+std::string meshFileNamed(const std::string& error, const std::string& xml) {
+  for (std::size_t at = error.find("mesh"); at != std::string::npos; at = error.find("mesh", at + 4)) {
+    std::size_t end = at + 4;
+    while (end < error.size() && std::isdigit(static_cast<unsigned char>(error[end]))) ++end;
+    if (end == at + 4) continue;
+    const std::string key = "<mesh name=\"" + error.substr(at, end - at) + "\" file=\"";
+    const std::size_t tag = xml.find(key);
+    if (tag == std::string::npos) continue;
+    const std::size_t from = tag + key.size();
+    return xml.substr(from, xml.find('"', from) - from);
+  }
+  return "";
+}
+
 }  // namespace
 
 MjModelPtr loadMujocoModel(const model::RobotDescription& robot, const MjcfOptions& options) {
   const std::string file = robot.name + ".xml";
-  const std::string xml = generateMjcf(robot, options);
-  std::string error;
-  if (mjModel* m = compileMjcf(file, xml, error)) return MjModelPtr(m);
+  std::vector<std::string> skipped;  // visual meshes MuJoCo refused, left out one by one
+  std::string xml = generate(robot, options, skipped), error;
+  for (;;) {
+    if (mjModel* m = compileMjcf(file, xml, error)) return MjModelPtr(m);
+    const std::string bad = options.visual_meshes ? meshFileNamed(error, xml) : "";
+    if (bad.empty() || std::find(skipped.begin(), skipped.end(), bad) != skipped.end()) break;
+    std::cerr << "simulator: " << robot.yaml_path << ": the visual mesh " << bad << " of robot '" << robot.name
+              << "' is not drawn (" << error << ")\n";
+    skipped.push_back(bad);
+    xml = generate(robot, options, skipped);
+  }
   if (options.visual_meshes && xml.find("<mesh ") != std::string::npos) {
     MjcfOptions plain = options;
     plain.visual_meshes = false;
     std::string again;
-    if (mjModel* m = compileMjcf(file, generateMjcf(robot, plain), again)) {
-      // MuJoCo names a mesh by its asset name (meshK): say which file that is.
-      std::string which;
-      for (std::size_t at = error.find("mesh"); at != std::string::npos; at = error.find("mesh", at + 4)) {
-        std::size_t end = at + 4;
-        while (end < error.size() && std::isdigit(static_cast<unsigned char>(error[end]))) ++end;
-        if (end == at + 4) continue;
-        const std::string asset = error.substr(at, end - at);
-        const std::string key = "<mesh name=\"" + asset + "\" file=\"";
-        const std::size_t tag = xml.find(key);
-        if (tag == std::string::npos) continue;
-        const std::size_t from = tag + key.size(), to = xml.find('"', from);
-        which = "; " + asset + " is " + xml.substr(from, to - from);
-        break;
-      }
+    if (mjModel* m = compileMjcf(file, generate(robot, plain, {}), again)) {
       std::cerr << "simulator: " << robot.yaml_path << ": the visual meshes of robot '" << robot.name
-                << "' are not drawn (" << error << which << ")\n";
+                << "' are not drawn (" << error << ")\n";
       return MjModelPtr(m);
     }
   }

@@ -42,7 +42,7 @@ struct MjcfOptions {
   bool elliptic_cone = false;         // friction cone: elliptic (true) or pyramidal (false)
   bool ctrl_limited = true;           // motors clamp ctrl to +-effort (URDF/YAML effort limit)
   bool visual_meshes = true;          // draw the URDF's visual meshes (loadMujocoModel turns it off
-                                      // and retries if MuJoCo cannot read one of them)
+                                      // and retries if MuJoCo refuses a mesh without naming it)
   std::string integrator = "Euler";   // MuJoCo integrator: Euler | RK4 | implicit
   int offscreen_width = 1280;         // px, offscreen buffer (for --record)
   int offscreen_height = 720;         // px
@@ -64,8 +64,9 @@ using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
 
 /// Generates the MJCF and compiles it with mj_loadXML from an in-memory VFS (no file written; mesh
 /// files are read from disk). MuJoCo's compiler message is rethrown as ConfigError naming the robot
-/// YAML. If the model compiles only without its visual meshes (an STL MuJoCo cannot read), it is
-/// compiled without them and a warning naming MuJoCo's message goes to stderr.
+/// YAML. A visual mesh MuJoCo refuses (an STL it cannot read) is left out and the model compiled
+/// again, with a warning on stderr naming the file and MuJoCo's message; if MuJoCo's message names
+/// no mesh, the model is compiled without any.
 MjModelPtr loadMujocoModel(const model::RobotDescription& robot, const MjcfOptions& options = {});
 
 /// Name of the MuJoCo sphere geom of a contact (e.g. "LF_contact").

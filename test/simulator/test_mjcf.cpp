@@ -317,11 +317,12 @@ TEST_CASE("visual meshes are drawn from STL files without contacts, and unreadab
   no_meshes.visual_meshes = false;
   CHECK(loadMujocoModel(robot, no_meshes)->nmesh == 0);
 
-  // An STL MuJoCo cannot read: the model is compiled without the visual meshes.
+  // An STL MuJoCo cannot read is left out (with a warning naming it), the other meshes are drawn.
   writeText(dir / "meshes" / "bad.stl", std::string(84, '\x7f'));
   const RobotDescription bad = quadrupedWithVisuals(dir / "bad", meshVisual("../meshes/tet.stl") + meshVisual("../meshes/bad.stl"));
+  CHECK(splitmpc::simulator::generateMjcf(bad).find("bad.stl") != std::string::npos);
   auto mb = loadMujocoModel(bad);
-  CHECK(mb->nmesh == 0);
-  CHECK(mb->ngeom == m0->ngeom);
+  CHECK(mb->nmesh == 1);
+  CHECK(mb->ngeom == m0->ngeom + 1);
   std::filesystem::remove_all(dir);
 }
