@@ -313,22 +313,21 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
   // ---- URDF ----------------------------------------------------------------------------------
   const YAML::Node urdf_node = yaml.require(root, "urdf", "", "a URDF path relative to this file");
   const std::string urdf_rel = yaml.string(urdf_node, "urdf");
-  const std::filesystem::path urdf_fs(urdf_rel);
+  // Resolved as a URDF resolves its meshes, relative to this YAML's folder.
+  d.urdf_path = resolveResourcePath(yaml_path, urdf_rel);
   if (const std::string scheme = "package://"; urdf_rel.compare(0, scheme.size(), scheme) == 0) {
     const std::string rest = urdf_rel.substr(scheme.size());
     const std::string package = rest.substr(0, rest.find('/'));
     const std::filesystem::path dir = std::filesystem::path(packageShareDir()) / package;
-    if (package.empty() || package == rest)
+    if (d.urdf_path.empty())
       yaml.fail(urdf_node, "urdf", "'" + urdf_rel + "' names no file in a package (expected package://PACKAGE/PATH)");
     if (!std::filesystem::is_directory(dir))
       yaml.fail(urdf_node, "urdf",
                 "'" + urdf_rel + "': the package '" + package + "' is not installed (no folder " + dir.string() +
                     "; expected scripts/install-deps to have installed it, or a URDF path relative to this file)");
-    d.urdf_path = (dir / rest.substr(package.size() + 1)).lexically_normal().string();
-  } else {
-    d.urdf_path = urdf_fs.is_absolute()
-                      ? urdf_fs.string()
-                      : (std::filesystem::path(yaml_path).parent_path() / urdf_fs).lexically_normal().string();
+  } else if (d.urdf_path.empty()) {
+    yaml.fail(urdf_node, "urdf", "'" + urdf_rel + "' names no file (expected a URDF path relative to this file, an "
+                                 "absolute path, or package://PACKAGE/PATH)");
   }
   d.urdf = parseUrdf(yaml, urdf_node, d.urdf_path);
   const urdf::ModelInterface& urdf = *d.urdf;
