@@ -137,6 +137,14 @@ void validateOcpSettings(const OcpSettings& s) {
         "'riccati' with solver.hessian other than gauss_newton (expected linear_solver: mumps for that Hessian)");
 }
 
+OcpSettings forRobot(OcpSettings settings, const model::RobotDescription& robot) {
+  if (robot.joint_velocity_weight) {
+    settings.weights.joint_velocity = *robot.joint_velocity_weight;
+    settings.source += " (weights.joint_velocity from " + robot.yaml_path + ": tuning.joint_velocity_weight)";
+  }
+  return settings;
+}
+
 OcpSettings loadOcpSettings(const std::string& path) {
   {
     std::ifstream probe(path);

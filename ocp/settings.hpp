@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "model/robot_description.hpp"
+
 namespace splitmpc::ocp {
 
 /// How the Hessian of the Lagrangian is given to Ipopt.
@@ -87,6 +89,10 @@ OcpSettings loadOcpSettings(const std::string& path);
 
 /// Validates settings built in code (same checks as loadOcpSettings; errors name settings.source).
 void validateOcpSettings(const OcpSettings& settings);
+
+/// `settings` with the values the robot YAML's `tuning` replaces (model/robot_description.hpp):
+/// weights.joint_velocity from tuning.joint_velocity_weight. `source` then names the robot YAML too.
+OcpSettings forRobot(OcpSettings settings, const model::RobotDescription& robot);
 
 /// Path of config/ocp.yaml in the source tree (set at build time).
 std::string defaultOcpSettingsPath();

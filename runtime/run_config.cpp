@@ -10,12 +10,12 @@ Run loadRun(const RunConfig& config) {
   Run run;
   run.config = config;
   run.robot = model::loadRobotDescription(config.robot_yaml);
-  run.ocp = ocp::loadOcpSettings(config.ocp_yaml);
+  run.ocp = ocp::forRobot(ocp::loadOcpSettings(config.ocp_yaml), run.robot);
   if (config.nodes < 0)
     throw ConfigError("nodes: " + std::to_string(config.nodes) + " (expected a horizon >= 1, or 0 for the file's)");
   if (config.nodes > 0) {
     run.ocp.nodes = config.nodes;
-    run.ocp.source = config.ocp_yaml + " (nodes " + std::to_string(config.nodes) + " from the command line)";
+    run.ocp.source += " (nodes " + std::to_string(config.nodes) + " from the command line)";
     ocp::validateOcpSettings(run.ocp);
   }
   run.admm = admm::forRobot(admm::loadAdmmSettings(config.admm_yaml), run.robot);

@@ -31,7 +31,7 @@ struct Run {
   RunConfig config;
   model::RobotDescription robot;
   std::vector<ocp::Subsystem> partition;  ///< partition order (centralized: one subsystem)
-  ocp::OcpSettings ocp;                   ///< as loaded (with the nodes override)
+  ocp::OcpSettings ocp;                   ///< as loaded, for the robot (ocp::forRobot; with the nodes override)
   admm::AdmmSettings admm;               ///< as loaded, for the robot (admm::forRobot)
 };
 

@@ -28,3 +28,8 @@ nominal:
             j2s6s200_joint_1: 4.71238898038469, j2s6s200_joint_2: 3.665191429188092,
             j2s6s200_joint_3: 1.0471975511965976, j2s6s200_joint_4: 0.0,
             j2s6s200_joint_5: 2.0943951023931953, j2s6s200_joint_6: 0.0}
+tuning:
+  # config/ocp.yaml's 0.1 lets the MPC plan leg and arm motions this robot's MuJoCo model cannot
+  # follow: from the first swing (0.14 s) every warm solve is rejected and the robot holds the safe
+  # stand. 1.0 trots it centralized with the end-effector spiral (docs/log.md, 2026-12-21 evening).
+  joint_velocity_weight: 1.0     # s^2/rad^2, replaces config/ocp.yaml's weights.joint_velocity

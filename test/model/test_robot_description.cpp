@@ -283,20 +283,25 @@ TEST_CASE("limit and posture errors name the joint and the values", "[robot_desc
   CHECK_THAT(e9, Contains("nominal.posture.L_toe") && Contains("'L_toe' is not in `joints`"));
 }
 
-TEST_CASE("the optional tuning section gives per-robot gait, push and iteration values, each checked", "[robot_description]") {
+TEST_CASE("the optional tuning section gives per-robot gait, push, iteration and weight values, each checked",
+          "[robot_description]") {
   const splitmpc::model::RobotDescription plain = loadRobotDescription(splitmpc::test::toyYaml());
   CHECK_FALSE(plain.step_frequency.has_value());
   CHECK_FALSE(plain.step_height.has_value());
   CHECK_FALSE(plain.push_max_force.has_value());
   CHECK_FALSE(plain.ipopt_iterations.has_value());
-  const std::string path =
-      writeVariant("tuning_ok", kYaml + "\ntuning: {step_frequency: 1.2, push_max_force: 4.5, ipopt_iterations: 2}\n", kUrdf);
+  CHECK_FALSE(plain.joint_velocity_weight.has_value());
+  const std::string path = writeVariant(
+      "tuning_ok",
+      kYaml + "\ntuning: {step_frequency: 1.2, push_max_force: 4.5, ipopt_iterations: 2, joint_velocity_weight: 0.7}\n",
+      kUrdf);
   const splitmpc::model::RobotDescription tuned = loadRobotDescription(path);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
   CHECK(tuned.step_frequency == 1.2);
   CHECK_FALSE(tuned.step_height.has_value());
   CHECK(tuned.push_max_force == 4.5);
   CHECK(tuned.ipopt_iterations == 2);
+  CHECK(tuned.joint_velocity_weight == 0.7);
 
   const auto tuningError = [](const char* tag, const std::string& tuning) {
     return variantError(writeVariant(tag, kYaml + "\ntuning: " + tuning + "\n", kUrdf));
@@ -310,6 +315,9 @@ TEST_CASE("the optional tuning section gives per-robot gait, push and iteration 
              Contains("tuning.ipopt_iterations") && Contains("value 1.5 (expected an integer in 1..100)"));
   CHECK_THAT(tuningError("tuning_no_iterations", "{ipopt_iterations: 0}"),
              Contains("tuning.ipopt_iterations") && Contains("value 0 (expected an integer in 1..100)"));
+  CHECK_THAT(tuningError("tuning_weight", "{joint_velocity_weight: -1}"),
+             Contains("tuning.joint_velocity_weight") && Contains("value -1 (expected a weight >= 0 s^2/rad^2)"));
+  CHECK_THAT(tuningError("tuning_weight_text", "{joint_velocity_weight: high}"), Contains("tuning.joint_velocity_weight"));
   CHECK_THAT(tuningError("tuning_key", "{step_length: 0.2}"),
              Contains("tuning.step_length") && Contains("unknown key 'step_length'"));
   CHECK_THAT(tuningError("tuning_list", "[1.35]"), Contains("tuning") && Contains("is not a mapping"));

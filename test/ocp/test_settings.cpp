@@ -52,6 +52,26 @@ TEST_CASE("config/ocp.yaml loads and matches the documented defaults", "[setting
   CHECK(s.source == ocp::defaultOcpSettingsPath());
 }
 
+TEST_CASE("a robot YAML's tuning.joint_velocity_weight replaces the file's joint velocity weight, and only it", "[settings]") {
+  const ocp::OcpSettings file = ocp::loadOcpSettings(ocp::defaultOcpSettingsPath());
+  // The shipped robots: anymal_kinova sets the weight (1.0 in its YAML), the paper's quadruped does not.
+  const model::RobotDescription kinova = model::loadRobotDescription(test::robotYaml("anymal_kinova"));
+  REQUIRE(kinova.joint_velocity_weight.has_value());
+  const ocp::OcpSettings tuned = ocp::forRobot(file, kinova);
+  CHECK(tuned.weights.joint_velocity == *kinova.joint_velocity_weight);
+  CHECK(tuned.weights.joint_velocity != file.weights.joint_velocity);
+  CHECK(tuned.weights.joint_torque == file.weights.joint_torque);
+  CHECK(tuned.weights.swing_foot == file.weights.swing_foot);
+  CHECK(tuned.max_iter == file.max_iter);
+  CHECK_THAT(tuned.source, Catch::Matchers::Contains(file.source) && Catch::Matchers::Contains("anymal_kinova.yaml") &&
+                               Catch::Matchers::Contains("tuning.joint_velocity_weight"));
+  const model::RobotDescription quadruped = model::loadRobotDescription(test::robotYaml("quadruped"));
+  CHECK_FALSE(quadruped.joint_velocity_weight.has_value());
+  const ocp::OcpSettings plain = ocp::forRobot(file, quadruped);
+  CHECK(plain.weights.joint_velocity == file.weights.joint_velocity);
+  CHECK(plain.source == file.source);
+}
+
 TEST_CASE("every documented Hessian option is accepted", "[settings]") {
   const std::pair<const char*, ocp::HessianMode> options[] = {{"gauss_newton", ocp::HessianMode::GaussNewton},
                                                               {"limited_memory", ocp::HessianMode::LimitedMemory},

@@ -25,7 +25,11 @@
 # example-robot-data (2.5 kg), distributed over the partition derived from its tree
 # (--partition auto: front/hind), trot at 0.3 m/s, 3 s lockstep with the pushes scaled to its mass:
 # every state answered once, the derived partition printed, two solver processes, no fall, mean
-# forward velocity within 20 % (from rest, as the runs above).
+# forward velocity within 20 % (from rest, as the runs above); then anymal_kinova (36 kg, its
+# 6-DoF arm, tuning.joint_velocity_weight of its YAML), centralized, trot at 0.3 m/s with the
+# end-effector spiral, 3 s: no fall, no safe-stand cycle, velocity within 20 %, end-effector RMS
+# error at most 3 cm (without its YAML's weight every warm solve after the first swing is rejected:
+# the safe stand, 0.01 m/s, 0.39 m).
 #   mpc_loop.sh SOURCE_DIR BUILD_DIR [published]
 set -euo pipefail
 src=$1 build=$2
@@ -91,7 +95,18 @@ if [ "${3:-}" = published ]; then
   grep -q "fell: no." "$logs/solo12/out.txt" || fail "solo12: the robot fell"
   mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/solo12/out.txt" | awk '{print $3}')
   awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "solo12: mean velocity $mean m/s, not within 20 % of 0.3"
-  echo "solo12: mean velocity $mean m/s; published robot loop: passed"
+  echo "solo12: mean velocity $mean m/s"
+  # Its centralized cycles take up to about 0.3 s on a busy 2-core host: the solver timeout is
+  # raised so that a slow cycle is not taken for a hung solver (a replaced solver starts cold).
+  run anymal_kinova anymal_kinova 3 150 --mode centralized --gait trot --velocity 0.3,0 --ee-task spiral --solver-timeout 2000
+  grep -q "fell: no." "$logs/anymal_kinova/out.txt" || fail "anymal_kinova: the robot fell"
+  grep -qE "safe-stand cycles 0," "$logs/anymal_kinova/out.txt" || fail "anymal_kinova: safe-stand cycles (rejected solves)"
+  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/anymal_kinova/out.txt" | awk '{print $3}')
+  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "anymal_kinova: mean velocity $mean m/s, not within 20 % of 0.3"
+  ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/anymal_kinova/summary.json" | awk '{print $2}')
+  [ -n "$ee" ] || fail "anymal_kinova: no end-effector error in summary.json"
+  awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "anymal_kinova: end-effector RMS error $ee m above 3 cm"
+  echo "anymal_kinova: mean velocity $mean m/s, end-effector RMS error $ee m; published robot loop: passed"
   exit 0
 fi
 
