@@ -51,6 +51,7 @@ void validateAdmmSettings(const AdmmSettings& s) {
 
 AdmmSettings forRobot(AdmmSettings settings, const model::RobotDescription& robot) {
   if (robot.ipopt_iterations) settings.ipopt_iterations = *robot.ipopt_iterations;
+  if (robot.share_weight) settings.share_weight = *robot.share_weight;
   return settings;
 }
 

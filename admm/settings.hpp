@@ -118,8 +118,8 @@ AdmmSettings loadAdmmSettings(const std::string& path);
 void validateAdmmSettings(const AdmmSettings& settings);
 /// config/admm.yaml in the source tree.
 std::string defaultAdmmSettingsPath();
-/// `settings` for `robot`: its YAML's tuning.ipopt_iterations replaces settings.ipopt_iterations
-/// when it sets one.
+/// `settings` for `robot`: its YAML's tuning.ipopt_iterations and tuning.share_weight replace
+/// settings.ipopt_iterations and settings.share_weight where it sets them.
 AdmmSettings forRobot(AdmmSettings settings, const model::RobotDescription& robot);
 
 /// OCP settings of the local problems of `partition`: with admm.split_base_cost the base terms of

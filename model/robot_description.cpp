@@ -663,7 +663,7 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
   if (tuning.IsDefined() && !tuning.IsNull()) {
     if (!tuning.IsMap())
       yaml.fail(tuning, "tuning", "is not a mapping (expected keys step_frequency, step_height, push_max_force, ipopt_iterations, "
-                "joint_velocity_weight)");
+                "share_weight, joint_velocity_weight)");
     for (const auto& kv : tuning) {
       const std::string key = yaml.string(kv.first, "tuning");
       const std::string path = "tuning." + key;
@@ -676,6 +676,7 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
       if (key == "step_frequency") d.step_frequency = value("Hz", false, "a frequency > 0 Hz");
       else if (key == "step_height") d.step_height = value("m", true, "a height >= 0 m");
       else if (key == "push_max_force") d.push_max_force = value("N", true, "a force >= 0 N");
+      else if (key == "share_weight") d.share_weight = value("1/(dt N)^2", false, "a weight > 0");
       else if (key == "joint_velocity_weight") d.joint_velocity_weight = value("s^2/rad^2", true, "a weight >= 0 s^2/rad^2");
       else if (key == "ipopt_iterations") {
         const double v = yaml.number(kv.second, path, "iterations");
@@ -685,7 +686,7 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
       } else
         yaml.fail(kv.first, path, "unknown key '" + key +
                                       "' (expected one of: step_frequency, step_height, push_max_force, ipopt_iterations, "
-                                      "joint_velocity_weight)");
+                                      "share_weight, joint_velocity_weight)");
     }
   }
   return d;

@@ -17,13 +17,14 @@
 //   limits: {JOINT: {lower, upper, velocity, effort}}  optional overrides of the URDF <limit>
 //   nominal: {base_height: m, posture: {JOINT: rad, ...}}  every joint of `joints`
 //   tuning: {step_frequency: Hz, step_height: m, push_max_force: N, ipopt_iterations: K,
-//            joint_velocity_weight: s^2/rad^2}
+//            share_weight: 1/(dt N)^2, joint_velocity_weight: s^2/rad^2}
 //                               optional, each key optional: values of this robot that replace the
 //                               defaults (the gait's dimensionless step frequency and height of
 //                               config/gait.yaml times the nominal base height; config/simulator.yaml's
 //                               push force per kg times the mass; config/admm.yaml's Ipopt iterations
 //                               of each local solve per ADMM iteration, the distributed MPC's budget
-//                               per cycle; config/ocp.yaml's weights.joint_velocity, ocp::forRobot);
+//                               per cycle, and its share_weight, admm::forRobot; config/ocp.yaml's
+//                               weights.joint_velocity, ocp::forRobot);
 //                               the paper's robots carry the paper's values
 //
 // URDF rules (what a published vendor URDF may contain):
@@ -105,9 +106,10 @@ struct RobotDescription {
   Eigen::VectorXd nominal_posture;           // rad, size joints.size(), YAML joint order
   // YAML `tuning` (empty: the scaled default): trot step frequency (Hz, > 0), swing-foot apex above
   // its stance height (m, >= 0), largest push on the base in the simulator (N, >= 0); Ipopt
-  // iterations of each local solve per ADMM iteration (1..100; empty: config/admm.yaml's); the
-  // OCP's joint velocity weight (s^2/rad^2, >= 0; empty: config/ocp.yaml's weights.joint_velocity).
-  std::optional<double> step_frequency, step_height, push_max_force, joint_velocity_weight;
+  // iterations of each local solve per ADMM iteration (1..100; empty: config/admm.yaml's) and the
+  // ADMM's share weight (> 0; empty: config/admm.yaml's share_weight); the OCP's joint velocity
+  // weight (s^2/rad^2, >= 0; empty: config/ocp.yaml's weights.joint_velocity).
+  std::optional<double> step_frequency, step_height, push_max_force, share_weight, joint_velocity_weight;
   std::optional<int> ipopt_iterations;
 
   /// Number of actuated joints nj (= joints.size()).

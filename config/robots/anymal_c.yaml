@@ -24,3 +24,9 @@ nominal:
             RF_HAA: 0.1, RF_HFE: 0.7, RF_KFE: -1.0,
             LH_HAA: -0.1, LH_HFE: -0.7, LH_KFE: 1.0,
             RH_HAA: 0.1, RH_HFE: -0.7, RH_KFE: 1.0}
+tuning:
+  # With config/admm.yaml's 100 the distributed MPC's consensus is unstable for this robot: standing
+  # still without pushes, the residual doubles every cycle from the eighth (0.005 to 0.73 in six
+  # cycles) and the local solves are rejected; it stays at 0.005 with 0.5 and 2 (0.29 with 5).
+  # The quadruped and solo12 stand stable with 3000 (docs/log.md, 2026-12-21 evening).
+  share_weight: 0.5              # replaces config/admm.yaml's share_weight

@@ -100,6 +100,13 @@ TEST_CASE("core: settings are validated with file, key, value and expectation", 
   CHECK(admm::forRobot(s, test::loadRobot("quadruped_arm")).ipopt_iterations == 1);
   quadruped.ipopt_iterations.reset();
   CHECK(admm::forRobot(s, quadruped).ipopt_iterations == 3);
+  // anymal_c's YAML sets its share weight (tuning.share_weight); the others keep the file's.
+  const model::RobotDescription anymal_c = test::loadRobot("anymal_c");
+  REQUIRE(anymal_c.share_weight.has_value());
+  CHECK(admm::forRobot(s, anymal_c).share_weight == *anymal_c.share_weight);
+  CHECK(*anymal_c.share_weight != s.share_weight);
+  CHECK(admm::forRobot(s, anymal_c).rho == s.rho);
+  CHECK(admm::forRobot(s, quadruped).share_weight == s.share_weight);
   CHECK(s.sigma_terminal_scale == 0.0);  // config/admm.yaml: no proximal term at the terminal node (the paper: 1)
   CHECK(s.dual_step == 1.6);             // config/admm.yaml: Glowinski's longer dual step (the paper: 1)
   CHECK(settingsError("rho: -1\n") == "rho: -1 is not positive (expected rho > 0)");

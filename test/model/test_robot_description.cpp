@@ -293,7 +293,8 @@ TEST_CASE("the optional tuning section gives per-robot gait, push, iteration and
   CHECK_FALSE(plain.joint_velocity_weight.has_value());
   const std::string path = writeVariant(
       "tuning_ok",
-      kYaml + "\ntuning: {step_frequency: 1.2, push_max_force: 4.5, ipopt_iterations: 2, joint_velocity_weight: 0.7}\n",
+      kYaml +
+          "\ntuning: {step_frequency: 1.2, push_max_force: 4.5, ipopt_iterations: 2, share_weight: 3, joint_velocity_weight: 0.7}\n",
       kUrdf);
   const splitmpc::model::RobotDescription tuned = loadRobotDescription(path);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
@@ -302,6 +303,8 @@ TEST_CASE("the optional tuning section gives per-robot gait, push, iteration and
   CHECK(tuned.push_max_force == 4.5);
   CHECK(tuned.ipopt_iterations == 2);
   CHECK(tuned.joint_velocity_weight == 0.7);
+  CHECK(tuned.share_weight == 3.0);
+  CHECK_FALSE(plain.share_weight.has_value());
 
   const auto tuningError = [](const char* tag, const std::string& tuning) {
     return variantError(writeVariant(tag, kYaml + "\ntuning: " + tuning + "\n", kUrdf));
@@ -318,6 +321,8 @@ TEST_CASE("the optional tuning section gives per-robot gait, push, iteration and
   CHECK_THAT(tuningError("tuning_weight", "{joint_velocity_weight: -1}"),
              Contains("tuning.joint_velocity_weight") && Contains("value -1 (expected a weight >= 0 s^2/rad^2)"));
   CHECK_THAT(tuningError("tuning_weight_text", "{joint_velocity_weight: high}"), Contains("tuning.joint_velocity_weight"));
+  CHECK_THAT(tuningError("tuning_share", "{share_weight: 0}"),
+             Contains("tuning.share_weight") && Contains("value 0 (expected a weight > 0)"));
   CHECK_THAT(tuningError("tuning_key", "{step_length: 0.2}"),
              Contains("tuning.step_length") && Contains("unknown key 'step_length'"));
   CHECK_THAT(tuningError("tuning_list", "[1.35]"), Contains("tuning") && Contains("is not a mapping"));
