@@ -2,11 +2,11 @@
 // paper: the demo's processes (simulator, coordinator, solver processes) in lockstep, trot at
 // 0.3 m/s, random pushes every 2 s up to the simulator's bound for the robot (30 N for the paper's
 // two, 1.47 N/kg for the published ones: config/simulator.yaml, a robot YAML's tuning), the arm
-// robot with its end-effector spiral. Each
+// robots with an end-effector (quadruped_arm, anymal_kinova) with its spiral. Each
 // trial runs scripts/lib/demo-inside.sh in its own private network namespace and reads the run's
 // summary.json. Figures: <robot>.trials_fallen, <robot>.trials_mean_velocity (mean over trials),
 // <robot>.trials_velocity_error_max (worst |mean velocity - commanded| / commanded),
-// quadruped_arm.trials_ee_rms_error_max_m, <robot>.trials_max_tilt_median_rad and _worst_rad (the
+// <robot>.trials_ee_rms_error_max_m (robots with an end-effector), <robot>.trials_max_tilt_median_rad and _worst_rad (the
 // largest roll or pitch of a trial: median and largest over the trials).
 //
 //   splitmpc_bench_trials [--out DIR] [--trials N (default 100)] [--mode centralized|distributed]
@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "bench/report.hpp"
+#include "model/robot_description.hpp"
 
 int main(int argc, char** argv) {
   using splitmpc::bench::argValue;
@@ -66,9 +67,17 @@ int main(int argc, char** argv) {
     int fallen = 0, completed = 0;
     double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0, push = -1.0;  // N, -1: not read
     std::vector<double> tilts;  // largest roll or pitch of each completed trial, rad
+    // A robot with an end-effector runs the spiral, as in scripts/demo.
+    bool has_arm = false;
+    try {
+      has_arm = !splitmpc::model::loadRobotDescription(source + "/config/robots/" + robot + ".yaml").end_effectors.empty();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "splitmpc_bench_trials: --robots: %s\n", e.what());
+      return 2;
+    }
     for (int seed = 1; seed <= trials; ++seed) {
       const std::string dir = build + "/bench/trials/" + robot + "_" + std::to_string(seed);
-      const std::string ee = robot == "quadruped_arm" ? " --ee-task spiral" : "";
+      const std::string ee = has_arm ? " --ee-task spiral" : "";
       const std::string cmd = "mkdir -p '" + dir + "' && cd '" + source + "' && SPLITMPC_BUILD='" + build +
                               "' scripts/netns-run bash scripts/lib/demo-inside.sh '" + dir + "' " + robot +
                               " '' --mode " + mode + " --gait trot --velocity 0.3,0" + ee +
@@ -102,7 +111,7 @@ int main(int argc, char** argv) {
     report.add(robot + ".trials_fallen", fallen, "trials", what + "; goal 0: " + (fallen == 0 ? "met" : "not met"));
     report.add(robot + ".trials_mean_velocity", completed ? velocity_sum / completed : 0.0, "m/s", "commanded 0.3");
     report.add(robot + ".trials_velocity_error_max", worst_velocity_error, "-", "worst |mean - commanded| / commanded");
-    if (robot == "quadruped_arm") report.add(robot + ".trials_ee_rms_error_max_m", worst_ee, "m", "worst trial; goal <= 0.03");
+    if (has_arm) report.add(robot + ".trials_ee_rms_error_max_m", worst_ee, "m", "worst trial; goal <= 0.03");
     std::sort(tilts.begin(), tilts.end());
     report.add(robot + ".trials_max_tilt_median_rad", tilts.empty() ? 0.0 : tilts[tilts.size() / 2], "rad",
                "median over trials of the largest roll or pitch of a trial");

@@ -33,3 +33,8 @@ tuning:
   # follow: from the first swing (0.14 s) every warm solve is rejected and the robot holds the safe
   # stand. 1.0 trots it centralized with the end-effector spiral (docs/log.md, 2026-12-21 evening).
   joint_velocity_weight: 1.0     # s^2/rad^2, replaces config/ocp.yaml's weights.joint_velocity
+  # Distributed with config/admm.yaml's share weight 100 its consensus is marginal standing still
+  # (residual 0.62) and in the trot the MPC holds the safe stand (0.04 m/s); with 20 it stands
+  # stable (0.011) and trots with the spiral, though with a residual of about 1.2 and some falls
+  # in the push trials (docs/log.md, 2026-12-21 evening).
+  share_weight: 20.0             # replaces config/admm.yaml's share_weight

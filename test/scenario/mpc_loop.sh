@@ -32,7 +32,9 @@
 # 6-DoF arm, tuning.joint_velocity_weight of its YAML), centralized, trot at 0.3 m/s with the
 # end-effector spiral, 3 s: no fall, no safe-stand cycle, velocity within 20 %, end-effector RMS
 # error at most 3 cm (without its YAML's weight every warm solve after the first swing is rejected:
-# the safe stand, 0.01 m/s, 0.39 m).
+# the safe stand, 0.01 m/s, 0.39 m); and the same distributed (front/hind/arm, three solver
+# processes, its YAML's share weight; push seed 1) without the safe-stand bound (a local solve
+# may be rejected: the consensus residual is about 1.2 in this robot's trot).
 #   mpc_loop.sh SOURCE_DIR BUILD_DIR [published]
 set -euo pipefail
 src=$1 build=$2
@@ -115,7 +117,15 @@ if [ "${3:-}" = published ]; then
   ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/anymal_kinova/summary.json" | awk '{print $2}')
   [ -n "$ee" ] || fail "anymal_kinova: no end-effector error in summary.json"
   awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "anymal_kinova: end-effector RMS error $ee m above 3 cm"
-  echo "anymal_kinova: mean velocity $mean m/s, end-effector RMS error $ee m; published robot loop: passed"
+  echo "anymal_kinova: mean velocity $mean m/s, end-effector RMS error $ee m"
+  SEED=1 run anymal_kinova_distributed anymal_kinova 3 150 --mode distributed --gait trot --velocity 0.3,0 --ee-task spiral
+  [ "$(grep -cE '^  solver ' "$logs/anymal_kinova_distributed/coordinator.log")" = 3 ] || fail "anymal_kinova_distributed: expected 3 solver processes"
+  grep -q "fell: no." "$logs/anymal_kinova_distributed/out.txt" || fail "anymal_kinova_distributed: the robot fell"
+  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/anymal_kinova_distributed/out.txt" | awk '{print $3}')
+  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "anymal_kinova_distributed: mean velocity $mean m/s, not within 20 % of 0.3"
+  ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/anymal_kinova_distributed/summary.json" | awk '{print $2}')
+  awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "anymal_kinova_distributed: end-effector RMS error $ee m above 3 cm"
+  echo "anymal_kinova distributed: mean velocity $mean m/s, end-effector RMS error $ee m; published robot loop: passed"
   exit 0
 fi
 
