@@ -30,6 +30,7 @@ wrench_sharing: true     # true: sharing ADMM on the base rows (each subsystem's
                           # full base weights, so the shipped fixed point is the optimum of a problem whose base tracking counts
                           # once per subsystem with base rows (docs/distributed.md, "What a fixed point satisfies"); excludes coupling_prices
 share_weight: 100.0       # w of 0.5 w |s_i - s_i^prev + mean_j s_j^prev + u|^2, 1 / (dt N)^2 (with wrench_sharing), > 0; 100 holds
-                          # roll and yaw in the push trials (docs/distributed.md, "wrench_sharing, share_weight"; the trials: docs/log.md)
+                          # roll and yaw in the push trials (docs/distributed.md, "wrench_sharing, share_weight"; the trials: docs/log.md);
+                          # a robot YAML's tuning.share_weight replaces it (anymal_c 0.5, anymal_kinova 20: docs/robots.md)
 dual_step: 1.6            # theta in (0, 1.618): y_i += theta (v_i - z) (1: plain ADMM, the paper); the duals of the receding
                           # horizon keep up with the moving problem (docs/distributed.md, "dual_step")

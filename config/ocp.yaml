@@ -13,7 +13,7 @@ weights:                    # cost 0.5 sum_k r^T W r, W diagonal
   base_angular_velocity: [10.0, 10.0, 10.0]    # s^2/rad^2, base frame
   joint_position: 10.0                         # 1/rad^2, every joint ...
   joint_position_overrides: {}                 # ... except these, {JOINT: weight}
-  joint_velocity: 0.1                          # s^2/rad^2
+  joint_velocity: 0.1                          # s^2/rad^2 (a robot YAML's tuning.joint_velocity_weight replaces it: anymal_kinova 1.0)
   joint_torque: 0.001                          # 1/(N m)^2
   contact_force: [0.001, 0.001, 0.001]         # 1/N^2, vs the stance feet's share of the weight
   swing_foot: [5000.0, 5000.0, 20000.0]        # 1/m^2, swing-foot position vs reference
