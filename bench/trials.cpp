@@ -1,8 +1,8 @@
 // Benchmark suite "trials" (issue 8, not in CI): seeded 5 s push trials per robot, as in the
 // paper: the demo's processes (simulator, coordinator, solver processes) in lockstep, trot at
 // 0.3 m/s, random pushes every 2 s up to the simulator's bound for the robot (30 N for the paper's
-// two, 1.47 N/kg for the published ones: config/simulator.yaml, a robot YAML's tuning), the arm
-// robots with an end-effector (quadruped_arm, anymal_kinova) with its spiral. Each
+// two, 1.47 N/kg for the published ones: config/simulator.yaml, a robot YAML's tuning), a robot
+// with an end-effector (quadruped_arm, anymal_kinova) with its spiral, as in scripts/demo. Each
 // trial runs scripts/lib/demo-inside.sh in its own private network namespace and reads the run's
 // summary.json. Figures: <robot>.trials_fallen, <robot>.trials_mean_velocity (mean over trials),
 // <robot>.trials_velocity_error_max (worst |mean velocity - commanded| / commanded),
@@ -67,7 +67,6 @@ int main(int argc, char** argv) {
     int fallen = 0, completed = 0;
     double velocity_sum = 0.0, worst_velocity_error = 0.0, worst_ee = 0.0, push = -1.0;  // N, -1: not read
     std::vector<double> tilts;  // largest roll or pitch of each completed trial, rad
-    // A robot with an end-effector runs the spiral, as in scripts/demo.
     bool has_arm = false;
     try {
       has_arm = !splitmpc::model::loadRobotDescription(source + "/config/robots/" + robot + ".yaml").end_effectors.empty();

@@ -659,11 +659,12 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
                                                 "' is missing (expected an angle in rad for every joint of `joints`)");
 
   // ---- tuning (optional) ---------------------------------------------------------------------
+  constexpr const char* kTuningKeys =
+      "step_frequency, step_height, push_max_force, ipopt_iterations, share_weight, joint_velocity_weight";
   const YAML::Node tuning = root["tuning"];
   if (tuning.IsDefined() && !tuning.IsNull()) {
     if (!tuning.IsMap())
-      yaml.fail(tuning, "tuning", "is not a mapping (expected keys step_frequency, step_height, push_max_force, ipopt_iterations, "
-                "share_weight, joint_velocity_weight)");
+      yaml.fail(tuning, "tuning", std::string("is not a mapping (expected keys ") + kTuningKeys + ")");
     for (const auto& kv : tuning) {
       const std::string key = yaml.string(kv.first, "tuning");
       const std::string path = "tuning." + key;
@@ -684,9 +685,7 @@ RobotDescription loadRobotDescription(const std::string& yaml_path) {
           yaml.fail(kv.second, path, "value " + formatNumber(v) + " (expected an integer in 1..100)");
         d.ipopt_iterations = static_cast<int>(v);
       } else
-        yaml.fail(kv.first, path, "unknown key '" + key +
-                                      "' (expected one of: step_frequency, step_height, push_max_force, ipopt_iterations, "
-                                      "share_weight, joint_velocity_weight)");
+        yaml.fail(kv.first, path, "unknown key '" + key + "' (expected one of: " + kTuningKeys + ")");
     }
   }
   return d;

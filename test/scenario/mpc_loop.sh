@@ -57,6 +57,22 @@ run() {  # NAME ROBOT DURATION STATES COORDINATOR-ARGS...   (env SEED: the pushe
   check_run "$name" "$dir" "$id" "$states"
 }
 
+# NAME's run did not fall and its mean forward velocity is within 20 % of 0.3 m/s (printed).
+walked() {  # NAME
+  grep -q "fell: no." "$logs/$1/out.txt" || fail "$1: the robot fell"
+  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/$1/out.txt" | awk '{print $3}')
+  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "$1: mean velocity $mean m/s, not within 20 % of 0.3"
+  echo "$1: mean velocity $mean m/s"
+}
+
+# NAME's end-effector RMS error (summary.json) is at most 3 cm (printed).
+ee_tracked() {  # NAME
+  ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/$1/summary.json" | awk '{print $2}')
+  [ -n "$ee" ] || fail "$1: no end-effector error in summary.json"
+  awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "$1: end-effector RMS error $ee m above 3 cm"
+  echo "$1: end-effector RMS error $ee m"
+}
+
 # Fig. 5 in numbers: per joint, the RMS difference of q and qdot between two runs' joints.csv
 # (lockstep, same seed: row k is the same simulated time in both) and the first run's excursion.
 compare_joints() {  # NAME CENTRALIZED-CSV DISTRIBUTED-CSV STRICT-REGEX (joints whose difference fails)
@@ -97,35 +113,21 @@ if [ "${3:-}" = published ]; then
   grep -q "^  front: joints FL_HAA, FL_HFE, FL_KFE, FR_HAA, FR_HFE, FR_KFE; contacts LF, RF$" "$logs/solo12/coordinator.log" \
     || fail "solo12: the derived front subsystem"
   [ "$(grep -cE '^  solver ' "$logs/solo12/coordinator.log")" = 2 ] || fail "solo12: expected 2 solver processes"
-  grep -q "fell: no." "$logs/solo12/out.txt" || fail "solo12: the robot fell"
-  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/solo12/out.txt" | awk '{print $3}')
-  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "solo12: mean velocity $mean m/s, not within 20 % of 0.3"
-  echo "solo12: mean velocity $mean m/s"
+  walked solo12
   SEED=1 run anymal_c anymal_c 3 150 --mode distributed --gait trot --velocity 0.3,0
-  grep -q "fell: no." "$logs/anymal_c/out.txt" || fail "anymal_c: the robot fell"
   grep -qE "safe-stand cycles 0," "$logs/anymal_c/out.txt" || fail "anymal_c: safe-stand cycles (the consensus failed)"
-  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/anymal_c/out.txt" | awk '{print $3}')
-  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "anymal_c: mean velocity $mean m/s, not within 20 % of 0.3"
-  echo "anymal_c: mean velocity $mean m/s"
+  walked anymal_c
   # Its centralized cycles take up to about 0.3 s on a busy 2-core host: the solver timeout is
   # raised so that a slow cycle is not taken for a hung solver (a replaced solver starts cold).
   run anymal_kinova anymal_kinova 3 150 --mode centralized --gait trot --velocity 0.3,0 --ee-task spiral --solver-timeout 2000
-  grep -q "fell: no." "$logs/anymal_kinova/out.txt" || fail "anymal_kinova: the robot fell"
   grep -qE "safe-stand cycles 0," "$logs/anymal_kinova/out.txt" || fail "anymal_kinova: safe-stand cycles (rejected solves)"
-  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/anymal_kinova/out.txt" | awk '{print $3}')
-  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "anymal_kinova: mean velocity $mean m/s, not within 20 % of 0.3"
-  ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/anymal_kinova/summary.json" | awk '{print $2}')
-  [ -n "$ee" ] || fail "anymal_kinova: no end-effector error in summary.json"
-  awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "anymal_kinova: end-effector RMS error $ee m above 3 cm"
-  echo "anymal_kinova: mean velocity $mean m/s, end-effector RMS error $ee m"
+  walked anymal_kinova
+  ee_tracked anymal_kinova
   SEED=1 run anymal_kinova_distributed anymal_kinova 3 150 --mode distributed --gait trot --velocity 0.3,0 --ee-task spiral
   [ "$(grep -cE '^  solver ' "$logs/anymal_kinova_distributed/coordinator.log")" = 3 ] || fail "anymal_kinova_distributed: expected 3 solver processes"
-  grep -q "fell: no." "$logs/anymal_kinova_distributed/out.txt" || fail "anymal_kinova_distributed: the robot fell"
-  mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/anymal_kinova_distributed/out.txt" | awk '{print $3}')
-  awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "anymal_kinova_distributed: mean velocity $mean m/s, not within 20 % of 0.3"
-  ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/anymal_kinova_distributed/summary.json" | awk '{print $2}')
-  awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "anymal_kinova_distributed: end-effector RMS error $ee m above 3 cm"
-  echo "anymal_kinova distributed: mean velocity $mean m/s, end-effector RMS error $ee m; published robot loop: passed"
+  walked anymal_kinova_distributed
+  ee_tracked anymal_kinova_distributed
+  echo "published robot loop: passed"
   exit 0
 fi
 
@@ -137,26 +139,17 @@ for key in fell mean_velocity commanded_velocity cycle_p50_ms cycle_p99_ms resid
 done
 grep -q '^  "fell": false,' "$logs/centralized/summary.json" || fail "centralized: summary.json says it fell"
 grep -q '^  "commanded_velocity": 0.3,' "$logs/centralized/summary.json" || fail "centralized: commanded velocity in summary.json"
-mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/centralized/out.txt" | awk '{print $3}')
-awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "centralized: mean velocity $mean m/s, not within 20 % of 0.3"
+walked centralized
 run arm quadruped_arm 5 250 --mode centralized --gait trot --velocity 0.3,0 --ee-task spiral
 grep -q "fell: no." "$logs/arm/out.txt" || fail "arm: the robot fell"
-ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/arm/summary.json" | awk '{print $2}')
-[ -n "$ee" ] || fail "arm: no end-effector error in summary.json"
-awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "arm: end-effector RMS error $ee m above 3 cm"
-echo "arm: end-effector RMS error $ee m"
+ee_tracked arm
 run distributed quadruped 5 250 --mode distributed --partition quadruped_front_hind --gait trot --velocity 0.3,0
 [ "$(grep -cE '^  solver ' "$logs/distributed/coordinator.log")" = 2 ] || fail "distributed: expected 2 solver processes"
-grep -q "fell: no." "$logs/distributed/out.txt" || fail "distributed: the robot fell"
-mean=$(grep -oE "mean velocity -?[0-9.]+ m/s" "$logs/distributed/out.txt" | awk '{print $3}')
-awk -v v="$mean" 'BEGIN { exit !(v >= 0.24 && v <= 0.36) }' || fail "distributed: mean velocity $mean m/s, not within 20 % of 0.3"
-echo "distributed: mean velocity $mean m/s"
+walked distributed
 compare_joints quadruped "$logs/centralized/joints.csv" "$logs/distributed/joints.csv" '.'
 run distributed_arm quadruped_arm 5 250 --mode distributed --partition quadruped_arm_front_hind_arm --gait trot --velocity 0.3,0 --ee-task spiral
 [ "$(grep -cE '^  solver ' "$logs/distributed_arm/coordinator.log")" = 3 ] || fail "distributed_arm: expected 3 solver processes"
 grep -q "fell: no." "$logs/distributed_arm/out.txt" || fail "distributed_arm: the robot fell"
-ee=$(grep -oE '^  "ee_rms_error_m": [0-9.e-]+' "$logs/distributed_arm/summary.json" | awk '{print $2}')
-awk -v e="$ee" 'BEGIN { exit !(e <= 0.03) }' || fail "distributed_arm: end-effector RMS error $ee m above 3 cm"
-echo "distributed_arm: end-effector RMS error $ee m"
+ee_tracked distributed_arm
 compare_joints quadruped_arm "$logs/arm/joints.csv" "$logs/distributed_arm/joints.csv" '.'
 echo "mpc loop: passed"
